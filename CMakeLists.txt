@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(groundeye VERSION 0.1.0 LANGUAGES C CXX)
+
+# What to build. "host" is the Linux process with its tests; "firmware" is the MCU image
+# (toolchains/arm-none-eabi.cmake). Cross host builds (aarch64, armhf) build the libraries
+# and unit tests only, since the target's third-party -dev packages are not installed.
+set(GE_TARGET "host" CACHE STRING "host | firmware")
+set_property(CACHE GE_TARGET PROPERTY STRINGS host firmware)
+option(GE_WERROR "Treat warnings as errors" ON)
+option(GE_BUILD_APP "Build the groundeye program (needs yaml-cpp, CLI11, OpenCV)" ON)
+option(GE_BUILD_TESTS "Build the tests" ON)
+option(GE_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, OpenCV)" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(GE_CCACHE ccache)
+if(GE_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${GE_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GE_CCACHE})
+endif()
+
+# Warnings for the project's own targets (not for third-party code built alongside).
+add_library(ge_warnings INTERFACE)
+target_compile_options(ge_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion -Wno-psabi)
+if(GE_WERROR)
+  target_compile_options(ge_warnings INTERFACE -Werror)
+endif()
+
+if(GE_TARGET STREQUAL "firmware")
+  # The firmware issue adds firmware/ and proto/ here; until then this configuration
+  # only proves the arm-none-eabi toolchain works.
+  if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/CMakeLists.txt)
+    add_subdirectory(firmware)
+  endif()
+  return()
+endif()
+
+find_package(Threads REQUIRED)
+
+add_subdirectory(host/core)
+add_subdirectory(host/vision)
+add_subdirectory(hal)
+add_subdirectory(host/pipeline)
+if(GE_BUILD_APP)
+  add_subdirectory(host/app)
+endif()
+
+if(GE_BUILD_TESTS)
+  enable_testing()
+  # GoogleTest is built from Debian's libgtest-dev sources so that sanitizer and cross
+  # builds get an instrumented, target-native copy (nothing is vendored).
+  set(GE_GTEST_SOURCE_DIR /usr/src/googletest CACHE PATH "GoogleTest sources")
+  if(NOT EXISTS ${GE_GTEST_SOURCE_DIR}/CMakeLists.txt)
+    message(FATAL_ERROR "GoogleTest sources not found in ${GE_GTEST_SOURCE_DIR}: run ./scripts/setup "
+                        "(installs googletest), or set GE_GTEST_SOURCE_DIR.")
+  endif()
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK ON CACHE BOOL "" FORCE)
+  add_subdirectory(${GE_GTEST_SOURCE_DIR} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL SYSTEM)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

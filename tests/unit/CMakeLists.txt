@@ -1,0 +1,16 @@
+# Unit tier: kernels against float references, the runtime spine, the stages.
+# Built for every preset, including the cross builds (run under qemu there).
+function(ge_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ge_alloc_guard gtest_main ge_warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS "unit" DISCOVERY_MODE PRE_TEST
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+ge_unit_test(ge_core_tests spsc_ring_test.cpp latest_value_test.cpp frame_pool_test.cpp
+             stage_stats_test.cpp stage_runner_test.cpp result_clock_test.cpp
+             alloc_guard_test.cpp)
+target_link_libraries(ge_core_tests PRIVATE ge_core)
+
+ge_unit_test(ge_vision_tests yuyv_preprocess_test.cpp)
+target_link_libraries(ge_vision_tests PRIVATE ge_vision)
