@@ -41,6 +41,30 @@ endif()
 
 find_package(Threads REQUIRED)
 
+# OpenCV: Debian splits it per module and ships OpenCVConfig.cmake only with the
+# libopencv-dev meta-package (which pulls in Qt, ~1.9 GB), so find the modules we use
+# directly. Defines GE_OPENCV_FOUND and an imported target ge::opencv_<module> per module.
+function(ge_find_opencv)
+  find_path(GE_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4)
+  set(found TRUE)
+  foreach(module IN LISTS ARGN)
+    find_library(GE_OPENCV_${module}_LIBRARY opencv_${module})
+    if(GE_OPENCV_INCLUDE_DIR AND GE_OPENCV_${module}_LIBRARY)
+      if(NOT TARGET ge::opencv_${module})
+        add_library(ge::opencv_${module} UNKNOWN IMPORTED GLOBAL)
+        set_target_properties(ge::opencv_${module} PROPERTIES
+          IMPORTED_LOCATION ${GE_OPENCV_${module}_LIBRARY}
+          INTERFACE_SYSTEM_INCLUDE_DIRECTORIES ${GE_OPENCV_INCLUDE_DIR}
+          INTERFACE_INCLUDE_DIRECTORIES ${GE_OPENCV_INCLUDE_DIR})
+      endif()
+    else()
+      set(found FALSE)
+    endif()
+  endforeach()
+  set(GE_OPENCV_FOUND ${found} PARENT_SCOPE)
+endfunction()
+ge_find_opencv(core imgproc imgcodecs)
+
 add_subdirectory(host/core)
 add_subdirectory(host/vision)
 add_subdirectory(hal)

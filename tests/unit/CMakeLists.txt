@@ -14,3 +14,9 @@ target_link_libraries(ge_core_tests PRIVATE ge_core)
 
 ge_unit_test(ge_vision_tests yuyv_preprocess_test.cpp)
 target_link_libraries(ge_vision_tests PRIVATE ge_vision)
+
+# Against OpenCV as the reference, where OpenCV is installed (not in the cross builds).
+if(GE_OPENCV_FOUND)
+  ge_unit_test(ge_vision_opencv_tests yuyv_preprocess_opencv_test.cpp)
+  target_link_libraries(ge_vision_opencv_tests PRIVATE ge_vision ge::opencv_core ge::opencv_imgproc)
+endif()

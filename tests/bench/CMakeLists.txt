@@ -1,0 +1,14 @@
+# Benchmarks: speed against the conventional or OpenCV way of the same work, in the same
+# run. Not tests (nothing here passes or fails); scripts/bench runs them and prints medians
+# and ratios.
+find_package(benchmark REQUIRED)
+if(NOT GE_OPENCV_FOUND)
+  message(FATAL_ERROR "OpenCV (core, imgproc) not found: run ./scripts/setup, or configure with -DGE_BUILD_BENCH=OFF")
+endif()
+
+add_executable(ge_bench_ring ring_bench.cpp)
+target_link_libraries(ge_bench_ring PRIVATE ge_core benchmark::benchmark ge_warnings)
+
+add_executable(ge_bench_preprocess preprocess_bench.cpp)
+target_link_libraries(ge_bench_preprocess PRIVATE ge_vision benchmark::benchmark ge::opencv_core
+                      ge::opencv_imgproc ge_warnings)
