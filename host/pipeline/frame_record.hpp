@@ -42,6 +42,12 @@ class FrameRecord {
     };
     return vision::ColourPlanes{plane(0), plane(1), plane(2), plane(3)};
   }
+  enum class Plane { kY = 0, kR = 1, kG = 2, kB = 3 };
+  [[nodiscard]] vision::ConstPlaneView plane(Plane which) const noexcept {
+    const std::size_t n = static_cast<std::size_t>(working_width_) * working_height_;
+    return vision::ConstPlaneView(planes_storage_.data() + static_cast<std::size_t>(which) * n,
+                                  working_width_, working_height_, working_width_);
+  }
   [[nodiscard]] int working_width() const noexcept { return working_width_; }
   [[nodiscard]] int working_height() const noexcept { return working_height_; }
 

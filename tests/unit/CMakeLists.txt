@@ -20,3 +20,6 @@ if(GE_OPENCV_FOUND)
   ge_unit_test(ge_vision_opencv_tests yuyv_preprocess_opencv_test.cpp)
   target_link_libraries(ge_vision_opencv_tests PRIVATE ge_vision ge::opencv_core ge::opencv_imgproc)
 endif()
+
+ge_unit_test(ge_pipeline_tests pipeline_stages_test.cpp)
+target_link_libraries(ge_pipeline_tests PRIVATE ge_pipeline ge_hal_mock)
