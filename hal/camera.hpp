@@ -41,12 +41,12 @@ struct ExposureControls {
 };
 
 struct FrameInfo {
-  core::Nanos stamp_ns = 0;        // capture time, on the monotonic clock
-  std::uint32_t sequence = 0;      // driver sequence; gaps mean the device dropped frames
+  core::Nanos stamp_ns = 0;    // capture time, on the monotonic clock
+  std::uint32_t sequence = 0;  // driver sequence; gaps mean the device dropped frames
   std::uint32_t width = 0;
   std::uint32_t height = 0;
   PixelFormat format = PixelFormat::kYuyv;
-  std::size_t bytes_used = 0;      // bytes written into the destination buffer
+  std::size_t bytes_used = 0;  // bytes written into the destination buffer
 };
 
 class Camera {

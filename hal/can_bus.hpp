@@ -11,12 +11,12 @@
 namespace ge::hal {
 
 struct CanFrame {
-  std::uint32_t id = 0;       // 11-bit standard or 29-bit extended identifier
+  std::uint32_t id = 0;  // 11-bit standard or 29-bit extended identifier
   bool extended = false;
-  bool remote = false;        // remote transmission request
-  std::uint8_t dlc = 0;       // 0..8
+  bool remote = false;   // remote transmission request
+  std::uint8_t dlc = 0;  // 0..8
   std::array<std::uint8_t, 8> data{};
-  core::Nanos stamp_ns = 0;   // receive time (kernel timestamp where available)
+  core::Nanos stamp_ns = 0;  // receive time (kernel timestamp where available)
 };
 
 // A frame passes when (frame.id & mask) == (id & mask) and the extended flags agree.
@@ -31,11 +31,11 @@ struct CanFilter {
 }
 
 enum class CanBusState : std::uint8_t {
-  kActive,        // error-active, normal
-  kWarning,       // error counters above 96
-  kPassive,       // error-passive
-  kBusOff,        // controller off the bus; needs a restart
-  kDown,          // interface not up / not opened
+  kActive,   // error-active, normal
+  kWarning,  // error counters above 96
+  kPassive,  // error-passive
+  kBusOff,   // controller off the bus; needs a restart
+  kDown,     // interface not up / not opened
 };
 
 [[nodiscard]] constexpr const char* to_string(CanBusState s) noexcept {

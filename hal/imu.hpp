@@ -12,12 +12,12 @@ namespace ge::hal {
 
 struct ImuSample {
   core::Nanos stamp_ns = 0;
-  std::array<std::int32_t, 3> accel_mm_s2{};   // x forward, y left, z up (robot frame)
-  std::array<std::int32_t, 3> gyro_mrad_s{};   // rates about x, y, z
+  std::array<std::int32_t, 3> accel_mm_s2{};  // x forward, y left, z up (robot frame)
+  std::array<std::int32_t, 3> gyro_mrad_s{};  // rates about x, y, z
   std::int32_t roll_mrad = 0;
   std::int32_t pitch_mrad = 0;
   std::int32_t yaw_mrad = 0;
-  bool attitude_valid = false;                 // false when the device gives no attitude
+  bool attitude_valid = false;  // false when the device gives no attitude
 };
 
 class Imu {

@@ -20,13 +20,13 @@ enum MotorFault : std::uint32_t {
   kMotorFaultUnderVoltage = 1u << 2,
   kMotorFaultOverTemperature = 1u << 3,
   kMotorFaultEncoder = 1u << 4,
-  kMotorFaultCommLost = 1u << 5,    // heartbeat or link lost
-  kMotorFaultEstop = 1u << 6,       // stopped by an e-stop
+  kMotorFaultCommLost = 1u << 5,  // heartbeat or link lost
+  kMotorFaultEstop = 1u << 6,     // stopped by an e-stop
   kMotorFaultOther = 1u << 31,
 };
 
 struct MotorCommand {
-  std::int32_t left_mm_s = 0;   // track or wheel surface speed, forward positive
+  std::int32_t left_mm_s = 0;  // track or wheel surface speed, forward positive
   std::int32_t right_mm_s = 0;
 };
 

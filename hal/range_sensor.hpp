@@ -11,11 +11,11 @@
 namespace ge::hal {
 
 enum class RangeStatus : std::uint8_t {
-  kValid,       // range_mm is a measured distance
-  kNoEcho,      // nothing within the sensor's maximum range (HC-SR04: no echo in ~38 ms)
-  kTooClose,    // below the minimum range
-  kFault,       // the sensor misbehaves (stuck line, impossible timing)
-  kNotYet,      // no measurement since start
+  kValid,     // range_mm is a measured distance
+  kNoEcho,    // nothing within the sensor's maximum range (HC-SR04: no echo in ~38 ms)
+  kTooClose,  // below the minimum range
+  kFault,     // the sensor misbehaves (stuck line, impossible timing)
+  kNotYet,    // no measurement since start
 };
 
 [[nodiscard]] constexpr const char* to_string(RangeStatus s) noexcept {

@@ -28,7 +28,9 @@ core::Status MockCamera::start() {
   return core::Status::ok_status();
 }
 
-void MockCamera::stop() noexcept { streaming_ = false; }
+void MockCamera::stop() noexcept {
+  streaming_ = false;
+}
 
 core::Status MockCamera::set_controls(const ExposureControls& controls) {
   controls_ = controls;

@@ -14,7 +14,9 @@ constexpr std::uint32_t kMaxExtendedId = 0x1FFFFFFF;
 MockCanBus::MockCanBus(const core::Clock& clock, std::size_t queue_capacity)
     : clock_(clock), rx_(queue_capacity), sent_(queue_capacity) {}
 
-MockCanBus::~MockCanBus() { disconnect_peer(); }
+MockCanBus::~MockCanBus() {
+  disconnect_peer();
+}
 
 MockCanBusPair MockCanBus::make_pair(const core::Clock& clock, std::size_t queue_capacity) {
   return MockCanBusPair(clock, queue_capacity);

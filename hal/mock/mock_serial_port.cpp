@@ -22,7 +22,9 @@ namespace {
 
 MockSerialPort::MockSerialPort(std::size_t capacity) : rx_(capacity), written_(capacity) {}
 
-MockSerialPort::~MockSerialPort() { disconnect_peer(); }
+MockSerialPort::~MockSerialPort() {
+  disconnect_peer();
+}
 
 MockSerialPortPair MockSerialPort::make_pair(std::size_t capacity) {
   return MockSerialPortPair(capacity);

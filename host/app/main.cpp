@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -10,7 +11,6 @@
 #include <filesystem>
 #include <string>
 #include <thread>
-#include <unistd.h>
 #include <vector>
 
 #include "host/app/drivers.hpp"
@@ -22,7 +22,9 @@
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_signal(int) { g_interrupted.store(true); }
+extern "C" void on_signal(int) {
+  g_interrupted.store(true);
+}
 
 constexpr const char* kVersion = "0.1.0";
 
@@ -49,27 +51,30 @@ void stop_motors(ge::hal::MotorController* motors) {
 int run(const RunArgs& a) {
   const ge::app::RobotConfig config = load_config(a.config);
   if (a.config.empty()) {
-    std::fprintf(stderr, "groundeye: no --config given: using the built-in demo robot "
-                         "(mock drivers; `groundeye config show` prints it)\n");
+    std::fprintf(stderr,
+                 "groundeye: no --config given: using the built-in demo robot "
+                 "(mock drivers; `groundeye config show` prints it)\n");
   }
   const ge::core::MonotonicClock clock;
   ge::app::Drivers drivers = ge::app::make_drivers(config, clock, {.pace_camera = !a.unpaced});
 
   std::filesystem::create_directories(a.out);
   if (const ge::core::Status s = drivers.camera->start(); !s.ok()) {
-    std::fprintf(stderr, "groundeye: camera (%s %s) did not start: %s. Check camera.device "
-                         "and that no other program holds the camera.\n",
+    std::fprintf(stderr,
+                 "groundeye: camera (%s %s) did not start: %s. Check camera.device "
+                 "and that no other program holds the camera.\n",
                  config.camera.driver.c_str(), config.camera.device.c_str(), s.error().message);
     return 3;
   }
-  const ge::hal::ExposureControls controls{config.camera.exposure.auto_exposure,
-                                           config.camera.exposure.exposure_100us,
-                                           config.camera.exposure.auto_white_balance,
-                                           config.camera.exposure.white_balance_k,
-                                           config.camera.exposure.gain};
+  const ge::hal::ExposureControls controls{
+      config.camera.exposure.auto_exposure, config.camera.exposure.exposure_100us,
+      config.camera.exposure.auto_white_balance, config.camera.exposure.white_balance_k,
+      config.camera.exposure.gain};
   if (const ge::core::Status s = drivers.camera->set_controls(controls); !s.ok()) {
-    std::fprintf(stderr, "groundeye: camera controls not applied (%s); continuing with the "
-                         "device's own settings\n", s.error().message);
+    std::fprintf(stderr,
+                 "groundeye: camera controls not applied (%s); continuing with the "
+                 "device's own settings\n",
+                 s.error().message);
   }
   stop_motors(drivers.motors.get());  // start from a known stop
 
@@ -95,14 +100,16 @@ int run(const RunArgs& a) {
       last_print = now;
       const double s = std::chrono::duration<double>(now - t0).count();
       const auto done = pipeline.sink().frames();
-      std::fprintf(stderr, "%sgroundeye: %llu", tty ? "\r" : "", static_cast<unsigned long long>(done));
+      std::fprintf(stderr, "%sgroundeye: %llu", tty ? "\r" : "",
+                   static_cast<unsigned long long>(done));
       if (a.frames > 0) std::fprintf(stderr, "/%llu", static_cast<unsigned long long>(a.frames));
       std::fprintf(stderr, " frames, %.1f frames/s%s", s > 0 ? static_cast<double>(done) / s : 0.0,
                    tty ? "   " : "\n");
     }
   }
   pipeline.join();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet && tty) std::fprintf(stderr, "\n");
   drivers.camera->stop();
   stop_motors(drivers.motors.get());
@@ -150,13 +157,16 @@ int main(int argc, char** argv) {
 
   RunArgs run_args;
   CLI::App* run_cmd = app.add_subcommand(
-      "run", "Run the perception pipeline on the drivers the robot file names, then print\n"
-             "per-stage statistics and write stats.json and frame.png to --out.");
-  run_cmd->add_option("-c,--config", run_args.config,
-                      "Robot file (YAML). Default: the built-in demo robot (mock drivers).")
+      "run",
+      "Run the perception pipeline on the drivers the robot file names, then print\n"
+      "per-stage statistics and write stats.json and frame.png to --out.");
+  run_cmd
+      ->add_option("-c,--config", run_args.config,
+                   "Robot file (YAML). Default: the built-in demo robot (mock drivers).")
       ->check(CLI::ExistingFile);
-  run_cmd->add_option("-n,--frames", run_args.frames,
-                      "Stop after this many captured frames; 0 runs until Ctrl-C.")
+  run_cmd
+      ->add_option("-n,--frames", run_args.frames,
+                   "Stop after this many captured frames; 0 runs until Ctrl-C.")
       ->capture_default_str();
   run_cmd->add_flag("--unpaced", run_args.unpaced,
                     "Mock camera only: deliver frames as fast as the pipeline asks, instead of "
@@ -180,7 +190,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every usage error exits 2, like other Unix tools.
+    return app.exit(e) == 0 ? 0 : 2;
   }
 
   try {

@@ -18,8 +18,7 @@ core::ThreadSpec spec(const char* name, const ThreadConfig& t) {
 
 PerceptionPipeline::PerceptionPipeline(const RobotConfig& config, hal::Camera& camera,
                                        const core::Clock& clock, const core::Clock& timing_clock,
-                                       const PipelineOptions& options,
-                                       core::StageRunner::LogFn log)
+                                       const PipelineOptions& options, core::StageRunner::LogFn log)
     : geometry_(geometry_of(config)),
       pool_(config.pipeline.frame_pool,
             [this](std::size_t) { return pipeline::FrameRecord(geometry_); }),
@@ -32,7 +31,9 @@ PerceptionPipeline::PerceptionPipeline(const RobotConfig& config, hal::Camera& c
   runner_.add_group(spec("ge-process", config.pipeline.process), {&preprocess_, &sink_});
 }
 
-core::Status PerceptionPipeline::start() { return runner_.start(); }
+core::Status PerceptionPipeline::start() {
+  return runner_.start();
+}
 
 const pipeline::FrameRecord* PerceptionPipeline::last_frame() const noexcept {
   const core::FrameHandle h = sink_.last_frame();

@@ -26,7 +26,7 @@
 namespace ge::app {
 
 struct PipelineOptions {
-  std::uint64_t max_frames = 0;        // capture this many frames, then drain; 0: until stopped
+  std::uint64_t max_frames = 0;  // capture this many frames, then drain; 0: until stopped
   core::Nanos capture_timeout_ns = 20 * core::kNanosPerMilli;  // per capture() wait
 };
 
@@ -48,7 +48,9 @@ class PerceptionPipeline {
   [[nodiscard]] const pipeline::PreprocessStage& preprocess() const noexcept { return preprocess_; }
   [[nodiscard]] const pipeline::SinkStage& sink() const noexcept { return sink_; }
   [[nodiscard]] const core::StageRunner& runner() const noexcept { return runner_; }
-  [[nodiscard]] const core::FramePool<pipeline::FrameRecord>& pool() const noexcept { return pool_; }
+  [[nodiscard]] const core::FramePool<pipeline::FrameRecord>& pool() const noexcept {
+    return pool_;
+  }
   // The newest frame that reached the end (after join()); null when none did.
   [[nodiscard]] const pipeline::FrameRecord* last_frame() const noexcept;
 

@@ -110,14 +110,20 @@ std::string join(std::span<const std::string_view> names) {
   return text;
 }
 
-std::string describe(const OneOf& rule) { return "one of: " + join(rule.names); }
+std::string describe(const OneOf& rule) {
+  return "one of: " + join(rule.names);
+}
 
 std::string describe(Identifier) {
   return "a name of 1 to " + std::to_string(kMaxIdentifierLength) + " letters, digits, '_' or '-'";
 }
 
-std::string describe(Text) { return "text"; }
-std::string describe(Flag) { return "true or false"; }
+std::string describe(Text) {
+  return "text";
+}
+std::string describe(Flag) {
+  return "true or false";
+}
 
 std::string describe(const RealList& rule) {
   return "a list of " + std::to_string(rule.count) + " numbers " + std::string(rule.labels) +
@@ -1096,7 +1102,9 @@ RobotConfig load_robot_config_file(const std::string& path) {
   return load_robot_config_string(text.str(), path);
 }
 
-std::string_view default_robot_yaml() noexcept { return generated::kDemoRobotYaml; }
+std::string_view default_robot_yaml() noexcept {
+  return generated::kDemoRobotYaml;
+}
 
 RobotConfig default_robot_config() {
   return load_robot_config_string(default_robot_yaml(), kBuiltInSource);

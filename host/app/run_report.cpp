@@ -10,7 +10,9 @@ namespace ge::app {
 
 namespace {
 
-double us(core::Nanos ns) { return static_cast<double>(ns) / 1000.0; }
+double us(core::Nanos ns) {
+  return static_cast<double>(ns) / 1000.0;
+}
 
 std::string json_escape(const std::string& s) {
   std::string o;
@@ -48,7 +50,8 @@ RunReport make_report(const RobotConfig& config, const PerceptionPipeline& p, do
   r.rejected = p.preprocess().rejected_frames();
   r.e2e_median_ns = p.sink().end_to_end().quantile(0.5);
   r.e2e_p99_ns = p.sink().end_to_end().quantile(0.99);
-  for (const core::Stage* s : p.runner().stages()) r.stages.push_back({s->name(), s->stats().snapshot()});
+  for (const core::Stage* s : p.runner().stages())
+    r.stages.push_back({s->name(), s->stats().snapshot()});
   for (const core::ThreadSetupReport& t : p.runner().thread_reports()) {
     std::string note = t.name + ": " + (t.realtime ? "SCHED_FIFO" : "normal priority");
     if (t.pinned) note += ", pinned";
@@ -104,8 +107,8 @@ void write_report_json(const RunReport& r, const std::string& path) {
     << ", \"displaced\": " << r.displaced << ", \"pool_empty\": " << r.pool_empty
     << ", \"device_gaps\": " << r.device_gaps << ", \"device_errors\": " << r.device_errors
     << ", \"rejected\": " << r.rejected << "},\n"
-    << "  \"end_to_end_us\": {\"median\": " << us(r.e2e_median_ns) << ", \"p99\": "
-    << us(r.e2e_p99_ns) << "},\n  \"timing\": {\n";
+    << "  \"end_to_end_us\": {\"median\": " << us(r.e2e_median_ns)
+    << ", \"p99\": " << us(r.e2e_p99_ns) << "},\n  \"timing\": {\n";
   for (std::size_t i = 0; i < r.stages.size(); ++i) {
     const StageLine& s = r.stages[i];
     j << "    \"" << json_escape(s.name) << "\": {\"frames\": " << s.stats.frames

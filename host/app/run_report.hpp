@@ -27,7 +27,7 @@ struct RunReport {
   std::uint64_t pool_empty = 0;
   std::uint64_t device_gaps = 0;
   std::uint64_t device_errors = 0;
-  std::uint64_t rejected = 0;   // wrong size or format
+  std::uint64_t rejected = 0;  // wrong size or format
   core::Nanos e2e_median_ns = 0;
   core::Nanos e2e_p99_ns = 0;
   std::vector<StageLine> stages;

@@ -56,8 +56,8 @@ class FramePool {
       const std::uint32_t index = index_of(head);
       if (index == kEnd) return FrameHandle{};
       const std::uint32_t next = next_[index].load(std::memory_order_relaxed);
-      if (head_.compare_exchange_weak(head, pack(tag_of(head) + 1, next),
-                                      std::memory_order_acquire, std::memory_order_acquire)) {
+      if (head_.compare_exchange_weak(head, pack(tag_of(head) + 1, next), std::memory_order_acquire,
+                                      std::memory_order_acquire)) {
         free_count_.fetch_sub(1, std::memory_order_relaxed);
         return FrameHandle{index};
       }
@@ -79,9 +79,7 @@ class FramePool {
   }
 
   [[nodiscard]] Record& operator[](FrameHandle h) noexcept { return records_[h.index]; }
-  [[nodiscard]] const Record& operator[](FrameHandle h) const noexcept {
-    return records_[h.index];
-  }
+  [[nodiscard]] const Record& operator[](FrameHandle h) const noexcept { return records_[h.index]; }
 
  private:
   static constexpr std::uint32_t kEnd = std::numeric_limits<std::uint32_t>::max();

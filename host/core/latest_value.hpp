@@ -56,7 +56,8 @@ class LatestValue {
       if (s1 & 1u) continue;  // write in progress
       // Acquire on each word keeps the sequence re-check below after the payload loads and
       // pairs with the writer's release stores (see publish()).
-      for (std::size_t i = 0; i < kWords; ++i) words.w[i] = data_[i].load(std::memory_order_acquire);
+      for (std::size_t i = 0; i < kWords; ++i)
+        words.w[i] = data_[i].load(std::memory_order_acquire);
       if (seq_.load(std::memory_order_relaxed) == s1) break;  // no write overlapped
     }
     const std::uint64_t gen = s1 / 2;

@@ -14,17 +14,17 @@ namespace ge::core {
 
 enum class ErrorCode : std::uint8_t {
   kOk = 0,
-  kInvalidArgument,   // caller passed something outside the contract
-  kOutOfRange,        // a value outside its allowed range
-  kTimeout,           // no answer within the time allowed
-  kWouldBlock,        // nothing there right now; try again later
-  kDisconnected,      // the device went away (unplugged, link lost)
-  kIo,                // the OS reported an I/O error (see os_errno)
-  kBadData,           // bytes from outside failed a check (CRC, framing, range)
-  kDeviceFault,       // the device reports a fault of its own
-  kExhausted,         // a fixed-capacity resource is empty or full
-  kNotSupported,      // the device or build cannot do this
-  kStopped,           // the component has been stopped
+  kInvalidArgument,  // caller passed something outside the contract
+  kOutOfRange,       // a value outside its allowed range
+  kTimeout,          // no answer within the time allowed
+  kWouldBlock,       // nothing there right now; try again later
+  kDisconnected,     // the device went away (unplugged, link lost)
+  kIo,               // the OS reported an I/O error (see os_errno)
+  kBadData,          // bytes from outside failed a check (CRC, framing, range)
+  kDeviceFault,      // the device reports a fault of its own
+  kExhausted,        // a fixed-capacity resource is empty or full
+  kNotSupported,     // the device or build cannot do this
+  kStopped,          // the component has been stopped
 };
 
 [[nodiscard]] constexpr const char* to_string(ErrorCode c) noexcept {
@@ -47,8 +47,8 @@ enum class ErrorCode : std::uint8_t {
 
 struct Error {
   ErrorCode code = ErrorCode::kOk;
-  int os_errno = 0;             // errno from the OS call that failed, 0 when none
-  const char* message = "";     // static or owner-held text; never freed by Error
+  int os_errno = 0;          // errno from the OS call that failed, 0 when none
+  const char* message = "";  // static or owner-held text; never freed by Error
 
   [[nodiscard]] constexpr bool operator==(const Error& o) const noexcept {
     return code == o.code && os_errno == o.os_errno;
@@ -70,21 +70,26 @@ class [[nodiscard]] Result {
   constexpr Result(T value) noexcept : ok_(true) { new (&storage_.value) T(std::move(value)); }
   constexpr Result(Error error) noexcept : ok_(false) { new (&storage_.error) Error(error); }
 
-  constexpr Result(const Result& o) noexcept(std::is_nothrow_copy_constructible_v<T>)
-      : ok_(o.ok_) {
-    if (ok_) new (&storage_.value) T(o.storage_.value);
-    else new (&storage_.error) Error(o.storage_.error);
+  constexpr Result(const Result& o) noexcept(std::is_nothrow_copy_constructible_v<T>) : ok_(o.ok_) {
+    if (ok_)
+      new (&storage_.value) T(o.storage_.value);
+    else
+      new (&storage_.error) Error(o.storage_.error);
   }
   constexpr Result(Result&& o) noexcept : ok_(o.ok_) {
-    if (ok_) new (&storage_.value) T(std::move(o.storage_.value));
-    else new (&storage_.error) Error(o.storage_.error);
+    if (ok_)
+      new (&storage_.value) T(std::move(o.storage_.value));
+    else
+      new (&storage_.error) Error(o.storage_.error);
   }
   Result& operator=(const Result& o) {
     if (this != &o) {
       destroy();
       ok_ = o.ok_;
-      if (ok_) new (&storage_.value) T(o.storage_.value);
-      else new (&storage_.error) Error(o.storage_.error);
+      if (ok_)
+        new (&storage_.value) T(o.storage_.value);
+      else
+        new (&storage_.error) Error(o.storage_.error);
     }
     return *this;
   }
@@ -92,8 +97,10 @@ class [[nodiscard]] Result {
     if (this != &o) {
       destroy();
       ok_ = o.ok_;
-      if (ok_) new (&storage_.value) T(std::move(o.storage_.value));
-      else new (&storage_.error) Error(o.storage_.error);
+      if (ok_)
+        new (&storage_.value) T(std::move(o.storage_.value));
+      else
+        new (&storage_.error) Error(o.storage_.error);
     }
     return *this;
   }

@@ -85,7 +85,9 @@ Status StageRunner::start() {
   return Status::ok_status();
 }
 
-void StageRunner::request_stop() noexcept { stop_sources_.store(true, std::memory_order_release); }
+void StageRunner::request_stop() noexcept {
+  stop_sources_.store(true, std::memory_order_release);
+}
 
 void StageRunner::abort() noexcept {
   stop_sources_.store(true, std::memory_order_release);
@@ -127,7 +129,8 @@ void StageRunner::run_group(Group& g, std::size_t report_index) noexcept {
     report.pinned = rc == 0;
     if (rc != 0) {
       log("stage thread '" + g.spec.name + "': cannot pin to CPU " + std::to_string(g.spec.cpu) +
-          " (" + std::strerror(rc) + "); check pipeline.*.cpu in the robot file. Running unpinned.");
+          " (" + std::strerror(rc) +
+          "); check pipeline.*.cpu in the robot file. Running unpinned.");
     }
   }
   if (g.spec.priority > 0) {
@@ -173,8 +176,10 @@ void StageRunner::run_group(Group& g, std::size_t report_index) noexcept {
       }
     }
     if (all_done) break;
-    if (any_worked) backoff.worked();
-    else backoff.idle();
+    if (any_worked)
+      backoff.worked();
+    else
+      backoff.idle();
   }
   running_threads_.fetch_sub(1, std::memory_order_acq_rel);
 }

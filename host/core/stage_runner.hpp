@@ -25,15 +25,15 @@
 namespace ge::core {
 
 struct ThreadSpec {
-  std::string name;     // shown in logs and as the thread name (first 15 characters)
-  int cpu = -1;         // pin to this CPU; -1: let the OS choose
-  int priority = 0;     // 1..99: SCHED_FIFO at this priority; 0: normal scheduling
+  std::string name;  // shown in logs and as the thread name (first 15 characters)
+  int cpu = -1;      // pin to this CPU; -1: let the OS choose
+  int priority = 0;  // 1..99: SCHED_FIFO at this priority; 0: normal scheduling
 };
 
 struct ThreadSetupReport {
   std::string name;
-  bool pinned = false;     // affinity applied
-  bool realtime = false;   // SCHED_FIFO applied
+  bool pinned = false;    // affinity applied
+  bool realtime = false;  // SCHED_FIFO applied
 };
 
 class StageRunner {

@@ -22,9 +22,7 @@ class LatencyHistogram {
   static constexpr int kMaxExponent = 40;  // 2^40 ns
   static constexpr std::size_t kBuckets = kSub + (kMaxExponent - kSubBits + 1) * kSub;
 
-  void record(Nanos v) noexcept {
-    counts_[bucket_of(v)].fetch_add(1, std::memory_order_relaxed);
-  }
+  void record(Nanos v) noexcept { counts_[bucket_of(v)].fetch_add(1, std::memory_order_relaxed); }
 
   [[nodiscard]] static std::size_t bucket_of(Nanos v) noexcept;
   // Midpoint of bucket b (its lower bound below 32 ns, where buckets are exact).
@@ -40,9 +38,9 @@ class LatencyHistogram {
 };
 
 struct StageStatsSnapshot {
-  std::uint64_t frames = 0;   // units of work done
-  std::uint64_t drops = 0;    // frames this stage discarded (overflow, stale, pool empty)
-  std::uint64_t errors = 0;   // steps that ended in an error (device, bad data)
+  std::uint64_t frames = 0;  // units of work done
+  std::uint64_t drops = 0;   // frames this stage discarded (overflow, stale, pool empty)
+  std::uint64_t errors = 0;  // steps that ended in an error (device, bad data)
   Nanos min_ns = 0;
   Nanos median_ns = 0;
   Nanos p99_ns = 0;

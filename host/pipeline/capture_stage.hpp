@@ -18,10 +18,10 @@
 namespace ge::pipeline {
 
 struct CaptureCounters {
-  std::uint64_t displaced = 0;       // replaced in the mailbox before being processed
-  std::uint64_t pool_empty = 0;      // steps with no free slot
-  std::uint64_t device_gaps = 0;     // frames the device skipped (sequence gaps)
-  std::uint64_t device_errors = 0;   // capture() errors other than "no frame yet"
+  std::uint64_t displaced = 0;      // replaced in the mailbox before being processed
+  std::uint64_t pool_empty = 0;     // steps with no free slot
+  std::uint64_t device_gaps = 0;    // frames the device skipped (sequence gaps)
+  std::uint64_t device_errors = 0;  // capture() errors other than "no frame yet"
 };
 
 class CaptureStage final : public core::Stage {

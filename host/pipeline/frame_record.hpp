@@ -29,9 +29,9 @@ class FrameRecord {
         working_width_(g.working_width()),
         working_height_(g.working_height()) {}
 
-  hal::FrameInfo info;               // as delivered by the camera
-  std::vector<std::uint8_t> raw;     // the captured YUYV bytes
-  core::Nanos preprocessed_ns = 0;   // pipeline clock when preprocessing finished
+  hal::FrameInfo info;              // as delivered by the camera
+  std::vector<std::uint8_t> raw;    // the captured YUYV bytes
+  core::Nanos preprocessed_ns = 0;  // pipeline clock when preprocessing finished
 
   // Y, R, G, B planes at working resolution, one contiguous allocation.
   [[nodiscard]] vision::ColourPlanes planes() noexcept {

@@ -4,18 +4,23 @@
 
 namespace ge::pipeline {
 
-PreprocessStage::PreprocessStage(const FrameGeometry& geometry,
-                                 core::FramePool<FrameRecord>& pool, core::FrameMailbox& in,
-                                 core::SpscRing<core::FrameHandle>& out, const core::Clock& clock)
-    : core::Stage("preprocess"), geometry_(geometry), pool_(pool), in_(in), out_(out), clock_(clock) {}
+PreprocessStage::PreprocessStage(const FrameGeometry& geometry, core::FramePool<FrameRecord>& pool,
+                                 core::FrameMailbox& in, core::SpscRing<core::FrameHandle>& out,
+                                 const core::Clock& clock)
+    : core::Stage("preprocess"),
+      geometry_(geometry),
+      pool_(pool),
+      in_(in),
+      out_(out),
+      clock_(clock) {}
 
 core::StepResult PreprocessStage::step() noexcept {
   const core::FrameHandle h = in_.take();
   if (!h.valid()) return core::StepResult::kIdle;
   FrameRecord& rec = pool_[h];
   const hal::FrameInfo& info = rec.info;
-  const std::size_t expected = static_cast<std::size_t>(geometry_.capture_width) *
-                               geometry_.capture_height * 2;
+  const std::size_t expected =
+      static_cast<std::size_t>(geometry_.capture_width) * geometry_.capture_height * 2;
   // A camera that changed format under us, or a short buffer, must not be read past its end.
   if (info.format != hal::PixelFormat::kYuyv ||
       info.width != static_cast<std::uint32_t>(geometry_.capture_width) ||

@@ -24,8 +24,10 @@ struct ConstPlaneView {
   int stride = 0;
 
   ConstPlaneView() = default;
-  ConstPlaneView(const std::uint8_t* d, int w, int h, int s) : data(d), width(w), height(h), stride(s) {}
-  ConstPlaneView(const PlaneView& p) : data(p.data), width(p.width), height(p.height), stride(p.stride) {}  // NOLINT
+  ConstPlaneView(const std::uint8_t* d, int w, int h, int s)
+      : data(d), width(w), height(h), stride(s) {}
+  ConstPlaneView(const PlaneView& p)
+      : data(p.data), width(p.width), height(p.height), stride(p.stride) {}  // NOLINT
   [[nodiscard]] const std::uint8_t* row(int y) const noexcept {
     return data + static_cast<std::ptrdiff_t>(y) * stride;
   }

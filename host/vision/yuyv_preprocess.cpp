@@ -27,8 +27,9 @@ GE_INLINE std::uint8_t sat_q16(std::int32_t v) noexcept {
   return static_cast<std::uint8_t>(std::clamp((v + (1 << 15)) >> 16, 0, 255));
 }
 
-GE_INLINE void convert_chunk(const RowQ4& q, int n, std::uint8_t* __restrict yo, std::uint8_t* __restrict ro,
-                   std::uint8_t* __restrict go, std::uint8_t* __restrict bo) noexcept {
+GE_INLINE void convert_chunk(const RowQ4& q, int n, std::uint8_t* __restrict yo,
+                             std::uint8_t* __restrict ro, std::uint8_t* __restrict go,
+                             std::uint8_t* __restrict bo) noexcept {
   constexpr std::int16_t cy = kQ12Cy, cvr = kQ12Cvr, cug = kQ12Cug, cvg = kQ12Cvg, cub = kQ12Cub;
   for (int i = 0; i < n; ++i) {
     const auto y = static_cast<std::int16_t>(q.y[i] - (16 << 4));
@@ -52,7 +53,8 @@ GE_INLINE void gather_chunk(const YuyvView& src, int oy, int x0, int n, RowQ4& q
   std::uint16_t acc[kBytes];
   const int bytes = n * F * 2;
   const std::ptrdiff_t offset = static_cast<std::ptrdiff_t>(x0) * F * 2;
-  const std::uint8_t* __restrict r0 = src.data + static_cast<std::ptrdiff_t>(oy * F) * src.stride + offset;
+  const std::uint8_t* __restrict r0 =
+      src.data + static_cast<std::ptrdiff_t>(oy * F) * src.stride + offset;
   for (int j = 0; j < bytes; ++j) acc[j] = r0[j];
   for (int k = 1; k < F; ++k) {
     const std::uint8_t* __restrict rk = r0 + static_cast<std::ptrdiff_t>(k) * src.stride;
@@ -74,7 +76,8 @@ GE_INLINE void gather_chunk(const YuyvView& src, int oy, int x0, int n, RowQ4& q
 
 // Full resolution: each pixel takes the chroma of its YUYV pair. n is even.
 GE_INLINE void gather_chunk_1(const YuyvView& src, int y, int x0, int n, RowQ4& q) noexcept {
-  const std::uint8_t* __restrict p = src.data + static_cast<std::ptrdiff_t>(y) * src.stride + x0 * 2;
+  const std::uint8_t* __restrict p =
+      src.data + static_cast<std::ptrdiff_t>(y) * src.stride + x0 * 2;
   for (int j = 0; j < n / 2; ++j) {
     const std::uint8_t* b = p + 4 * j;
     q.y[2 * j] = static_cast<std::int16_t>(b[0] << 4);

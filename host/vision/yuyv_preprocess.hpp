@@ -18,17 +18,17 @@ namespace ge::vision {
 
 struct YuyvView {
   const std::uint8_t* data = nullptr;
-  int width = 0;   // pixels, even
+  int width = 0;  // pixels, even
   int height = 0;
   int stride = 0;  // bytes per row, >= 2 * width
 };
 
 // Q12 BT.601 coefficients (OpenCV's ITUR_BT_601_* constants, which are Q20, rounded to Q12).
-inline constexpr int kQ12Cy = 4768;    // 1.164
-inline constexpr int kQ12Cvr = 6537;   // 1.596
-inline constexpr int kQ12Cug = 1602;   // 0.391
-inline constexpr int kQ12Cvg = 3330;   // 0.813
-inline constexpr int kQ12Cub = 8266;   // 2.018
+inline constexpr int kQ12Cy = 4768;   // 1.164
+inline constexpr int kQ12Cvr = 6537;  // 1.596
+inline constexpr int kQ12Cug = 1602;  // 0.391
+inline constexpr int kQ12Cvg = 3330;  // 0.813
+inline constexpr int kQ12Cub = 8266;  // 2.018
 
 [[nodiscard]] constexpr bool valid_decimation(int factor) noexcept {
   return factor == 1 || factor == 2 || factor == 4;

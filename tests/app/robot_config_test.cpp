@@ -50,7 +50,9 @@ std::string with_camera(std::string camera) {
   return text.str();
 }
 
-RobotConfig load(const std::string& yaml) { return load_robot_config_string(yaml, kSource); }
+RobotConfig load(const std::string& yaml) {
+  return load_robot_config_string(yaml, kSource);
+}
 
 // The message of the ConfigError loading yaml throws (a test failure if it loads).
 std::string error_of(const std::string& yaml) {

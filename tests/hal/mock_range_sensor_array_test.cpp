@@ -22,7 +22,9 @@ class MockRangeSensorArrayTest : public ::testing::Test {
   std::array<RangeReading, 3> out_{};
 };
 
-TEST_F(MockRangeSensorArrayTest, CountIsAsConstructed) { EXPECT_EQ(array_.count(), 3u); }
+TEST_F(MockRangeSensorArrayTest, CountIsAsConstructed) {
+  EXPECT_EQ(array_.count(), 3u);
+}
 
 TEST_F(MockRangeSensorArrayTest, SensorsNeverSetReportNotYetWithNoStamp) {
   ASSERT_TRUE(read().ok());

@@ -77,7 +77,9 @@ TEST(TestScene, BoxMovesRightWithTheFrameIndex) {
   EXPECT_GT(test_scene_box(kVga, 1).x, test_scene_box(kVga, 0).x);
 }
 
-TEST(TestScene, RenderingIsDeterministic) { EXPECT_EQ(render(42), render(42)); }
+TEST(TestScene, RenderingIsDeterministic) {
+  EXPECT_EQ(render(42), render(42));
+}
 
 TEST(TestScene, TinyFormatsRenderWithinTheBuffer) {
   constexpr CameraFormat kTiny{2, 2, PixelFormat::kYuyv, 0};

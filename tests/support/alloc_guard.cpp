@@ -1,8 +1,8 @@
 #include "tests/support/alloc_guard.hpp"
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdlib>
-#include <cerrno>
 #include <new>
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -40,15 +40,25 @@ inline void count_free(void* p) noexcept {
 }
 
 #ifndef GE_ALLOC_GUARD_SANITIZED
-inline void* raw_malloc(std::size_t n) noexcept { return __libc_malloc(n); }
-inline void* raw_memalign(std::size_t a, std::size_t n) noexcept { return __libc_memalign(a, n); }
-inline void raw_free(void* p) noexcept { __libc_free(p); }
+inline void* raw_malloc(std::size_t n) noexcept {
+  return __libc_malloc(n);
+}
+inline void* raw_memalign(std::size_t a, std::size_t n) noexcept {
+  return __libc_memalign(a, n);
+}
+inline void raw_free(void* p) noexcept {
+  __libc_free(p);
+}
 #else
-inline void* raw_malloc(std::size_t n) noexcept { return std::malloc(n); }
+inline void* raw_malloc(std::size_t n) noexcept {
+  return std::malloc(n);
+}
 inline void* raw_memalign(std::size_t a, std::size_t n) noexcept {
   return std::aligned_alloc(a, (n + a - 1) / a * a);
 }
-inline void raw_free(void* p) noexcept { std::free(p); }
+inline void raw_free(void* p) noexcept {
+  std::free(p);
+}
 #endif
 
 void* new_impl(std::size_t n) {
@@ -72,8 +82,7 @@ void delete_impl(void* p) noexcept {
 
 namespace ge::test {
 
-AllocationScope::AllocationScope() noexcept
-    : start_{t_allocations, t_deallocations, t_bytes} {}
+AllocationScope::AllocationScope() noexcept : start_{t_allocations, t_deallocations, t_bytes} {}
 
 AllocationScope::~AllocationScope() = default;
 
@@ -93,8 +102,12 @@ bool malloc_family_counted() noexcept {
 }  // namespace ge::test
 
 // Global replacements ([new.delete]); every form routes through the counters.
-void* operator new(std::size_t n) { return new_impl(n); }
-void* operator new[](std::size_t n) { return new_impl(n); }
+void* operator new(std::size_t n) {
+  return new_impl(n);
+}
+void* operator new[](std::size_t n) {
+  return new_impl(n);
+}
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
   try {
     return new_impl(n);
@@ -109,16 +122,36 @@ void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
     return nullptr;
   }
 }
-void* operator new(std::size_t n, std::align_val_t al) { return new_aligned_impl(n, al); }
-void* operator new[](std::size_t n, std::align_val_t al) { return new_aligned_impl(n, al); }
-void operator delete(void* p) noexcept { delete_impl(p); }
-void operator delete[](void* p) noexcept { delete_impl(p); }
-void operator delete(void* p, std::size_t) noexcept { delete_impl(p); }
-void operator delete[](void* p, std::size_t) noexcept { delete_impl(p); }
-void operator delete(void* p, std::align_val_t) noexcept { delete_impl(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { delete_impl(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { delete_impl(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { delete_impl(p); }
+void* operator new(std::size_t n, std::align_val_t al) {
+  return new_aligned_impl(n, al);
+}
+void* operator new[](std::size_t n, std::align_val_t al) {
+  return new_aligned_impl(n, al);
+}
+void operator delete(void* p) noexcept {
+  delete_impl(p);
+}
+void operator delete[](void* p) noexcept {
+  delete_impl(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  delete_impl(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  delete_impl(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  delete_impl(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  delete_impl(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  delete_impl(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  delete_impl(p);
+}
 
 #ifndef GE_ALLOC_GUARD_SANITIZED
 // The malloc family, for C code and C++ code that calls malloc directly.

@@ -20,7 +20,9 @@ struct Rec {
 };
 
 TEST(FramePool, BuildsEveryRecordWithTheFactory) {
-  FramePool<Rec> pool(3, [](std::size_t i) { return Rec{std::vector<int>(8), static_cast<int>(i * 10)}; });
+  FramePool<Rec> pool(3, [](std::size_t i) {
+    return Rec{std::vector<int>(8), static_cast<int>(i * 10)};
+  });
   EXPECT_EQ(pool.capacity(), 3u);
   EXPECT_EQ(pool.free_approx(), 3u);
   std::set<int> tags;
@@ -50,15 +52,17 @@ TEST(FramePool, ExhaustionGivesAnInvalidHandle) {
 
 TEST(FramePool, AcquireAndReleaseDoNotAllocate) {
   FramePool<Rec> pool(4, [](std::size_t) { return Rec{std::vector<int>(64)}; });
-  ge::test::expect_no_allocations([&] {
-    for (int i = 0; i < 1000; ++i) {
-      FrameHandle a = pool.acquire();
-      FrameHandle b = pool.acquire();
-      pool[a].buf[0] = i;
-      pool.release(b);
-      pool.release(a);
-    }
-  }, "FramePool acquire/release");
+  ge::test::expect_no_allocations(
+      [&] {
+        for (int i = 0; i < 1000; ++i) {
+          FrameHandle a = pool.acquire();
+          FrameHandle b = pool.acquire();
+          pool[a].buf[0] = i;
+          pool.release(b);
+          pool.release(a);
+        }
+      },
+      "FramePool acquire/release");
 }
 
 // Handles cycle through a ring from one thread to another, which releases them, while the

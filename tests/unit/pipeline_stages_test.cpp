@@ -65,8 +65,11 @@ TEST(PipelineStages, AFrameTravelsFromCameraToSinkConverted) {
   EXPECT_EQ(rec.working_width(), 320);
   // The planes hold what the kernel makes of the captured bytes.
   std::vector<std::uint8_t> planes(320 * 240 * 4);
-  auto plane = [&](int i) { return vision::PlaneView{planes.data() + i * 320 * 240, 320, 240, 320}; };
-  vision::yuyv_to_planes({rec.raw.data(), 640, 480, 1280}, 2, {plane(0), plane(1), plane(2), plane(3)});
+  auto plane = [&](int i) {
+    return vision::PlaneView{planes.data() + i * 320 * 240, 320, 240, 320};
+  };
+  vision::yuyv_to_planes({rec.raw.data(), 640, 480, 1280}, 2,
+                         {plane(0), plane(1), plane(2), plane(3)});
   const vision::ConstPlaneView r = rec.plane(FrameRecord::Plane::kR);
   EXPECT_TRUE(std::equal(r.data, r.data + 320 * 240, planes.data() + 320 * 240));
   EXPECT_EQ(rig.sink.frames(), 1u);
@@ -75,9 +78,11 @@ TEST(PipelineStages, AFrameTravelsFromCameraToSinkConverted) {
 TEST(PipelineStages, SteadyStateFramesMakeNoAllocation) {
   Rig rig;
   for (int i = 0; i < 10; ++i) rig.one_frame();  // warm-up
-  ge::test::expect_no_allocations([&] {
-    for (int i = 0; i < 1000; ++i) rig.one_frame();
-  }, "capture + preprocess + sink over 1000 frames");
+  ge::test::expect_no_allocations(
+      [&] {
+        for (int i = 0; i < 1000; ++i) rig.one_frame();
+      },
+      "capture + preprocess + sink over 1000 frames");
   EXPECT_EQ(rig.sink.frames(), 1010u);
 }
 

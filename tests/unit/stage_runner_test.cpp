@@ -79,7 +79,9 @@ struct Pipeline {
   Summer sum;
 };
 
-std::uint64_t sum_of_squares(std::uint64_t n) { return n * (n + 1) * (2 * n + 1) / 6; }
+std::uint64_t sum_of_squares(std::uint64_t n) {
+  return n * (n + 1) * (2 * n + 1) / 6;
+}
 
 TEST(StageRunner, RunsAFiniteSourceToCompletionAndDrainsEveryItem) {
   MonotonicClock clock;

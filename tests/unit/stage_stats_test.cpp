@@ -10,7 +10,8 @@ namespace ge::core {
 namespace {
 
 TEST(LatencyHistogram, BucketsAreExactBelow32ns) {
-  for (Nanos v = 0; v < 32; ++v) EXPECT_EQ(LatencyHistogram::value_of(LatencyHistogram::bucket_of(v)), v);
+  for (Nanos v = 0; v < 32; ++v)
+    EXPECT_EQ(LatencyHistogram::value_of(LatencyHistogram::bucket_of(v)), v);
 }
 
 TEST(LatencyHistogram, BucketValueIsWithinThreePercent) {
@@ -59,12 +60,14 @@ TEST(StageStats, SnapshotReportsMinMedianP99Max) {
 
 TEST(StageStats, RecordingDoesNotAllocate) {
   StageStats s;
-  ge::test::expect_no_allocations([&] {
-    for (Nanos i = 0; i < 10'000; ++i) {
-      s.record_latency(i * 37);
-      s.add_drops();
-    }
-  }, "StageStats::record_latency");
+  ge::test::expect_no_allocations(
+      [&] {
+        for (Nanos i = 0; i < 10'000; ++i) {
+          s.record_latency(i * 37);
+          s.add_drops();
+        }
+      },
+      "StageStats::record_latency");
 }
 
 }  // namespace

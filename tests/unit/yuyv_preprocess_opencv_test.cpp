@@ -41,7 +41,9 @@ TEST_P(PreprocessVsOpenCV, AgreesWithinTwoLsbOnCameraLikeFrames) {
   const int w = 640, h = 480, ow = w / f, oh = h / f;
   auto yuyv = camera_like_yuyv(w, h, 7);
   std::vector<std::uint8_t> buf(static_cast<std::size_t>(ow) * oh * 4);
-  auto plane = [&](int i) { return PlaneView{buf.data() + static_cast<std::size_t>(i) * ow * oh, ow, oh, ow}; };
+  auto plane = [&](int i) {
+    return PlaneView{buf.data() + static_cast<std::size_t>(i) * ow * oh, ow, oh, ow};
+  };
   yuyv_to_planes({yuyv.data(), w, h, w * 2}, f, {plane(0), plane(1), plane(2), plane(3)});
 
   cv::Mat rgb, small;

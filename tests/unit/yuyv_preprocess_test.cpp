@@ -98,7 +98,10 @@ TEST(Preprocess, GreyInputGivesGreyOutput) {
   const int w = 16, h = 8;
   std::vector<std::uint8_t> yuyv(static_cast<std::size_t>(w * h * 2));
   for (std::size_t i = 0; i < yuyv.size(); i += 4) {
-    yuyv[i] = 126; yuyv[i + 1] = 128; yuyv[i + 2] = 126; yuyv[i + 3] = 128;
+    yuyv[i] = 126;
+    yuyv[i + 1] = 128;
+    yuyv[i + 2] = 126;
+    yuyv[i + 3] = 128;
   }
   Planes out(w / 2, h / 2);
   yuyv_to_planes(YuyvView{yuyv.data(), w, h, w * 2}, 2, out.view());
@@ -136,7 +139,8 @@ TEST(Preprocess, HonoursRowStride) {
   std::vector<std::uint8_t> padded(static_cast<std::size_t>(stride * h), 0);
   const auto tight = random_yuyv(w, h, 9);
   for (int y = 0; y < h; ++y) {
-    std::copy_n(&tight[static_cast<std::size_t>(y * w * 2)], w * 2, &padded[static_cast<std::size_t>(y * stride)]);
+    std::copy_n(&tight[static_cast<std::size_t>(y * w * 2)], w * 2,
+                &padded[static_cast<std::size_t>(y * stride)]);
   }
   Planes a(w / 2, h / 2), b(w / 2, h / 2);
   yuyv_to_planes(YuyvView{tight.data(), w, h, w * 2}, 2, a.view());
@@ -150,9 +154,11 @@ TEST(Preprocess, MakesNoAllocation) {
   const auto yuyv = random_yuyv(w, h, 3);
   Planes out(w / 2, h / 2);
   const ColourPlanes view = out.view();
-  ge::test::expect_no_allocations([&] {
-    for (int i = 0; i < 20; ++i) yuyv_to_planes(YuyvView{yuyv.data(), w, h, w * 2}, 2, view);
-  }, "yuyv_to_planes");
+  ge::test::expect_no_allocations(
+      [&] {
+        for (int i = 0; i < 20; ++i) yuyv_to_planes(YuyvView{yuyv.data(), w, h, w * 2}, 2, view);
+      },
+      "yuyv_to_planes");
 }
 
 }  // namespace
