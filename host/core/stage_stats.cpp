@@ -19,7 +19,8 @@ Nanos LatencyHistogram::value_of(std::size_t b) noexcept {
   const std::size_t octave = (b - kSub) / kSub;
   const std::size_t sub = (b - kSub) % kSub;
   const int e = static_cast<int>(octave) + kSubBits;
-  const std::uint64_t lower = (kSub + sub) << (e - kSubBits);
+  // 64-bit before shifting: size_t is 32 bits on armhf.
+  const std::uint64_t lower = static_cast<std::uint64_t>(kSub + sub) << (e - kSubBits);
   const std::uint64_t width = std::uint64_t{1} << (e - kSubBits);
   return static_cast<Nanos>(lower + width / 2);
 }
