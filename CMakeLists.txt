@@ -31,11 +31,13 @@ if(GE_WERROR)
 endif()
 
 if(GE_TARGET STREQUAL "firmware")
-  # The firmware issue adds firmware/ and proto/ here; until then this configuration
-  # only proves the arm-none-eabi toolchain works.
-  if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/CMakeLists.txt)
-    add_subdirectory(firmware)
-  endif()
+  # proto/ (shared wire protocol) and firmware/ build here when present; without them this
+  # configuration only proves the arm-none-eabi toolchain works.
+  foreach(dir proto firmware)
+    if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
+      add_subdirectory(${dir})
+    endif()
+  endforeach()
   return()
 endif()
 
@@ -66,7 +68,18 @@ endfunction()
 ge_find_opencv(core imgproc imgcodecs)
 
 add_subdirectory(host/core)
+if(EXISTS ${CMAKE_SOURCE_DIR}/proto/CMakeLists.txt)
+  add_subdirectory(proto)
+endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/CMakeLists.txt)
+  add_subdirectory(firmware)  # firmware/core builds for the host too, for its tests
+endif()
 add_subdirectory(host/vision)
+foreach(dir mapping nav)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/host/${dir}/CMakeLists.txt)
+    add_subdirectory(host/${dir})
+  endif()
+endforeach()
 add_subdirectory(hal)
 add_subdirectory(host/pipeline)
 if(GE_BUILD_APP)

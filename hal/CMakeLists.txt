@@ -17,6 +17,9 @@ add_library(ge_hal_mock STATIC
 )
 target_link_libraries(ge_hal_mock PUBLIC ge_hal PRIVATE ge_warnings)
 
-# Added by later issues:
-# add_subdirectory(linux)
-# add_subdirectory(sim)
+# Linux drivers and the simulated world, when present.
+foreach(dir linux sim)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

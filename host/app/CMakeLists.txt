@@ -41,6 +41,6 @@ add_library(ge_app STATIC drivers.cpp perception_pipeline.cpp run_report.cpp)
 target_link_libraries(ge_app PUBLIC ge_config ge_pipeline ge_hal_mock
                       PRIVATE ge::opencv_core ge::opencv_imgcodecs ge_warnings)
 
-add_executable(groundeye main.cpp)
+add_executable(groundeye main.cpp cmd_run.cpp cmd_config.cpp)
 target_include_directories(groundeye SYSTEM PRIVATE ${GE_CLI11_INCLUDE_DIR})
 target_link_libraries(groundeye PRIVATE ge_app ge_warnings)
