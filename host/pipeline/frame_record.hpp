@@ -25,7 +25,7 @@ class FrameRecord {
  public:
   explicit FrameRecord(const FrameGeometry& g)
       : raw(static_cast<std::size_t>(g.capture_width) * g.capture_height * 2),
-        planes_storage_(static_cast<std::size_t>(g.working_width()) * g.working_height() * 4),
+        planes_storage_(static_cast<std::size_t>(g.working_width()) * g.working_height() * kPlanes),
         working_width_(g.working_width()),
         working_height_(g.working_height()) {}
 
@@ -33,16 +33,17 @@ class FrameRecord {
   std::vector<std::uint8_t> raw;    // the captured YUYV bytes
   core::Nanos preprocessed_ns = 0;  // pipeline clock when preprocessing finished
 
-  // Y, R, G, B planes at working resolution, one contiguous allocation.
+  // Y, R, G, B, U, V planes at working resolution, one contiguous allocation.
   [[nodiscard]] vision::ColourPlanes planes() noexcept {
     const std::size_t n = static_cast<std::size_t>(working_width_) * working_height_;
     auto plane = [&](std::size_t i) {
       return vision::PlaneView{planes_storage_.data() + i * n, working_width_, working_height_,
                                working_width_};
     };
-    return vision::ColourPlanes{plane(0), plane(1), plane(2), plane(3)};
+    return vision::ColourPlanes{plane(0), plane(1), plane(2), plane(3), plane(4), plane(5)};
   }
-  enum class Plane { kY = 0, kR = 1, kG = 2, kB = 3 };
+  static constexpr std::size_t kPlanes = 6;
+  enum class Plane { kY = 0, kR = 1, kG = 2, kB = 3, kU = 4, kV = 5 };
   [[nodiscard]] vision::ConstPlaneView plane(Plane which) const noexcept {
     const std::size_t n = static_cast<std::size_t>(working_width_) * working_height_;
     return vision::ConstPlaneView(planes_storage_.data() + static_cast<std::size_t>(which) * n,

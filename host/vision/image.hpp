@@ -33,9 +33,12 @@ struct ConstPlaneView {
   }
 };
 
-// The preprocess stage's output at working resolution: luma and R, G, B, one byte each.
+// The preprocess stage's output at working resolution, one byte per sample: luma, chroma
+// (U, V as the camera sent them, 128 = no colour: an opponent colour space that needs no
+// division, used by the floor model) and R, G, B.
 struct ColourPlanes {
   PlaneView y, r, g, b;
+  PlaneView u, v;  // may be null (data == nullptr): then they are not written
 };
 
 }  // namespace ge::vision

@@ -43,6 +43,11 @@ GE_INLINE void convert_chunk(const RowQ4& q, int n, std::uint8_t* __restrict yo,
   }
 }
 
+// Chroma in Q4 back to bytes, rounded.
+GE_INLINE void chroma_chunk(const std::int16_t* q, int n, std::uint8_t* __restrict out) noexcept {
+  for (int i = 0; i < n; ++i) out[i] = static_cast<std::uint8_t>((q[i] + 8) >> 4);
+}
+
 // F x F block sums for output pixels [x0, x0 + n) of output row oy, in Q4.
 template <int F>
 GE_INLINE void gather_chunk(const YuyvView& src, int oy, int x0, int n, RowQ4& q) noexcept {
@@ -102,6 +107,8 @@ GE_INLINE void convert(const YuyvView& src, const ColourPlanes& out) noexcept {
       }
       convert_chunk(q, n, out.y.row(oy) + x0, out.r.row(oy) + x0, out.g.row(oy) + x0,
                     out.b.row(oy) + x0);
+      if (out.u.data != nullptr) chroma_chunk(q.u, n, out.u.row(oy) + x0);
+      if (out.v.data != nullptr) chroma_chunk(q.v, n, out.v.row(oy) + x0);
     }
   }
 }

@@ -1,6 +1,6 @@
 #pragma once
-// Preprocess kernel: a YUYV 4:2:2 camera frame at capture resolution becomes luma and R, G, B
-// planes at the working resolution, in integer arithmetic.
+// Preprocess kernel: a YUYV 4:2:2 camera frame at capture resolution becomes luma, R, G, B
+// and (optionally) U, V planes at the working resolution, in integer arithmetic.
 //
 // - Decimation by an integer factor f in {1, 2, 4} with an area (box) average, done on Y, U
 //   and V before colour conversion, so only the working-resolution pixels are converted.

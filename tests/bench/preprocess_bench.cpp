@@ -41,11 +41,12 @@ void BM_Preprocess_Groundeye(benchmark::State& state) {
   const int f = static_cast<int>(state.range(2));
   const auto yuyv = scene_yuyv(w, h);
   const int ow = w / f, oh = h / f;
-  std::vector<std::uint8_t> planes(static_cast<std::size_t>(ow) * oh * 4);
+  std::vector<std::uint8_t> planes(static_cast<std::size_t>(ow) * oh * 6);
   auto plane = [&](int i) {
     return ge::vision::PlaneView{planes.data() + static_cast<std::size_t>(i) * ow * oh, ow, oh, ow};
   };
-  const ge::vision::ColourPlanes out{plane(0), plane(1), plane(2), plane(3)};
+  // All six planes, as the stage writes them (OpenCV's side makes only R, G, B and Y).
+  const ge::vision::ColourPlanes out{plane(0), plane(1), plane(2), plane(3), plane(4), plane(5)};
   for (auto _ : state) {
     ge::vision::yuyv_to_planes({yuyv.data(), w, h, w * 2}, f, out);
     benchmark::DoNotOptimize(planes.data());

@@ -69,7 +69,7 @@ TEST(PipelineStages, AFrameTravelsFromCameraToSinkConverted) {
     return vision::PlaneView{planes.data() + i * 320 * 240, 320, 240, 320};
   };
   vision::yuyv_to_planes({rec.raw.data(), 640, 480, 1280}, 2,
-                         {plane(0), plane(1), plane(2), plane(3)});
+                         {plane(0), plane(1), plane(2), plane(3), {}, {}});
   const vision::ConstPlaneView r = rec.plane(FrameRecord::Plane::kR);
   EXPECT_TRUE(std::equal(r.data, r.data + 320 * 240, planes.data() + 320 * 240));
   EXPECT_EQ(rig.sink.frames(), 1u);

@@ -44,7 +44,7 @@ TEST_P(PreprocessVsOpenCV, AgreesWithinTwoLsbOnCameraLikeFrames) {
   auto plane = [&](int i) {
     return PlaneView{buf.data() + static_cast<std::size_t>(i) * ow * oh, ow, oh, ow};
   };
-  yuyv_to_planes({yuyv.data(), w, h, w * 2}, f, {plane(0), plane(1), plane(2), plane(3)});
+  yuyv_to_planes({yuyv.data(), w, h, w * 2}, f, {plane(0), plane(1), plane(2), plane(3), {}, {}});
 
   cv::Mat rgb, small;
   cv::cvtColor(cv::Mat(h, w, CV_8UC2, yuyv.data()), rgb, cv::COLOR_YUV2RGB_YUYV);

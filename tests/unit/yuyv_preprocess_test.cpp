@@ -21,13 +21,14 @@ namespace ge::vision {
 namespace {
 
 struct Planes {
-  Planes(int w, int h) : w_(w), h_(h), y(w * h), r(w * h), g(w * h), b(w * h) {}
+  Planes(int w, int h) : w_(w), h_(h), y(w * h), r(w * h), g(w * h), b(w * h), u(w * h), v(w * h) {}
   ColourPlanes view() {
     return {PlaneView{y.data(), w_, h_, w_}, PlaneView{r.data(), w_, h_, w_},
-            PlaneView{g.data(), w_, h_, w_}, PlaneView{b.data(), w_, h_, w_}};
+            PlaneView{g.data(), w_, h_, w_}, PlaneView{b.data(), w_, h_, w_},
+            PlaneView{u.data(), w_, h_, w_}, PlaneView{v.data(), w_, h_, w_}};
   }
   int w_, h_;
-  std::vector<std::uint8_t> y, r, g, b;
+  std::vector<std::uint8_t> y, r, g, b, u, v;
 };
 
 std::uint8_t clamp_round(double v) {
@@ -53,6 +54,8 @@ void reference(const std::vector<std::uint8_t>& yuyv, int w, int h, int f, Plane
       const double c = 1.164 * (yy - 16.0);
       const int i = oy * (w / f) + ox;
       out.y[i] = clamp_round(yy);
+      out.u[i] = clamp_round(us / n);
+      out.v[i] = clamp_round(vs / n);
       out.r[i] = clamp_round(c + 1.596 * v);
       out.g[i] = clamp_round(c - 0.391 * u - 0.813 * v);
       out.b[i] = clamp_round(c + 2.018 * u);
@@ -85,6 +88,8 @@ TEST_P(PreprocessVsReference, RandomFramesWithinOneLsb) {
     yuyv_to_planes(YuyvView{yuyv.data(), w, h, w * 2}, f, got.view());
     reference(yuyv, w, h, f, want);
     EXPECT_LE(max_abs_diff(got.y, want.y), 1) << "Y, factor " << f;
+    EXPECT_LE(max_abs_diff(got.u, want.u), 1) << "U, factor " << f;
+    EXPECT_LE(max_abs_diff(got.v, want.v), 1) << "V, factor " << f;
     EXPECT_LE(max_abs_diff(got.r, want.r), 1) << "R, factor " << f;
     EXPECT_LE(max_abs_diff(got.g, want.g), 1) << "G, factor " << f;
     EXPECT_LE(max_abs_diff(got.b, want.b), 1) << "B, factor " << f;
