@@ -23,3 +23,6 @@ endif()
 
 ge_unit_test(ge_pipeline_tests pipeline_stages_test.cpp)
 target_link_libraries(ge_pipeline_tests PRIVATE ge_pipeline ge_hal_mock)
+
+ge_unit_test(ge_segmentation_tests floor_segmentation_test.cpp)
+target_link_libraries(ge_segmentation_tests PRIVATE ge_vision)

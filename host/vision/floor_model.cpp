@@ -1,0 +1,139 @@
+#include "host/vision/floor_model.hpp"
+
+#include <algorithm>
+
+namespace ge::vision {
+
+void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u,
+                                const ConstPlaneView& v, const ConstPlaneView& seed_weight,
+                                FloorHistogram& hist) noexcept {
+  std::uint64_t total = 0;
+  for (int row = 0; row < y.height; ++row) {
+    const std::uint8_t* yr = y.row(row);
+    const std::uint8_t* ur = u.row(row);
+    const std::uint8_t* vr = v.row(row);
+    const std::uint8_t* wr = seed_weight.row(row);
+    for (int x = 0; x < y.width; ++x) {
+      const std::uint32_t w = wr[x];
+      if (w == 0) continue;
+      hist.chroma[static_cast<std::size_t>(chroma_bin(yr[x], ur[x], vr[x]))] += w;
+      hist.luma[static_cast<std::size_t>(luma_bin(yr[x]))] += w;
+      total += w;
+    }
+  }
+  hist.total += total;
+}
+
+namespace {
+
+// Normalises counts to a Q16 distribution (sums to 65536 up to rounding).
+template <std::size_t N>
+void normalise_q16(const std::array<std::uint32_t, N>& counts, std::uint64_t total,
+                   std::array<std::uint32_t, N>& out) noexcept {
+  for (std::size_t i = 0; i < N; ++i) {
+    out[i] = static_cast<std::uint32_t>((static_cast<std::uint64_t>(counts[i]) << 16) / total);
+  }
+}
+
+// Scores from a distribution: value relative to the densest bin, in Q8.
+template <std::size_t N>
+void scores_q8(const std::array<std::uint32_t, N>& smoothed,
+               std::array<std::uint8_t, N>& out) noexcept {
+  const std::uint32_t peak = *std::max_element(smoothed.begin(), smoothed.end());
+  for (std::size_t i = 0; i < N; ++i) {
+    out[i] = peak == 0 ? 0
+                       : static_cast<std::uint8_t>(
+                             (static_cast<std::uint64_t>(smoothed[i]) * 255 + peak / 2) / peak);
+  }
+}
+
+}  // namespace
+
+bool FloorModel::update(const FloorHistogram& current, const FloorHistogram* previous,
+                        const FloorModelParams& params) noexcept {
+  const bool have_current = current.total >= params.min_seed_weight;
+  const bool have_previous = previous != nullptr && previous->total >= params.min_seed_weight;
+  if (!have_current && !have_previous) {
+    valid_ = false;
+    return false;
+  }
+  const FloorHistogram& first = have_current ? current : *previous;
+  normalise_q16(first.chroma, first.total, chroma_q16_);
+  normalise_q16(first.luma, first.total, luma_q16_);
+  if (have_current && have_previous) {
+    std::array<std::uint32_t, kChromaBins> chroma_p;
+    std::array<std::uint32_t, kLumaBins> luma_p;
+    normalise_q16(previous->chroma, previous->total, chroma_p);
+    normalise_q16(previous->luma, previous->total, luma_p);
+    // alpha in Q8: (a F_c + (256 - a) F_p) / 256, rounded.
+    const std::uint32_t a = params.alpha_q8;
+    const std::uint32_t b = 256 - a;
+    for (std::size_t i = 0; i < chroma_q16_.size(); ++i) {
+      chroma_q16_[i] = (a * chroma_q16_[i] + b * chroma_p[i] + 128) >> 8;
+    }
+    for (std::size_t i = 0; i < luma_q16_.size(); ++i) {
+      luma_q16_[i] = (a * luma_q16_[i] + b * luma_p[i] + 128) >> 8;
+    }
+  }
+  valid_ = true;
+  rebuild_scores();
+  return true;
+}
+
+void FloorModel::rebuild_scores() noexcept {
+  // Smoothing lets a colour next to a seen one count as floor: camera noise and slow light
+  // changes move a floor's colour by a bin or so. Chroma: 3 x 3 box in the (U, V) grid, the
+  // colourless bin on its own. Luma: [1 2 1] / 4 (kept in the same scale: x4 / 4).
+  std::array<std::uint32_t, kChromaBins> cs{};
+  for (int uq = 0; uq < kChromaLevels; ++uq) {
+    for (int vq = 0; vq < kChromaLevels; ++vq) {
+      std::uint32_t s = 0;
+      for (int du = -1; du <= 1; ++du) {
+        for (int dv = -1; dv <= 1; ++dv) {
+          const int a = uq + du;
+          const int b = vq + dv;
+          if (a < 0 || b < 0 || a >= kChromaLevels || b >= kChromaLevels) continue;
+          s += chroma_q16_[static_cast<std::size_t>(a * kChromaLevels + b)];
+        }
+      }
+      // The centre bin counts twice as much as the average neighbour.
+      cs[static_cast<std::size_t>(uq * kChromaLevels + vq)] =
+          s + 8 * chroma_q16_[static_cast<std::size_t>(uq * kChromaLevels + vq)];
+    }
+  }
+  cs[kColourlessBin] = 17 * chroma_q16_[kColourlessBin];  // same scale as a full 3 x 3 + 8
+  std::array<std::uint32_t, kLumaBins> ls{};
+  for (int i = 0; i < kLumaBins; ++i) {
+    const std::uint32_t l = i > 0 ? luma_q16_[static_cast<std::size_t>(i - 1)] : 0;
+    const std::uint32_t r = i + 1 < kLumaBins ? luma_q16_[static_cast<std::size_t>(i + 1)] : 0;
+    ls[static_cast<std::size_t>(i)] = l + 2 * luma_q16_[static_cast<std::size_t>(i)] + r;
+  }
+  scores_q8(cs, chroma_score_);
+  scores_q8(ls, luma_score_);
+}
+
+void classify_floor(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
+                    const FloorModel& model, const FloorModelParams& params, const PlaneView& mask,
+                    const PlaneView& confidence) noexcept {
+  for (int row = 0; row < y.height; ++row) {
+    const std::uint8_t* yr = y.row(row);
+    const std::uint8_t* ur = u.row(row);
+    const std::uint8_t* vr = v.row(row);
+    std::uint8_t* mr = mask.row(row);
+    std::uint8_t* cr = confidence.row(row);
+    if (!model.valid()) {
+      std::fill_n(mr, y.width, std::uint8_t{0});
+      std::fill_n(cr, y.width, std::uint8_t{0});
+      continue;
+    }
+    for (int x = 0; x < y.width; ++x) {
+      const std::uint8_t sc = model.chroma_score(chroma_bin(yr[x], ur[x], vr[x]));
+      const std::uint8_t sl = model.luma_score(luma_bin(yr[x]));
+      const bool floor = sc >= params.chroma_threshold && sl >= params.luma_threshold;
+      mr[x] = floor ? 255 : 0;
+      cr[x] = sc < sl ? sc : sl;
+    }
+  }
+}
+
+}  // namespace ge::vision

@@ -1,0 +1,114 @@
+#pragma once
+// The appearance model of the floor: histograms of chroma and luma of the pixels known to be
+// floor (Gittoes & Green III.C), blended with the previous frame's model (HMMR eq. 5), and
+// the per-pixel rule that says whether a colour lies well inside that distribution (III.D).
+//
+// Colour space: the camera's own opponent space, Y (luma) and U, V (chroma), at working
+// resolution. Chroma direction plays the part of hue and chroma magnitude against luma the
+// part of saturation, without a division per pixel. Pixels with low saturation or low
+// intensity are "colourless" (Lin et al. IV.A: saturation < 0.1 or intensity <= 0.1): their
+// chroma is noise, so they all share one chroma bin and are judged by luma alone against the
+// share of colourless pixels in the floor seeds (Gittoes & Green III.C leave low-saturation
+// pixels out of the hue histogram for the same reason).
+//
+// Fixed point throughout: histogram weights are the seeds' Q8 confidences, distributions are
+// Q16 (a distribution sums to 65536), scores are Q8 (255 = the most floor-like colour).
+
+#include <array>
+#include <cstdint>
+
+#include "host/vision/image.hpp"
+
+namespace ge::vision {
+
+inline constexpr int kChromaShift = 3;                     // U >> 3, V >> 3: 32 levels each
+inline constexpr int kChromaLevels = 256 >> kChromaShift;  // 32
+inline constexpr int kColourlessBin = kChromaLevels * kChromaLevels;  // 1024
+inline constexpr int kChromaBins = kColourlessBin + 1;
+inline constexpr int kLumaShift = 3;
+inline constexpr int kLumaBins = 256 >> kLumaShift;  // 32
+
+// Lin et al. IV.A: intensity <= 0.1 of full scale.
+inline constexpr int kColourlessMaxLuma = 25;
+// Saturation < 0.1: HSV saturation is (max - min) / max, and for YUV input max - min is about
+// three times the larger chroma offset, so saturation < 0.1 is 30 * chroma < luma.
+inline constexpr int kColourlessChromaFactor = 30;
+
+[[nodiscard]] constexpr int abs_diff_128(int c) noexcept {
+  return c >= 128 ? c - 128 : 128 - c;
+}
+
+[[nodiscard]] constexpr int chroma_bin(int y, int u, int v) noexcept {
+  const int du = abs_diff_128(u);
+  const int dv = abs_diff_128(v);
+  const int c = du > dv ? du : dv;
+  if (y <= kColourlessMaxLuma || kColourlessChromaFactor * c < y) return kColourlessBin;
+  return ((u >> kChromaShift) << 5) | (v >> kChromaShift);
+}
+[[nodiscard]] constexpr int luma_bin(int y) noexcept {
+  return y >> kLumaShift;
+}
+
+// Sums of seed weights per bin, before normalisation.
+struct FloorHistogram {
+  std::array<std::uint32_t, kChromaBins> chroma{};
+  std::array<std::uint32_t, kLumaBins> luma{};
+  std::uint64_t total = 0;  // sum of weights
+  void clear() noexcept {
+    chroma.fill(0);
+    luma.fill(0);
+    total = 0;
+  }
+};
+
+// Adds every pixel whose seed weight is non-zero, weighted by it (HMMR eq. 4: the expected
+// floor appearance is the confidence-weighted mean over the image).
+void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u,
+                                const ConstPlaneView& v, const ConstPlaneView& seed_weight,
+                                FloorHistogram& hist) noexcept;
+
+struct FloorModelParams {
+  std::uint32_t alpha_q8 = 192;              // HMMR eq. 5: alpha = 0.75, current frame's share
+  std::uint32_t min_seed_weight = 255 * 50;  // fewer seeds than ~50 full-weight pixels: no model
+  std::uint8_t chroma_threshold = 24;        // a colour is floor when both scores reach these
+  std::uint8_t luma_threshold = 24;          //   (about 10% of the most floor-like bin's mass)
+};
+
+class FloorModel {
+ public:
+  // HMMR eq. 5: F_n = alpha F_c + (1 - alpha) F_p, where F_c is the distribution of this
+  // frame's seeds and F_p that of the previous frame's final floor (null: none). When the
+  // seeds are too few to be trusted the previous floor alone is used (recall); with neither
+  // the model becomes invalid. Returns valid().
+  bool update(const FloorHistogram& current, const FloorHistogram* previous,
+              const FloorModelParams& params) noexcept;
+  void reset() noexcept { valid_ = false; }
+  [[nodiscard]] bool valid() const noexcept { return valid_; }
+
+  // Q8 scores per bin, after smoothing: 255 for the densest bin, proportional below.
+  [[nodiscard]] std::uint8_t chroma_score(int bin) const noexcept { return chroma_score_[bin]; }
+  [[nodiscard]] std::uint8_t luma_score(int bin) const noexcept { return luma_score_[bin]; }
+  [[nodiscard]] const std::array<std::uint32_t, kChromaBins>& chroma_q16() const noexcept {
+    return chroma_q16_;
+  }
+  [[nodiscard]] const std::array<std::uint32_t, kLumaBins>& luma_q16() const noexcept {
+    return luma_q16_;
+  }
+
+ private:
+  void rebuild_scores() noexcept;
+  std::array<std::uint32_t, kChromaBins> chroma_q16_{};
+  std::array<std::uint32_t, kLumaBins> luma_q16_{};
+  std::array<std::uint8_t, kChromaBins> chroma_score_{};
+  std::array<std::uint8_t, kLumaBins> luma_score_{};
+  bool valid_ = false;
+};
+
+// Gittoes & Green III.D, the rule: a pixel is floor when its chroma score and its luma score
+// both reach their thresholds; its confidence is the smaller of the two scores. Writes mask
+// (255 floor, 0 not) and confidence (0..255). A model that is not valid marks nothing.
+void classify_floor(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
+                    const FloorModel& model, const FloorModelParams& params, const PlaneView& mask,
+                    const PlaneView& confidence) noexcept;
+
+}  // namespace ge::vision

@@ -1,0 +1,102 @@
+#include "host/vision/floor_seeds.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ge::vision {
+
+void clear_plane(const PlaneView& p, std::uint8_t value) noexcept {
+  for (int y = 0; y < p.height; ++y) std::fill_n(p.row(y), p.width, value);
+}
+
+void seed_safe_region(const PlaneView& weight, const SafeRegion& r) noexcept {
+  const int w = weight.width;
+  const int h = weight.height;
+  const int rows = static_cast<int>((static_cast<std::uint32_t>(h) * r.height_q8 + 128) >> 8);
+  for (int i = 0; i < rows; ++i) {
+    const int y = h - 1 - i;
+    // Width grows linearly from the top of the region to the bottom edge.
+    const std::uint32_t frac_q8 =
+        r.top_width_q8 + (rows > 1
+                              ? ((r.bottom_width_q8 - std::min(r.bottom_width_q8, r.top_width_q8)) *
+                                 static_cast<std::uint32_t>(rows - 1 - i)) /
+                                    static_cast<std::uint32_t>(rows - 1)
+                              : 0);
+    const int half = static_cast<int>((static_cast<std::uint32_t>(w) * frac_q8) >> 9);
+    const int x0 = std::max(0, w / 2 - half);
+    const int x1 = std::min(w, w / 2 + half);
+    std::uint8_t* row = weight.row(y);
+    std::fill(row + x0, row + x1, std::uint8_t{255});
+  }
+}
+
+const std::array<std::uint8_t, 256>& tanh_q8_table() noexcept {
+  // Built once at first use (start-up): std::tanh is not used per pixel.
+  static const std::array<std::uint8_t, 256> table = [] {
+    std::array<std::uint8_t, 256> t{};
+    for (int i = 0; i < 256; ++i) {
+      t[static_cast<std::size_t>(i)] =
+          static_cast<std::uint8_t>(std::lround(255.0 * std::tanh(static_cast<double>(i) / 32.0)));
+    }
+    return t;
+  }();
+  return table;
+}
+
+void seed_below_line(const PlaneView& weight, const BaseLine& line,
+                     std::int32_t scale_px) noexcept {
+  const auto& table = tanh_q8_table();
+  // Signed distance below the line, t = ((x - ax) * dy - (y - ay) * dx) / |d| with d = b - a
+  // oriented left to right, so that image rows below the line (larger y) are positive.
+  std::int64_t dx = line.b.x_q4 - line.a.x_q4;
+  std::int64_t dy = line.b.y_q4 - line.a.y_q4;
+  if (dx < 0) {
+    dx = -dx;
+    dy = -dy;
+  }
+  const double len = std::sqrt(static_cast<double>(dx * dx + dy * dy));
+  if (len < 1.0 || scale_px <= 0) return;
+  // Per pixel: t_idx = 32 * distance_px / scale_px, an affine function of (x, y) evaluated
+  // incrementally in Q16 so the per-pixel work is an add and a table look-up. The line's
+  // direction (dx, dy) is in Q4 units, but only its ratio to len matters.
+  const double k = 32.0 / (len * static_cast<double>(scale_px));
+  const double ax = static_cast<double>(line.a.x_q4) / 16.0;
+  const double ay = static_cast<double>(line.a.y_q4) / 16.0;
+  const auto step_x_q16 =
+      static_cast<std::int64_t>(std::llround(-static_cast<double>(dy) * k * 65536.0));
+  const auto step_y_q16 =
+      static_cast<std::int64_t>(std::llround(static_cast<double>(dx) * k * 65536.0));
+  const auto origin_q16 = static_cast<std::int64_t>(
+      std::llround(-(ay * static_cast<double>(dx) - ax * static_cast<double>(dy)) * k * 65536.0));
+  for (int y = 0; y < weight.height; ++y) {
+    std::int64_t t_q16 = origin_q16 + step_y_q16 * y;
+    std::uint8_t* row = weight.row(y);
+    for (int x = 0; x < weight.width; ++x, t_q16 += step_x_q16) {
+      if (t_q16 <= 0) continue;
+      const std::int64_t idx = std::min<std::int64_t>((t_q16 + 0x8000) >> 16, 255);
+      const std::uint8_t cval = table[static_cast<std::size_t>(idx)];
+      if (cval > row[x]) row[x] = cval;
+    }
+  }
+}
+
+void seed_points(const PlaneView& weight, std::span<const ImagePoint> points,
+                 std::int32_t radius_px) noexcept {
+  const std::int32_t r2 = radius_px * radius_px;
+  for (const ImagePoint& p : points) {
+    const int y0 = std::max(0, p.y - radius_px);
+    const int y1 = std::min(weight.height - 1, p.y + radius_px);
+    for (int y = y0; y <= y1; ++y) {
+      const int dy = y - p.y;
+      const int x0 = std::max(0, p.x - radius_px);
+      const int x1 = std::min(weight.width - 1, p.x + radius_px);
+      std::uint8_t* row = weight.row(y);
+      for (int x = x0; x <= x1; ++x) {
+        const int dx = x - p.x;
+        if (dx * dx + dy * dy <= r2) row[x] = 255;
+      }
+    }
+  }
+}
+
+}  // namespace ge::vision

@@ -1,0 +1,50 @@
+#pragma once
+// Seeds: where the floor is for sure, as a weight plane (Q8: 255 = certainly floor, 0 = no
+// information). The sources are combined by taking the largest weight at each pixel.
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "host/vision/image.hpp"
+
+namespace ge::vision {
+
+void clear_plane(const PlaneView& p, std::uint8_t value = 0) noexcept;
+
+// Yu et al. Fig. 6: a safe region at the bottom centre of the image, in front of the robot,
+// used when no ranger sees an obstacle close by. A trapezoid: height_q8 of the image height
+// from the bottom edge, bottom_width_q8 of the width at the bottom, top_width_q8 at its top.
+struct SafeRegion {
+  std::uint32_t height_q8 = 51;         // 20%
+  std::uint32_t bottom_width_q8 = 154;  // 60%
+  std::uint32_t top_width_q8 = 102;     // 40%
+};
+void seed_safe_region(const PlaneView& weight, const SafeRegion& region) noexcept;
+
+// HMMR eq. 2: the confidence map below the line through the two obstacle base points that
+// the sonars give (eq. 1, see ground_projection.hpp): C = max(0, tanh(t)) where t is the
+// signed distance below the line, here in units of scale_px pixels. Points in pixels, Q4.
+struct ImagePointQ4 {
+  std::int32_t x_q4 = 0;
+  std::int32_t y_q4 = 0;
+};
+struct BaseLine {
+  ImagePointQ4 a;
+  ImagePointQ4 b;
+};
+// tanh(t) for t = i / 32, i = 0..255 (t up to 8, where tanh is 1 to 8 digits), in Q8: the
+// eq. 2 lookup table.
+[[nodiscard]] const std::array<std::uint8_t, 256>& tanh_q8_table() noexcept;
+void seed_below_line(const PlaneView& weight, const BaseLine& line, std::int32_t scale_px) noexcept;
+
+// Ground feature points from the motion lane (Gittoes & Green III.A-B: regions around the
+// features on the ground are known floor): a full-weight disc of radius_px around each.
+struct ImagePoint {
+  std::int32_t x = 0;
+  std::int32_t y = 0;
+};
+void seed_points(const PlaneView& weight, std::span<const ImagePoint> points,
+                 std::int32_t radius_px) noexcept;
+
+}  // namespace ge::vision

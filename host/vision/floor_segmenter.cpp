@@ -1,0 +1,85 @@
+#include "host/vision/floor_segmenter.hpp"
+
+#include <algorithm>
+
+#include "host/vision/morphology.hpp"
+
+namespace ge::vision {
+
+FloorSegmenter::FloorSegmenter(int width, int height, const SegmenterParams& params)
+    : width_(width),
+      height_(height),
+      params_(params),
+      seeds_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height)),
+      raw_(seeds_.size()),
+      scratch_(seeds_.size()),
+      visited_(seeds_.size()),
+      filler_(width, height) {}
+
+void FloorSegmenter::reset() noexcept {
+  model_.reset();
+  have_previous_ = false;
+}
+
+SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneView& u,
+                                      const ConstPlaneView& v, const SeedInputs& in,
+                                      const PlaneView& mask, const PlaneView& confidence) noexcept {
+  SegmentResult result;
+  const PlaneView seeds = view(seeds_);
+  const PlaneView raw = view(raw_);
+
+  // 1. Seeds.
+  clear_plane(seeds);
+  if (in.safe_region) seed_safe_region(seeds, params_.safe_region);
+  if (in.sonar_base_line) {
+    seed_below_line(seeds, *in.sonar_base_line,
+                    std::max<std::int32_t>(1, height_ / params_.line_scale_div));
+  }
+  seed_points(seeds, in.ground_points, params_.point_radius_px);
+
+  // 2. Model (eq. 4 over the seeds, eq. 5 with the previous frame's floor).
+  current_.clear();
+  accumulate_floor_histogram(y, u, v, view(seeds_), current_);
+  result.model_valid =
+      model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model);
+
+  // 3. Classification.
+  classify_floor(y, u, v, model_, params_.model, raw, confidence);
+  if (!result.model_valid) {
+    clear_plane(mask);
+    have_previous_ = false;
+    return result;
+  }
+
+  // 4. Flood fill from the ground points over anomalous floor.
+  if (!in.ground_points.empty()) {
+    clear_plane(view(visited_));
+    const std::uint32_t budget = (static_cast<std::uint32_t>(width_) *
+                                  static_cast<std::uint32_t>(height_) * params_.fill_max_q8) >>
+                                 8;
+    for (const ImagePoint& p : in.ground_points) {
+      filler_.grow_similar(y, u, v, p, params_.fill_tolerance, budget, view(visited_), raw);
+    }
+  }
+
+  // 5. Clean-up, then the floor connected to the seeds.
+  if (params_.morph_radius > 0) {
+    morph_open(raw, view(scratch_), params_.morph_radius);
+    morph_close(raw, view(scratch_), params_.morph_radius);
+  }
+  result.floor_pixels =
+      filler_.keep_connected(view(raw_), view(seeds_), params_.connect_min_seed, mask);
+  for (int row = 0; row < height_; ++row) {
+    const std::uint8_t* s = seeds_.data() + static_cast<std::size_t>(row) * width_;
+    result.seed_pixels += static_cast<std::uint32_t>(std::count_if(
+        s, s + width_, [&](std::uint8_t w) { return w >= params_.connect_min_seed; }));
+  }
+
+  // The final floor is the recall term of the next frame (eq. 5's F_p).
+  previous_.clear();
+  accumulate_floor_histogram(y, u, v, mask, previous_);
+  have_previous_ = true;
+  return result;
+}
+
+}  // namespace ge::vision

@@ -1,0 +1,60 @@
+#pragma once
+// Scanline region filling with a preallocated span stack (no allocation per frame).
+//
+// - grow_similar: Gittoes & Green III.D, "a flood fill is performed at the screen location
+//   of each feature point that has been determined to be located on the ground plane", so
+//   anomalously coloured floor such as tape is not an obstacle. A pixel joins when its Y, U
+//   and V are each within a tolerance of the seed pixel's (not of its neighbour's, so the
+//   fill cannot creep along a gradient into a wall).
+// - keep_connected: keeps only the floor that is 4-connected to a seed, so floor-coloured
+//   patches elsewhere (a wall, a reflection) are not floor.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "host/vision/floor_seeds.hpp"
+#include "host/vision/image.hpp"
+
+namespace ge::vision {
+
+struct ColourTolerance {
+  std::uint8_t luma = 24;
+  std::uint8_t chroma = 10;
+};
+
+class RegionFiller {
+ public:
+  // Start-up: sizes the span stack for a width x height image.
+  RegionFiller(int width, int height);
+
+  // Sets out to 255 on every pixel 4-connected to seed whose colour is within tol of the
+  // seed's; at most max_pixels are added. visited is scratch (same size), cleared by the
+  // caller once per frame (all zero), and marks pixels already examined by any call.
+  // Returns the number of pixels added.
+  std::uint32_t grow_similar(const ConstPlaneView& y, const ConstPlaneView& u,
+                             const ConstPlaneView& v, ImagePoint seed, ColourTolerance tol,
+                             std::uint32_t max_pixels, const PlaneView& visited,
+                             const PlaneView& out) noexcept;
+
+  // out = the pixels of mask (non-zero) 4-connected to a pixel where seeds >= min_seed.
+  // out must not alias mask. Returns the number of pixels kept.
+  std::uint32_t keep_connected(const ConstPlaneView& mask, const ConstPlaneView& seeds,
+                               std::uint8_t min_seed, const PlaneView& out) noexcept;
+
+  // True if the last call ran out of stack (the region was left incomplete, never overrun).
+  [[nodiscard]] bool overflowed() const noexcept { return overflowed_; }
+
+ private:
+  struct Span {
+    std::int16_t x0, x1, y;
+  };
+  template <typename Inside, typename Mark>
+  std::uint32_t fill(int sx, int sy, int w, int h, Inside&& inside, Mark&& mark,
+                     std::uint32_t max_pixels) noexcept;
+
+  std::vector<Span> stack_;
+  bool overflowed_ = false;
+};
+
+}  // namespace ge::vision

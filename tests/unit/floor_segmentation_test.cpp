@@ -1,0 +1,433 @@
+// The floor segmentation kernels against float or brute-force references, and the composed
+// segmenter on synthetic scenes. Tolerances are stated per test.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <random>
+#include <vector>
+
+#include "host/vision/floor_model.hpp"
+#include "host/vision/floor_seeds.hpp"
+#include "host/vision/floor_segmenter.hpp"
+#include "host/vision/morphology.hpp"
+#include "host/vision/region_fill.hpp"
+#include "tests/support/alloc_guard.hpp"
+
+namespace ge::vision {
+namespace {
+
+struct Plane {
+  Plane(int w_, int h_, std::uint8_t fill = 0)
+      : w(w_), h(h_), px(static_cast<std::size_t>(w_ * h_), fill) {}
+  PlaneView view() { return PlaneView{px.data(), w, h, w}; }
+  ConstPlaneView cview() const { return ConstPlaneView(px.data(), w, h, w); }
+  std::uint8_t& at(int x, int y) { return px[static_cast<std::size_t>(y * w + x)]; }
+  std::uint8_t at(int x, int y) const { return px[static_cast<std::size_t>(y * w + x)]; }
+  int w, h;
+  std::vector<std::uint8_t> px;
+};
+
+// ---- colour bins -------------------------------------------------------------------------
+
+TEST(ChromaBin, GreyAndDarkPixelsAreColourless) {
+  EXPECT_EQ(chroma_bin(200, 128, 128), kColourlessBin);  // grey
+  EXPECT_EQ(chroma_bin(200, 132, 126), kColourlessBin);  // saturation ~ 0.06
+  EXPECT_EQ(chroma_bin(20, 90, 170), kColourlessBin);    // intensity <= 0.1
+}
+
+TEST(ChromaBin, ColouredPixelsGetTheirUVCell) {
+  EXPECT_EQ(chroma_bin(120, 100, 160), (100 >> 3) * 32 + (160 >> 3));
+  EXPECT_NE(chroma_bin(180, 112, 143), kColourlessBin);  // beige: saturation ~ 0.25
+}
+
+// ---- model vs float reference ------------------------------------------------------------
+
+// Float model: the same steps (normalise, eq. 5 blend, smoothing, peak-relative score) in
+// double precision. Tolerance: 2 Q8 steps per score (Q16 truncation in normalisation).
+struct FloatModel {
+  std::vector<double> cs, ls;
+  void build(const FloorHistogram& cur, const FloorHistogram* prev, double alpha) {
+    std::vector<double> c(kChromaBins), l(kLumaBins);
+    for (int i = 0; i < kChromaBins; ++i) {
+      c[i] = static_cast<double>(cur.chroma[i]) / static_cast<double>(cur.total);
+      if (prev)
+        c[i] = alpha * c[i] + (1 - alpha) * static_cast<double>(prev->chroma[i]) /
+                                  static_cast<double>(prev->total);
+    }
+    for (int i = 0; i < kLumaBins; ++i) {
+      l[i] = static_cast<double>(cur.luma[i]) / static_cast<double>(cur.total);
+      if (prev)
+        l[i] = alpha * l[i] +
+               (1 - alpha) * static_cast<double>(prev->luma[i]) / static_cast<double>(prev->total);
+    }
+    cs.assign(kChromaBins, 0);
+    for (int a = 0; a < 32; ++a)
+      for (int b = 0; b < 32; ++b) {
+        double s = 8 * c[a * 32 + b];
+        for (int da = -1; da <= 1; ++da)
+          for (int db = -1; db <= 1; ++db)
+            if (a + da >= 0 && a + da < 32 && b + db >= 0 && b + db < 32)
+              s += c[(a + da) * 32 + b + db];
+        cs[a * 32 + b] = s;
+      }
+    cs[kColourlessBin] = 17 * c[kColourlessBin];
+    ls.assign(kLumaBins, 0);
+    for (int i = 0; i < kLumaBins; ++i)
+      ls[i] = (i > 0 ? l[i - 1] : 0) + 2 * l[i] + (i + 1 < kLumaBins ? l[i + 1] : 0);
+    const double pc = *std::max_element(cs.begin(), cs.end());
+    const double pl = *std::max_element(ls.begin(), ls.end());
+    for (auto& x : cs) x = 255.0 * x / pc;
+    for (auto& x : ls) x = 255.0 * x / pl;
+  }
+};
+
+FloorHistogram random_histogram(unsigned seed) {
+  std::mt19937 rng(seed);
+  FloorHistogram h;
+  std::normal_distribution<double> u(120, 6), v(140, 5), y(150, 20);
+  for (int i = 0; i < 5000; ++i) {
+    const int yy = std::clamp(static_cast<int>(y(rng)), 0, 255);
+    const int uu = std::clamp(static_cast<int>(u(rng)), 0, 255);
+    const int vv = std::clamp(static_cast<int>(v(rng)), 0, 255);
+    const std::uint32_t w = 128 + static_cast<std::uint32_t>(rng() % 128);
+    h.chroma[chroma_bin(yy, uu, vv)] += w;
+    h.luma[luma_bin(yy)] += w;
+    h.total += w;
+  }
+  return h;
+}
+
+TEST(FloorModel, ScoresMatchTheFloatReferenceWithinTwoSteps) {
+  const FloorHistogram cur = random_histogram(1);
+  const FloorHistogram prev = random_histogram(2);
+  FloorModel m;
+  const FloorModelParams p;
+  ASSERT_TRUE(m.update(cur, &prev, p));
+  FloatModel ref;
+  ref.build(cur, &prev, 0.75);
+  int worst = 0;
+  for (int i = 0; i < kChromaBins; ++i)
+    worst = std::max(worst, static_cast<int>(std::lround(std::abs(ref.cs[i] - m.chroma_score(i)))));
+  for (int i = 0; i < kLumaBins; ++i)
+    worst = std::max(worst, static_cast<int>(std::lround(std::abs(ref.ls[i] - m.luma_score(i)))));
+  EXPECT_LE(worst, 2);
+}
+
+TEST(FloorModel, BlendGivesTheCurrentFrameThreeQuarters) {
+  // Two single-bin histograms of 1000 full-weight seeds each.
+  constexpr std::uint32_t kWeight = 1000 * 255;
+  FloorHistogram a, b;
+  a.total = kWeight;
+  a.luma[4] = kWeight;
+  a.chroma[kColourlessBin] = kWeight;
+  b.total = kWeight;
+  b.luma[20] = kWeight;
+  b.chroma[kColourlessBin] = kWeight;
+  FloorModel m;
+  ASSERT_TRUE(m.update(a, &b, FloorModelParams{}));
+  EXPECT_NEAR(m.luma_q16()[4], 0.75 * 65536, 2);
+  EXPECT_NEAR(m.luma_q16()[20], 0.25 * 65536, 2);
+}
+
+TEST(FloorModel, TooFewSeedsFallBackToThePreviousFloorOrInvalid) {
+  FloorHistogram few;
+  few.luma[3] = 10;
+  few.total = 10;
+  FloorModel m;
+  EXPECT_FALSE(m.update(few, nullptr, FloorModelParams{}));
+  EXPECT_FALSE(m.valid());
+  const FloorHistogram prev = random_histogram(3);
+  EXPECT_TRUE(m.update(few, &prev, FloorModelParams{}));
+}
+
+TEST(ClassifyFloor, MatchesTheRuleOnEveryPixel) {
+  const FloorHistogram h = random_histogram(4);
+  FloorModel m;
+  const FloorModelParams p;
+  ASSERT_TRUE(m.update(h, nullptr, p));
+  std::mt19937 rng(5);
+  Plane y(64, 48), u(64, 48), v(64, 48), mask(64, 48), conf(64, 48);
+  for (auto* pl : {&y, &u, &v})
+    for (auto& b : pl->px) b = static_cast<std::uint8_t>(rng());
+  classify_floor(y.cview(), u.cview(), v.cview(), m, p, mask.view(), conf.view());
+  for (int yy = 0; yy < 48; ++yy)
+    for (int x = 0; x < 64; ++x) {
+      const int sc = m.chroma_score(chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy)));
+      const int sl = m.luma_score(luma_bin(y.at(x, yy)));
+      ASSERT_EQ(mask.at(x, yy) == 255, sc >= p.chroma_threshold && sl >= p.luma_threshold);
+      ASSERT_EQ(conf.at(x, yy), std::min(sc, sl));
+    }
+}
+
+// ---- seeds -------------------------------------------------------------------------------
+
+TEST(SeedBelowLine, FollowsEquationTwoWithinFourSteps) {
+  // HMMR eq. 2 in float: C = max(0, tanh(t)), t = signed distance below the line / scale.
+  Plane w(160, 120);
+  const BaseLine line{{10 * 16, 60 * 16}, {150 * 16, 40 * 16}};
+  const int scale = 5;
+  seed_below_line(w.view(), line, scale);
+  const double ax = 10, ay = 60, bx = 150, by = 40;
+  const double len = std::hypot(bx - ax, by - ay);
+  int worst = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 160; ++x) {
+      const double d = ((y - ay) * (bx - ax) - (x - ax) * (by - ay)) / len;
+      const double c = std::max(0.0, std::tanh(d / scale));
+      worst = std::max(worst, static_cast<int>(std::abs(std::lround(255 * c) - w.at(x, y))));
+    }
+  EXPECT_LE(worst, 4);
+  EXPECT_EQ(w.at(80, 0), 0);      // above the line: no information
+  EXPECT_EQ(w.at(80, 119), 255);  // far below: certainly floor
+}
+
+TEST(SeedSafeRegion, CoversTheBottomCentreOnly) {
+  Plane w(100, 100);
+  seed_safe_region(w.view(), SafeRegion{});
+  EXPECT_EQ(w.at(50, 99), 255);
+  EXPECT_EQ(w.at(50, 81), 255);
+  EXPECT_EQ(w.at(50, 70), 0);  // above 20%
+  EXPECT_EQ(w.at(5, 99), 0);   // outside 60% width
+  EXPECT_EQ(w.at(25, 99), 255);
+  EXPECT_EQ(w.at(25, 81), 0);  // the trapezoid narrows to 40% at its top
+}
+
+TEST(SeedPoints, MarksDiscsClippedToTheImage) {
+  Plane w(20, 20);
+  const ImagePoint pts[] = {{0, 0}, {10, 10}};
+  seed_points(w.view(), pts, 2);
+  EXPECT_EQ(w.at(0, 0), 255);
+  EXPECT_EQ(w.at(2, 0), 255);
+  EXPECT_EQ(w.at(2, 2), 0);  // outside radius 2
+  EXPECT_EQ(w.at(10, 12), 255);
+}
+
+// ---- morphology vs brute force -----------------------------------------------------------
+
+Plane brute(const Plane& in, int r, bool dilate) {
+  Plane out(in.w, in.h);
+  for (int y = 0; y < in.h; ++y)
+    for (int x = 0; x < in.w; ++x) {
+      std::uint8_t acc = dilate ? 0 : 255;
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          const std::uint8_t s =
+              (xx < 0 || yy < 0 || xx >= in.w || yy >= in.h) ? (dilate ? 0 : 255) : in.at(xx, yy);
+          acc = dilate ? std::max(acc, s) : std::min(acc, s);
+        }
+      out.at(x, y) = acc;
+    }
+  return out;
+}
+
+class MorphologyVsBruteForce : public ::testing::TestWithParam<int> {};
+
+TEST_P(MorphologyVsBruteForce, ErodeAndDilateAreExact) {
+  const int r = GetParam();
+  std::mt19937 rng(7);
+  Plane m(37, 23), scratch(37, 23);
+  for (auto& b : m.px) b = (rng() % 3 == 0) ? 0 : 255;
+  Plane e = m, d = m;
+  erode(e.view(), scratch.view(), r);
+  dilate(d.view(), scratch.view(), r);
+  EXPECT_EQ(e.px, brute(m, r, false).px);
+  EXPECT_EQ(d.px, brute(m, r, true).px);
+}
+
+INSTANTIATE_TEST_SUITE_P(Radii, MorphologyVsBruteForce, ::testing::Values(1, 2, 3));
+
+TEST(Morphology, OpeningRemovesSpecksAndClosingFillsHoles) {
+  Plane m(20, 20, 0), scratch(20, 20);
+  for (int y = 5; y < 15; ++y)
+    for (int x = 5; x < 15; ++x) m.at(x, y) = 255;
+  m.at(1, 1) = 255;  // speck
+  m.at(10, 10) = 0;  // hole
+  morph_open(m.view(), scratch.view(), 1);
+  morph_close(m.view(), scratch.view(), 1);
+  EXPECT_EQ(m.at(1, 1), 0);
+  EXPECT_EQ(m.at(10, 10), 255);
+  EXPECT_EQ(m.at(5, 5), 255);
+}
+
+// ---- region filling vs BFS ---------------------------------------------------------------
+
+Plane bfs_connected(const Plane& mask, const Plane& seeds, std::uint8_t min_seed) {
+  Plane out(mask.w, mask.h);
+  std::deque<std::pair<int, int>> q;
+  for (int y = 0; y < mask.h; ++y)
+    for (int x = 0; x < mask.w; ++x)
+      if (seeds.at(x, y) >= min_seed && mask.at(x, y) && !out.at(x, y)) {
+        out.at(x, y) = 255;
+        q.emplace_back(x, y);
+        while (!q.empty()) {
+          auto [cx, cy] = q.front();
+          q.pop_front();
+          const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+          for (auto& n : nb) {
+            const int nx = cx + n[0], ny = cy + n[1];
+            if (nx < 0 || ny < 0 || nx >= mask.w || ny >= mask.h) continue;
+            if (mask.at(nx, ny) && !out.at(nx, ny)) {
+              out.at(nx, ny) = 255;
+              q.emplace_back(nx, ny);
+            }
+          }
+        }
+      }
+  return out;
+}
+
+TEST(RegionFiller, KeepConnectedMatchesBreadthFirstSearch) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    Plane mask(53, 41), seeds(53, 41), out(53, 41);
+    for (auto& b : mask.px) b = (rng() % 100 < 55) ? 255 : 0;
+    for (int k = 0; k < 3; ++k)
+      seeds.at(static_cast<int>(rng() % 53), static_cast<int>(rng() % 41)) = 255;
+    RegionFiller f(53, 41);
+    const std::uint32_t kept = f.keep_connected(mask.cview(), seeds.cview(), 128, out.view());
+    const Plane ref = bfs_connected(mask, seeds, 128);
+    ASSERT_EQ(out.px, ref.px) << "trial " << trial;
+    EXPECT_EQ(kept, static_cast<std::uint32_t>(std::count(ref.px.begin(), ref.px.end(), 255)));
+    EXPECT_FALSE(f.overflowed());
+  }
+}
+
+TEST(RegionFiller, GrowSimilarAbsorbsATapeStripOnly) {
+  // Grey floor with a dark tape strip; the fill seeded on the tape covers the tape exactly.
+  Plane y(40, 30, 150), u(40, 30, 128), v(40, 30, 128), visited(40, 30), out(40, 30);
+  for (int yy = 0; yy < 30; ++yy)
+    for (int x = 18; x < 22; ++x) y.at(x, yy) = 30;
+  RegionFiller f(40, 30);
+  const std::uint32_t n = f.grow_similar(y.cview(), u.cview(), v.cview(), {19, 15},
+                                         ColourTolerance{}, 100000, visited.view(), out.view());
+  EXPECT_EQ(n, 4u * 30u);
+  EXPECT_EQ(out.at(19, 0), 255);
+  EXPECT_EQ(out.at(17, 15), 0);
+}
+
+TEST(RegionFiller, GrowSimilarStopsAtItsPixelBudget) {
+  Plane y(40, 30, 150), u(40, 30, 128), v(40, 30, 128), visited(40, 30), out(40, 30);
+  RegionFiller f(40, 30);
+  const std::uint32_t n = f.grow_similar(y.cview(), u.cview(), v.cview(), {5, 5}, ColourTolerance{},
+                                         100, visited.view(), out.view());
+  EXPECT_LE(n, 100u);
+}
+
+// ---- the composed segmenter on a synthetic scene ------------------------------------------
+
+struct Scene {
+  Scene(int w_, int h_) : w(w_), h(h_), y(w_, h_), u(w_, h_), v(w_, h_), truth(w_, h_) {}
+  int w, h;
+  Plane y, u, v, truth;
+};
+
+// A textured brownish floor below the horizon, a white wall above, a blue box on the floor,
+// and a black tape strip across the floor.
+Scene make_scene(int w, int h, unsigned seed, bool tape) {
+  Scene s(w, h);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> n(-8, 8);
+  const int horizon = h * 2 / 5;
+  for (int yy = 0; yy < h; ++yy)
+    for (int x = 0; x < w; ++x) {
+      const bool box = x > w / 2 && x < w * 3 / 4 && yy > h / 2 && yy < h * 3 / 4;
+      const bool strip = tape && yy > h * 3 / 5 && yy < h * 3 / 5 + 6 && !box;
+      if (yy < horizon) {
+        s.y.at(x, yy) = static_cast<std::uint8_t>(215 + n(rng) / 2);
+        s.u.at(x, yy) = 128;
+        s.v.at(x, yy) = 128;
+      } else if (box) {
+        s.y.at(x, yy) = static_cast<std::uint8_t>(80 + n(rng));
+        s.u.at(x, yy) = 170;
+        s.v.at(x, yy) = 110;
+      } else if (strip) {
+        s.y.at(x, yy) = static_cast<std::uint8_t>(22 + n(rng) / 4);
+        s.u.at(x, yy) = 128;
+        s.v.at(x, yy) = 128;
+        s.truth.at(x, yy) = 255;
+      } else {
+        s.y.at(x, yy) = static_cast<std::uint8_t>(130 + n(rng));
+        s.u.at(x, yy) = static_cast<std::uint8_t>(112 + n(rng) / 4);
+        s.v.at(x, yy) = static_cast<std::uint8_t>(146 + n(rng) / 4);
+        s.truth.at(x, yy) = 255;
+      }
+    }
+  return s;
+}
+
+double iou(const Plane& a, const Plane& b) {
+  std::size_t inter = 0, uni = 0;
+  for (std::size_t i = 0; i < a.px.size(); ++i) {
+    inter += (a.px[i] && b.px[i]);
+    uni += (a.px[i] || b.px[i]);
+  }
+  return uni == 0 ? 1.0 : static_cast<double>(inter) / static_cast<double>(uni);
+}
+
+TEST(FloorSegmenter, FindsTheFloorAroundABoxFromTheSafeRegion) {
+  Scene s = make_scene(160, 120, 1, false);
+  FloorSegmenter seg(160, 120);
+  Plane mask(160, 120), conf(160, 120);
+  const SegmentResult r =
+      seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+  EXPECT_TRUE(r.model_valid);
+  EXPECT_GE(iou(mask, s.truth), 0.95);
+  EXPECT_EQ(mask.at(130, 100), 255);  // floor right of the box
+  EXPECT_EQ(mask.at(100, 75), 0);     // the box
+  EXPECT_EQ(mask.at(80, 10), 0);      // the wall
+}
+
+TEST(FloorSegmenter, TapeIsFloorOnlyWithAGroundPointOnIt) {
+  Scene s = make_scene(160, 120, 2, true);
+  Plane mask(160, 120), conf(160, 120);
+  {
+    FloorSegmenter seg(160, 120);
+    seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+    EXPECT_EQ(mask.at(20, 75), 0) << "without a ground point the tape looks like an obstacle";
+  }
+  FloorSegmenter seg(160, 120);
+  const ImagePoint on_tape[] = {{20, 75}};
+  SeedInputs in;
+  in.ground_points = on_tape;
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(20, 75), 255);
+  EXPECT_EQ(mask.at(70, 75), 255);  // the fill followed the strip up to the box
+  EXPECT_GE(iou(mask, s.truth), 0.95);
+}
+
+TEST(FloorSegmenter, NoSeedsAndNoHistoryMarksNothing) {
+  Scene s = make_scene(80, 60, 3, false);
+  FloorSegmenter seg(80, 60);
+  Plane mask(80, 60, 7), conf(80, 60);
+  SeedInputs in;
+  in.safe_region = false;
+  const SegmentResult r =
+      seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_FALSE(r.model_valid);
+  EXPECT_EQ(std::count(mask.px.begin(), mask.px.end(), 0), 80 * 60);
+}
+
+TEST(FloorSegmenter, SteadyStateFramesMakeNoAllocation) {
+  Scene s = make_scene(320, 240, 4, true);
+  FloorSegmenter seg(320, 240);
+  Plane mask(320, 240), conf(320, 240);
+  const ImagePoint pts[] = {{40, 150}, {200, 200}};
+  SeedInputs in;
+  in.ground_points = pts;
+  in.sonar_base_line = BaseLine{{0, 120 * 16}, {319 * 16, 110 * 16}};
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  ge::test::expect_no_allocations(
+      [&] {
+        for (int i = 0; i < 1000; ++i)
+          seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+      },
+      "FloorSegmenter::segment over 1000 frames");
+}
+
+}  // namespace
+}  // namespace ge::vision
