@@ -18,7 +18,7 @@ add_library(ge_hal_mock STATIC
 target_link_libraries(ge_hal_mock PUBLIC ge_hal PRIVATE ge_warnings)
 
 # Linux drivers and the simulated world, when present.
-foreach(dir linux sim)
+foreach(dir linux sim mcu)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -8,7 +8,7 @@ if(GE_BUILD_APP)
 endif()
 # Tiers added by later issues, when present: sim (closed loop), kernel (real kernel in a
 # VM), firmware (firmware/core on the host), fuzz (decoders of external bytes).
-foreach(tier sim kernel firmware fuzz)
+foreach(tier linux sim kernel firmware fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/CMakeLists.txt)
     add_subdirectory(${tier})
   endif()

@@ -37,10 +37,15 @@ if(NOT GE_OPENCV_FOUND)
   message(FATAL_ERROR "OpenCV core/imgproc/imgcodecs not found: run ./scripts/setup")
 endif()
 
-add_library(ge_app STATIC drivers.cpp perception_pipeline.cpp run_report.cpp)
-target_link_libraries(ge_app PUBLIC ge_config ge_pipeline ge_hal_mock
-                      PRIVATE ge::opencv_core ge::opencv_imgcodecs ge_warnings)
+add_library(ge_app STATIC drivers.cpp perception_pipeline.cpp run_report.cpp image_files.cpp)
+target_link_libraries(ge_app PUBLIC ge_config ge_pipeline ge_hal_mock ge_hal_sim
+                      PUBLIC ge::opencv_core ge::opencv_imgproc ge::opencv_imgcodecs ge::opencv_videoio
+                      PRIVATE ge_warnings)
 
-add_executable(groundeye main.cpp cmd_run.cpp cmd_config.cpp)
+add_executable(groundeye main.cpp cmd_run.cpp cmd_config.cpp cmd_sim.cpp cmd_label.cpp cmd_eval.cpp)
 target_include_directories(groundeye SYSTEM PRIVATE ${GE_CLI11_INCLUDE_DIR})
 target_link_libraries(groundeye PRIVATE ge_app ge_warnings)
+# groundeye sim: world files and its report's pictures.
+target_link_libraries(groundeye PRIVATE ge_hal_sim_yaml ge::opencv_core ge::opencv_imgproc
+                      ge::opencv_imgcodecs)
+target_compile_definitions(groundeye PRIVATE GE_VERSION="${PROJECT_VERSION}")

@@ -102,12 +102,15 @@ int run(const RunArgs& a) {
   if (!a.quiet) print_report(report, stdout);
   const std::string json = (std::filesystem::path(a.out) / "stats.json").string();
   write_report_json(report, json);
-  std::string png;
+  std::string pngs;
   if (const ge::pipeline::FrameRecord* f = pipeline.last_frame(); f != nullptr) {
-    png = (std::filesystem::path(a.out) / "frame.png").string();
-    write_frame_png(*f, png);
+    const std::string frame_png = (std::filesystem::path(a.out) / "frame.png").string();
+    const std::string floor_png = (std::filesystem::path(a.out) / "floor.png").string();
+    write_frame_png(*f, frame_png);
+    write_floor_overlay_png(*f, floor_png);
+    pngs = ", " + frame_png + ", " + floor_png;
   }
-  std::printf("\nresults: %s%s%s\n", json.c_str(), png.empty() ? "" : ", ", png.c_str());
+  std::printf("\nresults: %s%s\n", json.c_str(), pngs.c_str());
   if (report.processed == 0) {
     std::fprintf(stderr, "groundeye: no frame reached the end of the pipeline\n");
     return 4;
@@ -122,7 +125,8 @@ Command add_run_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "run",
       "Run the perception pipeline on the drivers the robot file names, then print\n"
-      "per-stage statistics and write stats.json and frame.png to --out.");
+      "per-stage statistics and write stats.json, frame.png and floor.png (the segmented\n"
+      "floor over the newest frame) to --out.");
   cmd->add_option("-c,--config", args->config,
                   "Robot file (YAML). Default: the built-in demo robot (mock drivers).")
       ->check(CLI::ExistingFile);
@@ -132,7 +136,7 @@ Command add_run_command(CLI::App& app) {
   cmd->add_flag("--unpaced", args->unpaced,
                 "Mock camera only: deliver frames as fast as the pipeline asks, instead of "
                 "at camera.fps (shows the pipeline's throughput).");
-  cmd->add_option("-o,--out", args->out, "Folder for stats.json and frame.png.")
+  cmd->add_option("-o,--out", args->out, "Folder for stats.json, frame.png and floor.png.")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print only where the results are.");
   return {cmd, [args] { return run(*args); }};

@@ -11,6 +11,12 @@
 #include "host/app/robot_config.hpp"
 #include "host/core/clock.hpp"
 
+namespace ge::hal::sim {
+class SimWorld;
+struct BaseModel;
+struct CameraModel;
+}  // namespace ge::hal::sim
+
 namespace ge::app {
 
 struct Drivers {
@@ -24,7 +30,16 @@ struct DriverOptions {
   // Pace the camera at camera.fps on the clock (a real camera is paced by its sensor);
   // false delivers frames as fast as they are asked for (throughput runs).
   bool pace_camera = true;
+  // The simulated world the "sim" drivers live in; required when any driver is "sim"
+  // (`groundeye sim` builds it from a world file).
+  hal::sim::SimWorld* sim_world = nullptr;
 };
+
+// What the simulator takes from a robot file: the base (footprint, track width, limits;
+// height for collisions: camera height + 50 mm) and the camera (its intrinsics, or a
+// 60 degree pinhole when uncalibrated, at camera.mount).
+[[nodiscard]] hal::sim::BaseModel sim_base_model(const RobotConfig& config);
+[[nodiscard]] hal::sim::CameraModel sim_camera_model(const RobotConfig& config);
 
 // Throws ConfigError for a driver name without an implementation (the loader normally
 // rejects those first). Start-up only.

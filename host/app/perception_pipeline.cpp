@@ -23,12 +23,28 @@ PerceptionPipeline::PerceptionPipeline(const RobotConfig& config, hal::Camera& c
       pool_(config.pipeline.frame_pool,
             [this](std::size_t) { return pipeline::FrameRecord(geometry_); }),
       preprocessed_(config.pipeline.ring_capacity),
+      segmented_(config.pipeline.ring_capacity),
       capture_(camera, pool_, captured_, options.capture_timeout_ns, options.max_frames),
       preprocess_(geometry_, pool_, captured_, preprocessed_, clock),
-      sink_(pool_, preprocessed_, clock),
-      runner_(timing_clock, std::move(log)) {
+      segment_(geometry_, pool_, preprocessed_, segmented_, &seeds_),
+      sink_(pool_, segmented_, clock),
+      runner_(timing_clock, std::move(log)),
+      timing_clock_(timing_clock) {
   runner_.add_group(spec("ge-capture", config.pipeline.capture), {&capture_});
-  runner_.add_group(spec("ge-process", config.pipeline.process), {&preprocess_, &sink_});
+  runner_.add_group(spec("ge-process", config.pipeline.process), {&preprocess_, &segment_, &sink_});
+}
+
+bool PerceptionPipeline::step_once() noexcept {
+  const std::uint64_t before = sink_.frames();
+  // Pipeline order, as the runner's groups were added.
+  core::Stage* const stages[] = {&capture_, &preprocess_, &segment_, &sink_};
+  for (core::Stage* stage : stages) {
+    const core::Nanos t0 = timing_clock_.now_ns();
+    if (stage->step() == core::StepResult::kWorked) {
+      stage->stats().record_latency(timing_clock_.now_ns() - t0);
+    }
+  }
+  return sink_.frames() > before;
 }
 
 core::Status PerceptionPipeline::start() {

@@ -25,10 +25,10 @@ namespace ge::app {
 // the one place to add a name when a driver lands (and its case in host/app/drivers.cpp);
 // the loader rejects any name not listed here and prints the list.
 // Planned: camera v4l2, sim, replay; motors odrive_can, zlac_modbus, mcu_serial.
-inline constexpr std::string_view kCameraDrivers[] = {"mock"};
-inline constexpr std::string_view kRangerDrivers[] = {"none", "mock"};  // none: no rangers
-inline constexpr std::string_view kImuDrivers[] = {"none", "mock"};     // none: no IMU
-inline constexpr std::string_view kMotorDrivers[] = {"mock"};
+inline constexpr std::string_view kCameraDrivers[] = {"mock", "sim"};
+inline constexpr std::string_view kRangerDrivers[] = {"none", "mock", "sim"};  // none: no rangers
+inline constexpr std::string_view kImuDrivers[] = {"none", "mock", "sim"};     // none: no IMU
+inline constexpr std::string_view kMotorDrivers[] = {"mock", "sim"};
 
 // The source name of the built-in default robot (RobotConfig::source, error messages).
 inline constexpr std::string_view kBuiltInSource = "<built-in default>";

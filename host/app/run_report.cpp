@@ -123,7 +123,9 @@ void write_report_json(const RunReport& r, const std::string& path) {
   if (!f) throw std::runtime_error("cannot write " + path + ": check that the folder is writable");
 }
 
-void write_frame_png(const pipeline::FrameRecord& frame, const std::string& path) {
+namespace {
+
+cv::Mat frame_bgr(const pipeline::FrameRecord& frame) {
   using Plane = pipeline::FrameRecord::Plane;
   const vision::ConstPlaneView r = frame.plane(Plane::kR);
   const vision::ConstPlaneView g = frame.plane(Plane::kG);
@@ -133,9 +135,40 @@ void write_frame_png(const pipeline::FrameRecord& frame, const std::string& path
     auto* row = bgr.ptr<cv::Vec3b>(y);
     for (int x = 0; x < bgr.cols; ++x) row[x] = cv::Vec3b(b.row(y)[x], g.row(y)[x], r.row(y)[x]);
   }
-  if (!cv::imwrite(path, bgr)) {
+  return bgr;
+}
+
+void write_png(const cv::Mat& img, const std::string& path) {
+  if (!cv::imwrite(path, img)) {
     throw std::runtime_error("cannot write " + path + ": check that the folder is writable");
   }
+}
+
+}  // namespace
+
+void write_frame_png(const pipeline::FrameRecord& frame, const std::string& path) {
+  write_png(frame_bgr(frame), path);
+}
+
+void write_floor_overlay_png(const pipeline::FrameRecord& frame, const std::string& path) {
+  cv::Mat img = frame_bgr(frame);
+  const vision::ConstPlaneView m = frame.floor_mask();
+  for (int y = 0; y < img.rows; ++y) {
+    auto* row = img.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < img.cols; ++x) {
+      if (m.row(y)[x] == 0) continue;
+      // 40% green over floor pixels; a boundary pixel (floor next to non-floor) solid green.
+      const bool edge =
+          (x > 0 && m.row(y)[x - 1] == 0) || (x + 1 < img.cols && m.row(y)[x + 1] == 0) ||
+          (y > 0 && m.row(y - 1)[x] == 0) || (y + 1 < img.rows && m.row(y + 1)[x] == 0);
+      const cv::Vec3b c = row[x];
+      row[x] = edge ? cv::Vec3b(0, 255, 0)
+                    : cv::Vec3b(static_cast<std::uint8_t>(c[0] * 0.6),
+                                static_cast<std::uint8_t>(c[1] * 0.6 + 102),
+                                static_cast<std::uint8_t>(c[2] * 0.6));
+    }
+  }
+  write_png(img, path);
 }
 
 }  // namespace ge::app

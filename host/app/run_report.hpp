@@ -41,5 +41,7 @@ void print_report(const RunReport& r, std::FILE* out);
 void write_report_json(const RunReport& r, const std::string& path);
 // Writes the frame's R, G, B planes as a PNG (OpenCV imgcodecs); throws on failure.
 void write_frame_png(const pipeline::FrameRecord& frame, const std::string& path);
+// The frame with the segmented floor tinted green and its outline drawn; throws on failure.
+void write_floor_overlay_png(const pipeline::FrameRecord& frame, const std::string& path);
 
 }  // namespace ge::app

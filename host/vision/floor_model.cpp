@@ -4,19 +4,41 @@
 
 namespace ge::vision {
 
+namespace {
+
+// Chroma magnitude per chroma cell, and the colourless flag per (luma level, chroma cell):
+// tables built at compile time so the per-pixel bin is two look-ups.
+struct ColourlessTable {
+  std::array<std::array<bool, 1024>, 32> flag{};
+  constexpr ColourlessTable() {
+    for (int yq = 0; yq < 32; ++yq)
+      for (int j = 0; j < 1024; ++j) flag[yq][j] = colourless_cell(yq, j);
+  }
+};
+constexpr ColourlessTable kColourless{};
+
+inline int fast_chroma_bin(int y, int u, int v) noexcept {
+  const int j = ((u >> kChromaShift) << 5) | (v >> kChromaShift);
+  return kColourless.flag[static_cast<std::size_t>(y >> kLumaShift)][static_cast<std::size_t>(j)]
+             ? kColourlessBin
+             : j;
+}
+
+}  // namespace
+
 void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u,
                                 const ConstPlaneView& v, const ConstPlaneView& seed_weight,
-                                FloorHistogram& hist) noexcept {
+                                FloorHistogram& hist, int step) noexcept {
   std::uint64_t total = 0;
-  for (int row = 0; row < y.height; ++row) {
+  for (int row = 0; row < y.height; row += step) {
     const std::uint8_t* yr = y.row(row);
     const std::uint8_t* ur = u.row(row);
     const std::uint8_t* vr = v.row(row);
     const std::uint8_t* wr = seed_weight.row(row);
-    for (int x = 0; x < y.width; ++x) {
+    for (int x = 0; x < y.width; x += step) {
       const std::uint32_t w = wr[x];
       if (w == 0) continue;
-      hist.chroma[static_cast<std::size_t>(chroma_bin(yr[x], ur[x], vr[x]))] += w;
+      hist.chroma[static_cast<std::size_t>(fast_chroma_bin(yr[x], ur[x], vr[x]))] += w;
       hist.luma[static_cast<std::size_t>(luma_bin(yr[x]))] += w;
       total += w;
     }
@@ -110,6 +132,18 @@ void FloorModel::rebuild_scores() noexcept {
   }
   scores_q8(cs, chroma_score_);
   scores_q8(ls, luma_score_);
+  // The per-pixel table: one look-up per pixel instead of two plus the colourless test.
+  // Cell = (Y >> 3) << 10 | chroma cell j; the inner loop runs over j and vectorises.
+  const std::uint8_t colourless_score = chroma_score_[kColourlessBin];
+  for (std::size_t yq = 0; yq < 32; ++yq) {
+    const std::uint8_t sl = luma_score_[yq];
+    const auto& flags = kColourless.flag[yq];
+    std::uint8_t* out = cell_score_.data() + (yq << 10);
+    for (std::size_t j = 0; j < 1024; ++j) {
+      const std::uint8_t sc = flags[j] ? colourless_score : chroma_score_[j];
+      out[j] = sc < sl ? sc : sl;
+    }
+  }
 }
 
 void classify_floor(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
@@ -126,13 +160,21 @@ void classify_floor(const ConstPlaneView& y, const ConstPlaneView& u, const Cons
       std::fill_n(cr, y.width, std::uint8_t{0});
       continue;
     }
-    for (int x = 0; x < y.width; ++x) {
-      const std::uint8_t sc = model.chroma_score(chroma_bin(yr[x], ur[x], vr[x]));
-      const std::uint8_t sl = model.luma_score(luma_bin(yr[x]));
-      const bool floor = sc >= params.chroma_threshold && sl >= params.luma_threshold;
-      mr[x] = floor ? 255 : 0;
-      cr[x] = sc < sl ? sc : sl;
+    const std::uint8_t t = params.score_threshold;
+    // Cell indices, then the table look-up (a gather), then the threshold, in separate
+    // loops: the first and the last vectorise. Rows wider than the buffer go in chunks.
+    constexpr int kChunk = 512;
+    std::uint16_t cells[kChunk];
+    for (int x0 = 0; x0 < y.width; x0 += kChunk) {
+      const int n = std::min(kChunk, y.width - x0);
+      for (int i = 0; i < n; ++i) {
+        cells[i] = static_cast<std::uint16_t>(((yr[x0 + i] >> kLumaShift) << 10) |
+                                              ((ur[x0 + i] >> kChromaShift) << 5) |
+                                              (vr[x0 + i] >> kChromaShift));
+      }
+      for (int i = 0; i < n; ++i) cr[x0 + i] = model.score(cells[i]);
     }
+    for (int x = 0; x < y.width; ++x) mr[x] = cr[x] >= t ? 255 : 0;
   }
 }
 

@@ -38,13 +38,27 @@ inline constexpr int kColourlessChromaFactor = 30;
   return c >= 128 ? c - 128 : 128 - c;
 }
 
-[[nodiscard]] constexpr int chroma_bin(int y, int u, int v) noexcept {
-  const int du = abs_diff_128(u);
-  const int dv = abs_diff_128(v);
-  const int c = du > dv ? du : dv;
-  if (y <= kColourlessMaxLuma || kColourlessChromaFactor * c < y) return kColourlessBin;
-  return ((u >> kChromaShift) << 5) | (v >> kChromaShift);
+// The chroma bin of a pixel. The colourless test is made on the centre of the pixel's
+// (Y, U, V) cell (8 levels wide in each), so the bin depends on Y >> 3, U >> 3, V >> 3 only
+// and the whole rule fits a 32 x 32 x 32 lookup table (FloorModel::score()).
+// Chroma magnitude of the centre of chroma cell j = (U >> 3) << 5 | (V >> 3).
+[[nodiscard]] constexpr int cell_chroma(int j) noexcept {
+  const int du = abs_diff_128(((j >> 5) << kChromaShift) + 4);
+  const int dv = abs_diff_128(((j & 31) << kChromaShift) + 4);
+  return du > dv ? du : dv;
 }
+[[nodiscard]] constexpr bool colourless_cell(int yq, int j) noexcept {
+  const int yc = (yq << kLumaShift) + 4;
+  return yc <= kColourlessMaxLuma || kColourlessChromaFactor * cell_chroma(j) < yc;
+}
+[[nodiscard]] constexpr int chroma_bin(int y, int u, int v) noexcept {
+  const int j = ((u >> kChromaShift) << 5) | (v >> kChromaShift);
+  return colourless_cell(y >> kLumaShift, j) ? kColourlessBin : j;
+}
+[[nodiscard]] constexpr int cell_index(int y, int u, int v) noexcept {
+  return ((y >> kLumaShift) << 10) | ((u >> kChromaShift) << 5) | (v >> kChromaShift);
+}
+inline constexpr int kCells = 32 * 32 * 32;
 [[nodiscard]] constexpr int luma_bin(int y) noexcept {
   return y >> kLumaShift;
 }
@@ -62,16 +76,18 @@ struct FloorHistogram {
 };
 
 // Adds every pixel whose seed weight is non-zero, weighted by it (HMMR eq. 4: the expected
-// floor appearance is the confidence-weighted mean over the image).
+// floor appearance is the confidence-weighted mean over the image). step > 1 samples every
+// step-th pixel of every step-th row, for large regions whose distribution is all we need.
 void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u,
                                 const ConstPlaneView& v, const ConstPlaneView& seed_weight,
-                                FloorHistogram& hist) noexcept;
+                                FloorHistogram& hist, int step = 1) noexcept;
 
 struct FloorModelParams {
   std::uint32_t alpha_q8 = 192;              // HMMR eq. 5: alpha = 0.75, current frame's share
-  std::uint32_t min_seed_weight = 255 * 50;  // fewer seeds than ~50 full-weight pixels: no model
-  std::uint8_t chroma_threshold = 24;        // a colour is floor when both scores reach these
-  std::uint8_t luma_threshold = 24;          //   (about 10% of the most floor-like bin's mass)
+  std::uint32_t min_seed_weight = 255 * 12;  // fewer than ~12 full-weight samples: no model
+  // A colour is floor when both its chroma score and its luma score reach this (about 10%
+  // of the density of the most floor-like bin).
+  std::uint8_t score_threshold = 24;
 };
 
 class FloorModel {
@@ -88,6 +104,8 @@ class FloorModel {
   // Q8 scores per bin, after smoothing: 255 for the densest bin, proportional below.
   [[nodiscard]] std::uint8_t chroma_score(int bin) const noexcept { return chroma_score_[bin]; }
   [[nodiscard]] std::uint8_t luma_score(int bin) const noexcept { return luma_score_[bin]; }
+  // min(chroma score, luma score) of a (Y, U, V) cell (cell_index()), the per-pixel table.
+  [[nodiscard]] std::uint8_t score(int cell) const noexcept { return cell_score_[cell]; }
   [[nodiscard]] const std::array<std::uint32_t, kChromaBins>& chroma_q16() const noexcept {
     return chroma_q16_;
   }
@@ -101,11 +119,12 @@ class FloorModel {
   std::array<std::uint32_t, kLumaBins> luma_q16_{};
   std::array<std::uint8_t, kChromaBins> chroma_score_{};
   std::array<std::uint8_t, kLumaBins> luma_score_{};
+  std::array<std::uint8_t, kCells> cell_score_{};
   bool valid_ = false;
 };
 
 // Gittoes & Green III.D, the rule: a pixel is floor when its chroma score and its luma score
-// both reach their thresholds; its confidence is the smaller of the two scores. Writes mask
+// both reach params.score_threshold; its confidence is the smaller of the two scores. Writes mask
 // (255 floor, 0 not) and confidence (0..255). A model that is not valid marks nothing.
 void classify_floor(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
                     const FloorModel& model, const FloorModelParams& params, const PlaneView& mask,

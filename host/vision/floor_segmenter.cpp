@@ -38,8 +38,10 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   seed_points(seeds, in.ground_points, params_.point_radius_px);
 
   // 2. Model (eq. 4 over the seeds, eq. 5 with the previous frame's floor).
+  // Every other pixel of every other row: the seed regions are hundreds of pixels or more,
+  // and a quarter of them estimates the distribution as well.
   current_.clear();
-  accumulate_floor_histogram(y, u, v, view(seeds_), current_);
+  accumulate_floor_histogram(y, u, v, view(seeds_), current_, 2);
   result.model_valid =
       model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model);
 
@@ -75,9 +77,10 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
         s, s + width_, [&](std::uint8_t w) { return w >= params_.connect_min_seed; }));
   }
 
-  // The final floor is the recall term of the next frame (eq. 5's F_p).
+  // The final floor is the recall term of the next frame (eq. 5's F_p). A distribution of
+  // tens of thousands of pixels: every other pixel of every other row is plenty.
   previous_.clear();
-  accumulate_floor_histogram(y, u, v, mask, previous_);
+  accumulate_floor_histogram(y, u, v, mask, previous_, 2);
   have_previous_ = true;
   return result;
 }

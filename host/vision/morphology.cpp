@@ -20,13 +20,21 @@ GE_INLINE void filter(const PlaneView& mask, const PlaneView& tmp, int r) noexce
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* __restrict in = mask.row(y);
     std::uint8_t* __restrict out = tmp.row(y);
-    for (int x = 0; x < w; ++x) out[x] = in[x];
+    // Borders, where the window leaves the image, one pixel at a time...
+    auto at = [&](int x) { return x >= 0 && x < w ? in[x] : outside; };
+    auto border = [&](int x) {
+      std::uint8_t acc = in[x];
+      for (int d = 1; d <= r; ++d) acc = pick(acc, pick(at(x - d), at(x + d)));
+      out[x] = acc;
+    };
+    const int lo = std::min(r, w);
+    const int hi = std::max(lo, w - r);
+    for (int x = 0; x < lo; ++x) border(x);
+    for (int x = hi; x < w; ++x) border(x);
+    // ...and the interior as contiguous loops the compiler vectorises.
+    for (int x = lo; x < hi; ++x) out[x] = in[x];
     for (int d = 1; d <= r; ++d) {
-      for (int x = 0; x < w; ++x) {
-        const std::uint8_t left = x - d >= 0 ? in[x - d] : outside;
-        const std::uint8_t right = x + d < w ? in[x + d] : outside;
-        out[x] = pick(out[x], pick(left, right));
-      }
+      for (int x = lo; x < hi; ++x) out[x] = pick(out[x], pick(in[x - d], in[x + d]));
     }
   }
   for (int y = 0; y < h; ++y) {

@@ -2,13 +2,27 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 
 namespace ge::vision {
 
 RegionFiller::RegionFiller(int width, int height)
-    // Each pixel row can push at most one span per run of pixels, so w*h/2 + h bounds it.
+    // Each pixel row can push at most one span per run of pixels, so w*h/2 + h bounds it;
+    // a row has at most (w + 1) / 2 runs.
     : stack_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 2 +
-             static_cast<std::size_t>(height) + 16) {}
+             static_cast<std::size_t>(height) + 16),
+      runs_(static_cast<std::size_t>((width + 1) / 2) * static_cast<std::size_t>(height) + 1),
+      row_start_(static_cast<std::size_t>(height) + 1),
+      parent_(runs_.size()),
+      seeded_(runs_.size()) {}
+
+std::uint32_t RegionFiller::find(std::uint32_t i) noexcept {
+  while (parent_[i] != i) {
+    parent_[i] = parent_[parent_[i]];  // path halving
+    i = parent_[i];
+  }
+  return i;
+}
 
 // Span fill: take a span, extend it left and right along the row while inside() holds, mark
 // it, and queue the runs of inside() pixels directly above and below it.
@@ -89,23 +103,80 @@ std::uint32_t RegionFiller::grow_similar(const ConstPlaneView& y, const ConstPla
   return fill(seed.x, seed.y, y.width, y.height, inside, mark, max_pixels);
 }
 
+namespace {
+
+// First index >= x in [x, w) whose byte is (set ? non-zero : zero), skipping 8 bytes at a
+// time over uniform stretches.
+int scan(const std::uint8_t* row, int x, int w, bool set) noexcept {
+  while (x + 8 <= w) {
+    std::uint64_t word;
+    std::memcpy(&word, row + x, 8);
+    if (set ? word != 0 : word != ~std::uint64_t{0}) break;
+    x += 8;
+  }
+  while (x < w && (row[x] != 0) != set) ++x;
+  return x;
+}
+
+}  // namespace
+
 std::uint32_t RegionFiller::keep_connected(const ConstPlaneView& mask, const ConstPlaneView& seeds,
                                            std::uint8_t min_seed, const PlaneView& out) noexcept {
   overflowed_ = false;
-  for (int row = 0; row < out.height; ++row) std::fill_n(out.row(row), out.width, std::uint8_t{0});
-  auto inside = [&](int x, int row) { return mask.row(row)[x] != 0 && out.row(row)[x] == 0; };
-  auto mark = [&](int x0, int x1, int row) {
-    std::fill(out.row(row) + x0, out.row(row) + x1 + 1, std::uint8_t{255});
-  };
-  std::uint32_t kept = 0;
-  const auto unlimited =
-      static_cast<std::uint32_t>(mask.width) * static_cast<std::uint32_t>(mask.height);
-  for (int row = 0; row < mask.height; ++row) {
-    const std::uint8_t* sr = seeds.row(row);
-    for (int x = 0; x < mask.width; ++x) {
-      if (sr[x] >= min_seed && inside(x, row)) {
-        kept += fill(x, row, mask.width, mask.height, inside, mark, unlimited);
+  const int w = mask.width;
+  const int h = mask.height;
+  // 1. Runs of each row, and whether a seed lies in them. The mask is 0/255 from the
+  //    classifier; any non-zero byte counts as set.
+  std::uint32_t n = 0;
+  for (int y = 0; y < h; ++y) {
+    row_start_[static_cast<std::size_t>(y)] = n;
+    const std::uint8_t* m = mask.row(y);
+    const std::uint8_t* sd = seeds.row(y);
+    int x = 0;
+    while (x < w) {
+      x = scan(m, x, w, true);
+      if (x >= w) break;
+      const int x1 = scan(m, x, w, false);
+      runs_[n] = Run{static_cast<std::int16_t>(x), static_cast<std::int16_t>(x1 - 1)};
+      parent_[n] = n;
+      std::uint8_t best = 0;
+      for (int k = x; k < x1; ++k) best = std::max(best, sd[k]);
+      seeded_[n] = best >= min_seed ? 1 : 0;
+      ++n;
+      x = x1;
+    }
+  }
+  row_start_[static_cast<std::size_t>(h)] = n;
+  // 2. Join runs of neighbouring rows that share a column (4-connectivity).
+  for (int y = 1; y < h; ++y) {
+    std::uint32_t a = row_start_[static_cast<std::size_t>(y - 1)];
+    const std::uint32_t a_end = row_start_[static_cast<std::size_t>(y)];
+    std::uint32_t b = a_end;
+    const std::uint32_t b_end = row_start_[static_cast<std::size_t>(y + 1)];
+    while (a < a_end && b < b_end) {
+      if (runs_[a].x1 >= runs_[b].x0 && runs_[b].x1 >= runs_[a].x0) {
+        const std::uint32_t ra = find(a);
+        const std::uint32_t rb = find(b);
+        if (ra != rb) {
+          parent_[rb] = ra;
+          seeded_[ra] = static_cast<std::uint8_t>(seeded_[ra] | seeded_[rb]);
+        }
       }
+      // Advance whichever run ends first; the other may overlap the next one too.
+      if (runs_[a].x1 < runs_[b].x1) ++a;
+      else ++b;
+    }
+  }
+  // 3. Write out the seeded components.
+  std::uint32_t kept = 0;
+  for (int y = 0; y < h; ++y) {
+    std::uint8_t* o = out.row(y);
+    std::fill_n(o, w, std::uint8_t{0});
+    for (std::uint32_t i = row_start_[static_cast<std::size_t>(y)];
+         i < row_start_[static_cast<std::size_t>(y + 1)]; ++i) {
+      if (!seeded_[find(i)]) continue;
+      std::fill(o + runs_[i].x0, o + runs_[i].x1 + 1, std::uint8_t{255});
+      kept += static_cast<std::uint32_t>(runs_[i].x1 - runs_[i].x0 + 1);
     }
   }
   return kept;

@@ -38,7 +38,10 @@ class RegionFiller {
                              const PlaneView& out) noexcept;
 
   // out = the pixels of mask (non-zero) 4-connected to a pixel where seeds >= min_seed.
-  // out must not alias mask. Returns the number of pixels kept.
+  // out must not alias mask. Returns the number of pixels kept. Done on runs, not pixels:
+  // each row's runs of floor are found with word-wide scans, runs that overlap between
+  // neighbouring rows are joined (union-find), and the components holding a seed are
+  // written out, so the cost is one pass over the mask plus a little per run.
   std::uint32_t keep_connected(const ConstPlaneView& mask, const ConstPlaneView& seeds,
                                std::uint8_t min_seed, const PlaneView& out) noexcept;
 
@@ -53,7 +56,16 @@ class RegionFiller {
   std::uint32_t fill(int sx, int sy, int w, int h, Inside&& inside, Mark&& mark,
                      std::uint32_t max_pixels) noexcept;
 
+  struct Run {
+    std::int16_t x0, x1;  // inclusive
+  };
+  [[nodiscard]] std::uint32_t find(std::uint32_t i) noexcept;
+
   std::vector<Span> stack_;
+  std::vector<Run> runs_;                 // all runs of the image, row by row
+  std::vector<std::uint32_t> row_start_;  // index of each row's first run (+ one past the end)
+  std::vector<std::uint32_t> parent_;     // union-find over runs
+  std::vector<std::uint8_t> seeded_;      // per root: the component holds a seed
   bool overflowed_ = false;
 };
 

@@ -36,5 +36,42 @@ ge_cli_test(RunWithABadRobotFileStopsBeforeStarting 2 "camera\\.width: 641"
 ge_cli_test(ConfigShowPrintsTheDemoRobot 0 "driver: mock" config show)
 ge_cli_test(ConfigSchemaListsKeys 0 "camera\\.width.*pipeline\\.ring_capacity" config schema)
 ge_cli_test(RunProcessesFramesAndSaysWhereTheResultsAre 0
-            "preprocess.*results: .*stats\\.json, .*frame\\.png"
+            "preprocess.*segment.*results: .*stats\\.json, .*frame\\.png, .*floor\\.png"
             run --frames 60 --unpaced --out ${GE_CLI_OUT}/run)
+
+# label and eval on generated images (a fixture writes them first).
+add_executable(ge_make_test_images make_test_images.cpp)
+target_link_libraries(ge_make_test_images PRIVATE ge::opencv_core ge::opencv_imgcodecs ge_warnings)
+set(GE_LABEL_DIR ${CMAKE_CURRENT_BINARY_DIR}/label-data)
+add_test(NAME Cli.MakeLabelTestImages COMMAND ge_make_test_images ${GE_LABEL_DIR})
+set_tests_properties(Cli.MakeLabelTestImages PROPERTIES FIXTURES_SETUP label_images LABELS "app")
+ge_cli_test(LabelWritesAMaskAndOverlayPerImage 0 "labelled 2 images"
+            label ${GE_LABEL_DIR}/images --out ${GE_LABEL_DIR}/pred)
+ge_cli_test(EvalScoresTheLabelledImages 0 "frames +2.*tanimoto_mean +0\\.9"
+            eval --pred ${GE_LABEL_DIR}/pred --gt ${GE_LABEL_DIR}/gt)
+ge_cli_test(LabelNamesACorruptFileAndGoesOn 1 "labelled 1 image.*broken\\.png: cannot decode"
+            label ${GE_LABEL_DIR}/broken.png ${GE_LABEL_DIR}/images/landscape.png --out ${GE_LABEL_DIR}/pred2)
+ge_cli_test(LabelNamesAMissingInput 1 "nowhere\\.png: no such file"
+            label ${GE_LABEL_DIR}/nowhere.png --out ${GE_LABEL_DIR}/pred3)
+ge_cli_test(EvalNamesAMaskOfTheWrongSize 1 "must have its image's size"
+            eval --pred ${GE_LABEL_DIR}/pred --gt ${GE_LABEL_DIR}/gt_wrong_size)
+set_tests_properties(Cli.LabelWritesAMaskAndOverlayPerImage Cli.LabelNamesACorruptFileAndGoesOn
+                     Cli.LabelNamesAMissingInput PROPERTIES FIXTURES_REQUIRED label_images)
+set_tests_properties(Cli.LabelWritesAMaskAndOverlayPerImage PROPERTIES FIXTURES_SETUP label_masks)
+set_tests_properties(Cli.EvalScoresTheLabelledImages Cli.EvalNamesAMaskOfTheWrongSize
+                     PROPERTIES FIXTURES_REQUIRED "label_images;label_masks")
+
+# groundeye sim (issue 3).
+ge_cli_test(SimHelpExplainsItsOptions 0 "scripted path.*--world.*--trials.*--seed.*--out" sim --help)
+ge_cli_test(SimRunsTheDefaultWorldAndSaysWhereTheResultsAre 0
+            "groundeye sim: default, seed 1: 20 frames .* collisions.*cli-out/sim"
+            sim --frames 20 --out ${GE_CLI_OUT}/sim)
+ge_cli_test(SimRunsAScenarioWorld 0 "outdoor-stones, seed 18: 5 frames"
+            sim --world ${CMAKE_SOURCE_DIR}/hal/sim/worlds/outdoor-stones.yaml --frames 5 -q
+            --out ${GE_CLI_OUT}/sim-outdoor)
+ge_cli_test(SimTrialsRunRandomWorlds 0 "random x2 trials, seed 3: 20 frames"
+            sim --trials 2 --seed 3 -q --out ${GE_CLI_OUT}/sim-trials)
+ge_cli_test(SimBadWorldFileIsNamed 2 "bad_world\\.yaml:4:[0-9]+: obstacles\\[0\\]\\.height_mm: -5 is not allowed"
+            sim --world ${CMAKE_SOURCE_DIR}/tests/sim/data/bad_world.yaml)
+ge_cli_test(SimTrialsExcludeAWorld 2 "excludes"
+            sim --trials 2 --world ${CMAKE_SOURCE_DIR}/hal/sim/worlds/default.yaml)

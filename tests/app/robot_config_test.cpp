@@ -22,6 +22,18 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
+// The allowed driver names as the loader lists them ("none, mock, ..."), so these tests
+// keep passing as drivers are added to robot_config.hpp.
+template <std::size_t N>
+std::string names(const std::string_view (&list)[N]) {
+  std::string out;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (i > 0) out += ", ";
+    out += list[i];
+  }
+  return out;
+}
+
 constexpr const char* kSource = "robots/x.yaml";
 
 // A valid minimal robot file; a test replaces one section (or appends sections) and states
@@ -247,8 +259,8 @@ TEST(RobotConfigErrors, DuplicateKeyNamesBothLines) {
 
 TEST(RobotConfigErrors, MissingRequiredKeyNamesItAndWhatIsAllowed) {
   const std::string message = error_of(with_camera("  width: 640\n  height: 480\n"));
-  EXPECT_THAT(message, HasSubstr("robots/x.yaml:3:1: missing key 'camera.driver' (one of: "
-                                 "mock)"));
+  EXPECT_THAT(message, HasSubstr("robots/x.yaml:3:1: missing key 'camera.driver' (one of: " +
+                                 names(kCameraDrivers) + ")"));
 }
 
 TEST(RobotConfigErrors, MissingSectionReportsItsFirstRequiredKey) {
@@ -386,14 +398,14 @@ TEST(RobotConfigErrors, UnknownMotorDriverListsTheAllowedDrivers) {
 
 TEST(RobotConfigErrors, UnknownRangerDriverListsNoneAmongTheAllowed) {
   const std::string message = error_of(with_extra("rangers:\n  driver: hcsr04\n"));
-  EXPECT_THAT(message, HasSubstr("rangers.driver: 'hcsr04' is not allowed: must be one of: "
-                                 "none, mock"));
+  EXPECT_THAT(message, HasSubstr("rangers.driver: 'hcsr04' is not allowed: must be one of: " +
+                                 names(kRangerDrivers)));
 }
 
 TEST(RobotConfigErrors, MiscasedDriverGetsASuggestion) {
   const std::string message = error_of(with_extra("imu:\n  driver: Mock\n"));
-  EXPECT_THAT(message, HasSubstr("imu.driver: 'Mock' is not allowed: must be one of: none, "
-                                 "mock; did you mean 'mock'?"));
+  EXPECT_THAT(message, HasSubstr("imu.driver: 'Mock' is not allowed: must be one of: " +
+                                 names(kImuDrivers) + "; did you mean 'mock'?"));
 }
 
 // --- Working resolution ----------------------------------------------------------------------
@@ -468,7 +480,8 @@ TEST(RobotConfigErrors, RangerNamesMustBeUnique) {
 TEST(RobotConfigErrors, SensorsNeedARangerDriver) {
   const std::string message = error_of(with_extra("rangers:\n  sensors:\n    - name: front\n"));
   EXPECT_THAT(message, HasSubstr("rangers.sensors: 1 sensors are listed but rangers.driver is "
-                                 "'none'; set rangers.driver (none, mock)"));
+                                 "'none'; set rangers.driver (" +
+                                 names(kRangerDrivers) + ")"));
 }
 
 TEST(RobotConfigErrors, RangerDriverNeedsSensors) {

@@ -12,3 +12,13 @@ target_link_libraries(ge_bench_ring PRIVATE ge_core benchmark::benchmark ge_warn
 add_executable(ge_bench_preprocess preprocess_bench.cpp)
 target_link_libraries(ge_bench_preprocess PRIVATE ge_vision benchmark::benchmark ge::opencv_core
                       ge::opencv_imgproc ge_warnings)
+
+add_executable(ge_bench_segmentation segmentation_bench.cpp)
+target_link_libraries(ge_bench_segmentation PRIVATE ge_vision benchmark::benchmark ge::opencv_core
+                      ge::opencv_imgproc ge_warnings)
+
+# The simulator's renderer (issue 3: >= 200 frames/s at 320x240 on one core).
+if(TARGET ge_hal_sim_yaml)
+  add_executable(ge_bench_sim_render sim_render_bench.cpp)
+  target_link_libraries(ge_bench_sim_render PRIVATE ge_hal_sim_yaml benchmark::benchmark ge_warnings)
+endif()

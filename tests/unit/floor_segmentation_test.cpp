@@ -13,6 +13,7 @@
 #include "host/vision/floor_model.hpp"
 #include "host/vision/floor_seeds.hpp"
 #include "host/vision/floor_segmenter.hpp"
+#include "host/vision/ground_projection.hpp"
 #include "host/vision/morphology.hpp"
 #include "host/vision/region_fill.hpp"
 #include "tests/support/alloc_guard.hpp"
@@ -158,7 +159,7 @@ TEST(ClassifyFloor, MatchesTheRuleOnEveryPixel) {
     for (int x = 0; x < 64; ++x) {
       const int sc = m.chroma_score(chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy)));
       const int sl = m.luma_score(luma_bin(y.at(x, yy)));
-      ASSERT_EQ(mask.at(x, yy) == 255, sc >= p.chroma_threshold && sl >= p.luma_threshold);
+      ASSERT_EQ(mask.at(x, yy) == 255, sc >= p.score_threshold && sl >= p.score_threshold);
       ASSERT_EQ(conf.at(x, yy), std::min(sc, sl));
     }
 }
@@ -427,6 +428,59 @@ TEST(FloorSegmenter, SteadyStateFramesMakeNoAllocation) {
           seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
       },
       "FloorSegmenter::segment over 1000 frames");
+}
+
+}  // namespace
+}  // namespace ge::vision
+
+namespace ge::vision {
+namespace {
+
+// ---- ground projection (HMMR eq. 1) against hand-worked pinhole geometry ------------------
+
+TEST(GroundProjection, PointStraightAheadLandsOnTheCentreColumnBelowTheHorizon) {
+  CameraGeometry g;
+  g.fx = g.fy = 200;
+  g.cx = 160;
+  g.cy = 120;
+  g.height_mm = 300;
+  g.pitch_rad = 0.2;
+  const auto p = project_floor_point(g, 1000, 0);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_NEAR(p->x, 160, 1e-9);
+  // The ray to the point is atan(300/1000) below level, i.e. that minus the pitch below the
+  // optical axis: y = cy + fy tan(atan(0.3) - 0.2).
+  EXPECT_NEAR(p->y, 120 + 200 * std::tan(std::atan(0.3) - 0.2), 1e-9);
+}
+
+TEST(GroundProjection, PointToTheLeftAppearsLeftOfCentre) {
+  CameraGeometry g;
+  g.fx = g.fy = 200;
+  g.cx = 160;
+  g.cy = 120;
+  g.pitch_rad = 0.3;
+  const auto p = project_floor_point(g, 1500, 400);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_LT(p->x, 160);
+}
+
+TEST(GroundProjection, PointsBehindTheCameraDoNotProject) {
+  CameraGeometry g;
+  g.fx = g.fy = 200;
+  g.pitch_rad = 0.0;
+  EXPECT_FALSE(project_floor_point(g, -500, 0).has_value());
+}
+
+TEST(GroundProjection, FartherPointsAreHigherInTheImage) {
+  CameraGeometry g;
+  g.fx = g.fy = 200;
+  g.cx = 160;
+  g.cy = 120;
+  g.pitch_rad = 0.25;
+  const auto near = project_floor_point(g, 800, 0);
+  const auto far = project_floor_point(g, 3000, 0);
+  ASSERT_TRUE(near && far);
+  EXPECT_LT(far->y, near->y);
 }
 
 }  // namespace

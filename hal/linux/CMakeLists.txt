@@ -1,0 +1,36 @@
+# hal/linux/: the Linux drivers (README.md). The only folder that includes <linux/...>,
+# <modbus.h> and <gpiod.h>.
+#
+# ge_hal_linux needs only the kernel's uAPI headers and libc, so it builds everywhere,
+# including the cross builds. The drivers on third-party libraries build only where the
+# library is found (the cross builds have no target libmodbus/libgpiod): ge_hal_modbus
+# (ZLAC8015D over libmodbus) and ge_hal_gpiod (libgpiod 1.6 lines).
+add_library(ge_hal_linux STATIC
+  socketcan_bus.cpp
+  odrive_can_protocol.cpp
+  odrive_motor_controller.cpp
+  odrive_sim.cpp
+  zlac8015d_registers.cpp
+  termios_serial_port.cpp
+  witmotion_parser.cpp
+  witmotion_imu.cpp
+  hcsr04_echo_timer.cpp
+  hcsr04_array.cpp
+)
+target_link_libraries(ge_hal_linux PUBLIC ge_hal Threads::Threads PRIVATE ge_warnings)
+
+find_path(GE_MODBUS_INCLUDE_DIR modbus.h PATH_SUFFIXES modbus)
+find_library(GE_MODBUS_LIBRARY modbus)
+if(GE_MODBUS_INCLUDE_DIR AND GE_MODBUS_LIBRARY)
+  add_library(ge_hal_modbus STATIC modbus_rtu_link.cpp zlac_motor_controller.cpp)
+  target_include_directories(ge_hal_modbus SYSTEM PUBLIC ${GE_MODBUS_INCLUDE_DIR})
+  target_link_libraries(ge_hal_modbus PUBLIC ge_hal_linux ${GE_MODBUS_LIBRARY} PRIVATE ge_warnings)
+endif()
+
+find_path(GE_GPIOD_INCLUDE_DIR gpiod.h)
+find_library(GE_GPIOD_LIBRARY gpiod)
+if(GE_GPIOD_INCLUDE_DIR AND GE_GPIOD_LIBRARY)
+  add_library(ge_hal_gpiod STATIC gpiod_line.cpp)
+  target_include_directories(ge_hal_gpiod SYSTEM PUBLIC ${GE_GPIOD_INCLUDE_DIR})
+  target_link_libraries(ge_hal_gpiod PUBLIC ge_hal_linux ${GE_GPIOD_LIBRARY} PRIVATE ge_warnings)
+endif()

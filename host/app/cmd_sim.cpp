@@ -1,0 +1,711 @@
+// `groundeye sim`: the perception pipeline in the simulated world (hal/sim), in lockstep:
+// each frame the scripted path commands the motors, the world steps one camera period
+// (physics, then the clock), the sensors are read and the pipeline is stepped once on this
+// thread (PerceptionPipeline::step_once), so a run is reproducible to the byte from its
+// seed. Writes a report folder: overlay PNGs, a trajectory plot, metrics.json.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "hal/sim/random_world.hpp"
+#include "hal/sim/sim_camera.hpp"
+#include "hal/sim/sim_world.hpp"
+#include "hal/sim/world_file.hpp"
+#include "host/app/commands.hpp"
+#include "host/app/drivers.hpp"
+#include "host/app/perception_pipeline.hpp"
+#include "host/app/robot_config.hpp"
+#include "host/core/clock.hpp"
+
+#ifndef GE_VERSION
+#define GE_VERSION "unknown"
+#endif
+
+namespace ge::app {
+
+namespace {
+
+namespace sim = hal::sim;
+namespace fs = std::filesystem;
+
+constexpr double kPi = 3.14159265358979;
+constexpr const char* kScriptedPathNote =
+    "the robot follows the world's scripted path (or the default straight-turn-straight path): "
+    "no planner exists yet";
+
+struct SimArgs {
+  std::string config;
+  std::string world;
+  std::string out = "out/sim";
+  std::uint32_t trials = 0;
+  std::optional<std::uint64_t> seed;
+  std::uint64_t frames = 0;
+  std::uint32_t overlays = 6;
+  bool quiet = false;
+};
+
+// Lets one pipeline (its pool, stages and statistics) run over many trials, each with its
+// own world and SimCamera: the pipeline holds a Camera& for its whole life.
+class SwitchCamera final : public hal::Camera {
+ public:
+  void set(hal::Camera* camera) noexcept { camera_ = camera; }
+  [[nodiscard]] core::Status start() override { return camera_->start(); }
+  void stop() noexcept override {
+    if (camera_ != nullptr) camera_->stop();
+  }
+  [[nodiscard]] hal::CameraFormat format() const noexcept override { return camera_->format(); }
+  [[nodiscard]] core::Status set_controls(const hal::ExposureControls& c) override {
+    return camera_->set_controls(c);
+  }
+  [[nodiscard]] core::Result<hal::FrameInfo> capture(std::span<std::uint8_t> dst,
+                                                     core::Nanos timeout_ns) noexcept override {
+    if (camera_ == nullptr) {
+      return core::make_error(core::ErrorCode::kStopped, "groundeye sim: no camera between trials");
+    }
+    return camera_->capture(dst, timeout_ns);
+  }
+
+ private:
+  hal::Camera* camera_ = nullptr;
+};
+
+// FNV-1a over everything a run produces that must be reproducible: frames, ground truth,
+// sensor readings, poses. Two runs with one seed give one digest.
+class Digest {
+ public:
+  void add(const void* data, std::size_t n) noexcept {
+    const auto* p = static_cast<const std::uint8_t*>(data);
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ p[i]) * 0x100000001B3ull;
+  }
+  template <class T>
+  void add_value(const T& v) noexcept {
+    add(&v, sizeof v);
+  }
+  [[nodiscard]] std::string hex() const {
+    char buf[20];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
+    return buf;
+  }
+
+ private:
+  std::uint64_t h_ = 0xCBF29CE484222325ull;
+};
+
+// Segmentation scored against ground truth (issue 4's figures): floor = label kFloor, the
+// prediction = the segment stage's floor mask, compared at working resolution.
+struct SegmentationScore {
+  std::uint64_t frames = 0;
+  std::uint64_t pixels = 0, correct = 0;
+  std::uint64_t obstacle = 0, obstacle_called_floor = 0;
+  std::uint64_t floor = 0, floor_called_obstacle = 0;
+  double tanimoto_sum = 0.0;
+  std::uint64_t frames_tanimoto_ge_0_9 = 0;
+
+  void add(const SegmentationScore& o) {
+    frames += o.frames;
+    pixels += o.pixels;
+    correct += o.correct;
+    obstacle += o.obstacle;
+    obstacle_called_floor += o.obstacle_called_floor;
+    floor += o.floor;
+    floor_called_obstacle += o.floor_called_obstacle;
+    tanimoto_sum += o.tanimoto_sum;
+    frames_tanimoto_ge_0_9 += o.frames_tanimoto_ge_0_9;
+  }
+};
+
+void score_frame(const pipeline::FrameRecord& f, const sim::GroundTruth& t, int capture_width,
+                 int factor, SegmentationScore& s) {
+  const vision::ConstPlaneView mask = f.floor_mask();
+  std::uint64_t both = 0, either = 0;
+  for (int y = 0; y < f.working_height(); ++y) {
+    for (int x = 0; x < f.working_width(); ++x) {
+      const std::size_t ti = static_cast<std::size_t>(y * factor + factor / 2) *
+                                 static_cast<std::size_t>(capture_width) +
+                             static_cast<std::size_t>(x * factor + factor / 2);
+      const bool truth_floor = t.labels[ti] == static_cast<std::uint8_t>(sim::Label::kFloor);
+      const bool pred_floor = mask.row(y)[x] != 0;
+      ++s.pixels;
+      if (truth_floor == pred_floor) ++s.correct;
+      if (truth_floor) {
+        ++s.floor;
+        if (!pred_floor) ++s.floor_called_obstacle;
+      } else {
+        ++s.obstacle;
+        if (pred_floor) ++s.obstacle_called_floor;
+      }
+      if (truth_floor && pred_floor) ++both;
+      if (truth_floor || pred_floor) ++either;
+    }
+  }
+  // HMMR eq. 7: Tanimoto index of the floor sets.
+  const double tanimoto =
+      either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
+  ++s.frames;
+  s.tanimoto_sum += tanimoto;
+  if (tanimoto >= 0.9) ++s.frames_tanimoto_ge_0_9;
+}
+
+struct TrajectoryPoint {
+  double x_mm, y_mm, odo_x_mm, odo_y_mm;
+};
+
+struct TrialResult {
+  std::string world;
+  std::uint64_t seed = 0;
+  std::uint64_t frames = 0;  // frames that reached the end of the pipeline
+  std::uint64_t collisions = 0;
+  std::vector<sim::CollisionEvent> events;
+  double distance_mm = 0.0;
+  double odometry_error_mm = 0.0;  // |odometry - truth| at the end (slip shows here)
+  double final_x_mm = 0.0, final_y_mm = 0.0, final_yaw_deg = 0.0;
+  std::uint64_t sonar_valid = 0, sonar_no_echo = 0, imu_samples = 0;
+  SegmentationScore segmentation;
+  std::string digest;
+  std::vector<std::string> images;
+};
+
+cv::Mat frame_bgr(const pipeline::FrameRecord& f, int width, int height) {
+  const cv::Mat yuyv(height, width, CV_8UC2, const_cast<std::uint8_t*>(f.raw.data()));
+  cv::Mat bgr;
+  cv::cvtColor(yuyv, bgr, cv::COLOR_YUV2BGR_YUYV);
+  return bgr;
+}
+
+// Camera frame with the ground-truth floor outlined in green and, when the segmentation
+// had a floor model, the predicted floor tinted blue.
+void write_overlay(const pipeline::FrameRecord& f, const sim::GroundTruth& t, int width, int height,
+                   const std::string& path, const std::string& caption) {
+  cv::Mat bgr = frame_bgr(f, width, height);
+  if (f.floor_valid) {
+    const vision::ConstPlaneView m = f.floor_mask();
+    const cv::Mat small(m.height, m.width, CV_8UC1, const_cast<std::uint8_t*>(m.data),
+                        static_cast<std::size_t>(m.stride));
+    cv::Mat mask;
+    cv::resize(small, mask, bgr.size(), 0, 0, cv::INTER_NEAREST);
+    cv::Mat tint(bgr.size(), CV_8UC3, cv::Scalar(255, 80, 0));
+    cv::Mat blended;
+    cv::addWeighted(bgr, 0.65, tint, 0.35, 0.0, blended);
+    blended.copyTo(bgr, mask);
+  }
+  cv::Mat truth(height, width, CV_8UC1);
+  for (int i = 0; i < width * height; ++i) {
+    truth.data[i] =
+        t.labels[static_cast<std::size_t>(i)] == static_cast<std::uint8_t>(sim::Label::kFloor) ? 255
+                                                                                               : 0;
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(truth, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
+  cv::drawContours(bgr, contours, -1, cv::Scalar(0, 255, 0), std::max(1, width / 320));
+  const double scale = width / 640.0;
+  cv::rectangle(bgr, cv::Point(0, 0), cv::Point(width, static_cast<int>(40 * scale) + 4),
+                cv::Scalar(0, 0, 0), cv::FILLED);
+  cv::putText(bgr, caption, cv::Point(4, static_cast<int>(16 * scale) + 2),
+              cv::FONT_HERSHEY_SIMPLEX, 0.45 * scale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  cv::putText(bgr,
+              f.floor_valid ? "green: true floor outline  blue: predicted floor"
+                            : "green: true floor outline  (no floor model from the segmentation)",
+              cv::Point(4, static_cast<int>(34 * scale) + 2), cv::FONT_HERSHEY_SIMPLEX,
+              0.45 * scale, cv::Scalar(200, 255, 200), 1, cv::LINE_AA);
+  if (!cv::imwrite(path, bgr)) throw std::runtime_error("cannot write " + path);
+}
+
+// Top view: obstacles, the true path (green) and the odometry path (red), collisions.
+void write_trajectory(const sim::SimWorld& world, const std::vector<TrajectoryPoint>& path,
+                      const std::string& file) {
+  double x0 = 1e18, x1 = -1e18, y0 = 1e18, y1 = -1e18;
+  auto grow = [&](double x, double y) {
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
+  for (const sim::Footprint& f : world.scene().footprints()) {
+    const sim::FloorRect& r = f.rect;
+    const double ex =
+        f.circle ? f.radius : std::fabs(r.ux) * r.half_length + std::fabs(r.uy) * r.half_width;
+    const double ey =
+        f.circle ? f.radius : std::fabs(r.uy) * r.half_length + std::fabs(r.ux) * r.half_width;
+    const double cx = f.circle ? f.cx : r.cx, cy = f.circle ? f.cy : r.cy;
+    grow(cx - ex, cy - ey);
+    grow(cx + ex, cy + ey);
+  }
+  for (const TrajectoryPoint& p : path) {
+    grow(p.x_mm, p.y_mm);
+    grow(p.odo_x_mm, p.odo_y_mm);
+  }
+  grow(x0 - 300, y0 - 300);
+  grow(x1 + 300, y1 + 300);
+  constexpr int kSize = 800;
+  const double scale = kSize / std::max(x1 - x0, y1 - y0);
+  const int w = static_cast<int>((x1 - x0) * scale) + 1,
+            h = static_cast<int>((y1 - y0) * scale) + 60;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(245, 245, 245));
+  auto px = [&](double x, double y) {  // world y up on the picture
+    return cv::Point(static_cast<int>((x - x0) * scale), static_cast<int>((y1 - y) * scale) + 60);
+  };
+  auto corners = [&](const sim::FloorRect& r) {
+    std::vector<cv::Point> pts;
+    for (const auto& [su, sw] :
+         {std::pair{1.0f, 1.0f}, {1.0f, -1.0f}, {-1.0f, -1.0f}, {-1.0f, 1.0f}}) {
+      pts.push_back(px(r.cx + su * r.half_length * r.ux - sw * r.half_width * r.uy,
+                       r.cy + su * r.half_length * r.uy + sw * r.half_width * r.ux));
+    }
+    return pts;
+  };
+  for (const sim::FloorRect& r : [&] {
+         std::vector<sim::FloorRect> v;
+         for (const sim::Patch& p : world.scene().patches()) v.push_back(p.rect);
+         return v;
+       }()) {
+    const std::vector<cv::Point> pts = corners(r);
+    cv::polylines(img, pts, true, cv::Scalar(190, 190, 150), 1, cv::LINE_AA);
+  }
+  for (const sim::Footprint& f : world.scene().footprints()) {
+    const sim::Obstacle& o = world.world().obstacles[f.obstacle];
+    const cv::Scalar colour = o.kind == sim::ObstacleKind::kDitch ? cv::Scalar(60, 90, 120)
+                              : o.floor_coloured                  ? cv::Scalar(120, 160, 200)
+                                                                  : cv::Scalar(90, 90, 90);
+    if (f.circle) {
+      cv::circle(img, px(f.cx, f.cy), std::max(1, static_cast<int>(f.radius * scale)), colour,
+                 cv::FILLED, cv::LINE_AA);
+    } else {
+      const sim::FloorRect& r = f.rect;
+      const std::vector<cv::Point> pts = corners(r);
+      cv::fillConvexPoly(img, pts, colour, cv::LINE_AA);
+    }
+  }
+  for (const sim::Obstacle& o : world.world().obstacles) {
+    if (o.kind == sim::ObstacleKind::kBall && o.speed_mm_s > 0) {
+      cv::line(img, px(o.x_mm, o.y_mm), px(o.to_x_mm, o.to_y_mm), cv::Scalar(40, 200, 230), 1,
+               cv::LINE_AA);
+    }
+  }
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    cv::line(img, px(path[i - 1].odo_x_mm, path[i - 1].odo_y_mm),
+             px(path[i].odo_x_mm, path[i].odo_y_mm), cv::Scalar(40, 40, 220), 1, cv::LINE_AA);
+    cv::line(img, px(path[i - 1].x_mm, path[i - 1].y_mm), px(path[i].x_mm, path[i].y_mm),
+             cv::Scalar(30, 160, 30), 2, cv::LINE_AA);
+  }
+  if (!path.empty()) {
+    cv::circle(img, px(path.front().x_mm, path.front().y_mm), 5, cv::Scalar(30, 160, 30),
+               cv::FILLED);
+    const sim::BaseState& b = world.base();
+    const sim::BaseModel& m = world.base_model();
+    const sim::FloorRect r = sim::make_rect(b.x_mm, b.y_mm, b.yaw_rad, m.length_mm, m.width_mm);
+    const std::vector<cv::Point> pts = corners(r);
+    cv::polylines(img, pts, true, cv::Scalar(30, 160, 30), 2, cv::LINE_AA);
+  }
+  for (const sim::CollisionEvent& e : world.collision_events()) {
+    const cv::Point c = px(e.x_mm, e.y_mm);
+    cv::drawMarker(img, c, cv::Scalar(0, 0, 255), cv::MARKER_TILTED_CROSS, 14, 2);
+  }
+  cv::rectangle(img, cv::Point(0, 0), cv::Point(w, 58), cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::putText(img, world.world().name + ": true path (green), odometry from encoders (red)",
+              cv::Point(6, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, "grey: obstacles, blue: floor-coloured, brown: ditch, x: collision; bar 1 m",
+              cv::Point(6, 42), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1,
+              cv::LINE_AA);
+  cv::line(img, cv::Point(w - 10 - static_cast<int>(1000 * scale), 50), cv::Point(w - 10, 50),
+           cv::Scalar(0, 0, 0), 2);
+  if (!cv::imwrite(file, img)) throw std::runtime_error("cannot write " + file);
+}
+
+struct Session {
+  RobotConfig config;
+  sim::BaseModel base;
+  core::ManualClock clock{0};
+  core::MonotonicClock timing;
+  SwitchCamera camera;
+  std::unique_ptr<PerceptionPipeline> pipeline;
+  std::string out;
+  bool quiet = false;
+  bool tty = false;
+};
+
+// One world: frames camera periods (or views view_interval_ns apart), lockstep.
+TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
+                      core::Nanos step_ns, std::uint32_t overlays, const std::string& image_prefix,
+                      bool trajectory, const char* progress_label) {
+  sim::SimWorld sim_world(world, s.base, s.clock);
+  Drivers d = make_drivers(s.config, s.clock, {.pace_camera = true, .sim_world = &sim_world});
+  auto* camera = dynamic_cast<sim::SimCamera*>(d.camera.get());
+  s.camera.set(camera);
+  if (const core::Status st = d.camera->start(); !st.ok()) {
+    throw std::runtime_error(std::string("simulated camera did not start: ") + st.error().message);
+  }
+  const CameraExposure& e = s.config.camera.exposure;
+  (void)d.camera->set_controls(
+      {e.auto_exposure, e.exposure_100us, e.auto_white_balance, e.white_balance_k, e.gain});
+  if (!d.motors->enable().ok()) throw std::runtime_error("simulated motors did not enable");
+
+  const std::vector<sim::PathSegment> path =
+      world.path.empty() ? sim::default_path(s.base.track_width_mm) : world.path;
+  TrialResult r;
+  r.world = world.name;
+  r.seed = world.seed;
+  Digest digest;
+  std::vector<hal::RangeReading> ranges(d.rangers ? d.rangers->count() : 0);
+  std::vector<TrajectoryPoint> trail;
+  trail.reserve(frames + 1);
+  trail.push_back({sim_world.base().x_mm, sim_world.base().y_mm, sim_world.odometry().x_mm,
+                   sim_world.odometry().y_mm});
+  const int width = static_cast<int>(s.config.camera.width),
+            height = static_cast<int>(s.config.camera.height);
+  const int factor = static_cast<int>(s.config.decimation());
+  auto t_print = std::chrono::steady_clock::now();
+  for (std::uint64_t i = 0; i < frames; ++i) {
+    double left = 0, right = 0;
+    sim::path_command(path, sim_world.time_s(), left, right);
+    (void)d.motors->set_velocity({static_cast<std::int32_t>(std::lround(left)),
+                                  static_cast<std::int32_t>(std::lround(right))});
+    const double x_before = sim_world.base().x_mm, y_before = sim_world.base().y_mm;
+    sim_world.step(step_ns);
+    r.distance_mm += std::hypot(sim_world.base().x_mm - x_before, sim_world.base().y_mm - y_before);
+    if (d.rangers && d.rangers->read(ranges).ok()) {
+      for (const hal::RangeReading& rr : ranges) {
+        digest.add_value(rr.range_mm);
+        digest.add_value(rr.status);
+        if (rr.status == hal::RangeStatus::kValid) ++r.sonar_valid;
+        if (rr.status == hal::RangeStatus::kNoEcho) ++r.sonar_no_echo;
+      }
+    }
+    if (d.imu) {
+      if (const core::Result<hal::ImuSample> imu = d.imu->read(); imu.ok()) {
+        ++r.imu_samples;
+        digest.add_value(imu.value().gyro_mrad_s);
+        digest.add_value(imu.value().accel_mm_s2);
+        digest.add_value(imu.value().yaw_mrad);
+      }
+    }
+    if (s.pipeline->step_once()) {
+      const pipeline::FrameRecord* f = s.pipeline->last_frame();
+      const sim::GroundTruth* t = camera->truth(f->info.sequence);
+      ++r.frames;
+      digest.add(f->raw.data(), f->raw.size());
+      if (t != nullptr) {
+        digest.add(t->labels.data(), t->labels.size());
+        digest.add(t->depth_mm.data(), t->depth_mm.size() * sizeof(std::uint16_t));
+        if (f->floor_valid) score_frame(*f, *t, width, factor, r.segmentation);
+        const std::uint64_t k = r.frames - 1;
+        const bool save = overlays > 0 && (k * overlays) / frames != ((k + 1) * overlays) / frames;
+        if (save) {
+          char name[64];
+          std::snprintf(name, sizeof name, "%s%04llu.png", image_prefix.c_str(),
+                        static_cast<unsigned long long>(k));
+          char caption[160];
+          std::snprintf(caption, sizeof caption, "%s  frame %llu  t %.2f s  %s", world.name.c_str(),
+                        static_cast<unsigned long long>(k), sim_world.time_s(),
+                        f->floor_valid ? "" : "(segmentation had no floor model)");
+          write_overlay(*f, *t, width, height, (fs::path(s.out) / name).string(), caption);
+          r.images.push_back(name);
+        }
+      }
+    }
+    trail.push_back({sim_world.base().x_mm, sim_world.base().y_mm, sim_world.odometry().x_mm,
+                     sim_world.odometry().y_mm});
+    if (!s.quiet && progress_label != nullptr) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - t_print > std::chrono::milliseconds(s.tty ? 200 : 2000) || i + 1 == frames) {
+        t_print = now;
+        std::fprintf(stderr, "%sgroundeye sim: %s frame %llu/%llu, t %.1f s, %llu collisions%s",
+                     s.tty ? "\r" : "", progress_label, static_cast<unsigned long long>(i + 1),
+                     static_cast<unsigned long long>(frames), sim_world.time_s(),
+                     static_cast<unsigned long long>(sim_world.collision_count()),
+                     s.tty ? "   " : "\n");
+      }
+    }
+  }
+  if (!s.quiet && progress_label != nullptr && s.tty) std::fprintf(stderr, "\n");
+  stop_motors(d.motors.get());
+  d.camera->stop();
+  s.camera.set(nullptr);
+  const sim::BaseState& b = sim_world.base();
+  digest.add_value(b.x_mm);
+  digest.add_value(b.y_mm);
+  digest.add_value(b.yaw_rad);
+  digest.add_value(b.encoder_counts);
+  r.collisions = sim_world.collision_count();
+  r.events.assign(sim_world.collision_events().begin(), sim_world.collision_events().end());
+  r.final_x_mm = b.x_mm;
+  r.final_y_mm = b.y_mm;
+  r.final_yaw_deg = b.yaw_rad * 180.0 / kPi;
+  r.odometry_error_mm =
+      std::hypot(sim_world.odometry().x_mm - b.x_mm, sim_world.odometry().y_mm - b.y_mm);
+  r.digest = digest.hex();
+  if (trajectory) {
+    write_trajectory(sim_world, trail, (fs::path(s.out) / "trajectory.png").string());
+    r.images.push_back("trajectory.png");
+  }
+  return r;
+}
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      o += buf;
+    } else {
+      o += c;
+    }
+  }
+  return o + "\"";
+}
+
+std::string json_segmentation(const SegmentationScore& s) {
+  auto ratio = [](std::uint64_t a, std::uint64_t b) {
+    return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b);
+  };
+  std::ostringstream j;
+  j.precision(6);
+  j << "{\"pixel_accuracy\": " << ratio(s.correct, s.pixels)
+    << ", \"obstacle_miss_rate\": " << ratio(s.obstacle_called_floor, s.obstacle)
+    << ", \"false_obstacle_rate\": " << ratio(s.floor_called_obstacle, s.floor)
+    << ", \"tanimoto_mean\": "
+    << (s.frames == 0 ? 0.0 : s.tanimoto_sum / static_cast<double>(s.frames))
+    << ", \"frames_tanimoto_ge_0_9\": " << ratio(s.frames_tanimoto_ge_0_9, s.frames)
+    << ", \"frames\": " << s.frames << "}";
+  return j.str();
+}
+
+std::string json_trial(const TrialResult& r, const std::string& indent) {
+  std::ostringstream j;
+  j.precision(8);
+  j << "{\n"
+    << indent << "  \"world\": " << json_string(r.world) << ",\n"
+    << indent << "  \"seed\": " << r.seed << ",\n"
+    << indent << "  \"frames\": " << r.frames << ",\n";
+  if (r.segmentation.frames > 0)
+    j << indent << "  \"segmentation\": " << json_segmentation(r.segmentation) << ",\n";
+  j << indent << "  \"collisions\": " << r.collisions << ",\n"
+    << indent << "  \"collision_events\": [";
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    j << (i ? ", " : "") << "{\"t_s\": " << static_cast<double>(r.events[i].stamp_ns) / 1e9
+      << ", \"obstacle\": " << r.events[i].obstacle << ", \"x_mm\": " << r.events[i].x_mm
+      << ", \"y_mm\": " << r.events[i].y_mm << "}";
+  }
+  j << "],\n"
+    << indent << "  \"distance_mm\": " << r.distance_mm << ",\n"
+    << indent << "  \"final_pose\": {\"x_mm\": " << r.final_x_mm << ", \"y_mm\": " << r.final_y_mm
+    << ", \"yaw_deg\": " << r.final_yaw_deg << "},\n"
+    << indent << "  \"odometry_error_mm\": " << r.odometry_error_mm << ",\n"
+    << indent << "  \"sonar\": {\"valid\": " << r.sonar_valid
+    << ", \"no_echo\": " << r.sonar_no_echo << "},\n"
+    << indent << "  \"imu_samples\": " << r.imu_samples << ",\n"
+    << indent << "  \"digest\": " << json_string(r.digest) << "\n"
+    << indent << "}";
+  return j.str();
+}
+
+void write_metrics(const Session& s, const std::string& world_name, std::uint64_t seed,
+                   const std::vector<TrialResult>& trials, bool trial_mode, double wall_s,
+                   const std::string& path) {
+  std::ostringstream j;
+  j.precision(8);
+  SegmentationScore all;
+  std::uint64_t frames = 0, collisions = 0;
+  Digest digest;
+  for (const TrialResult& r : trials) {
+    all.add(r.segmentation);
+    frames += r.frames;
+    collisions += r.collisions;
+    digest.add(r.digest.data(), r.digest.size());
+  }
+  j << "{\n  \"world\": " << json_string(world_name) << ",\n  \"seed\": " << seed
+    << ",\n  \"version\": " << json_string(GE_VERSION)
+    << ",\n  \"robot\": " << json_string(summary(s.config))
+    << ",\n  \"driving\": " << json_string(kScriptedPathNote) << ",\n  \"frames\": " << frames
+    << ",\n";
+  // A concern the pipeline does not have yet is absent (distance, navigation); segmentation
+  // only when the segment stage produced floor models.
+  if (all.frames > 0) j << "  \"segmentation\": " << json_segmentation(all) << ",\n";
+  j << "  \"timing\": {";
+  bool first = true;
+  for (const core::Stage* st : s.pipeline->runner().stages()) {
+    const core::StageStatsSnapshot snap = st->stats().snapshot();
+    j << (first ? "" : ", ") << json_string(st->name())
+      << ": {\"median_us\": " << static_cast<double>(snap.median_ns) / 1000.0
+      << ", \"p99_us\": " << static_cast<double>(snap.p99_ns) / 1000.0
+      << ", \"frames\": " << snap.frames << "}";
+    first = false;
+  }
+  j << "},\n  \"simulation\": {\"collisions\": " << collisions << ", \"wall_s\": " << wall_s
+    << ", \"frames_per_s\": " << (wall_s > 0 ? static_cast<double>(frames) / wall_s : 0.0)
+    << "},\n";
+  if (trial_mode) {
+    j << "  \"trials\": [\n";
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+      j << "    " << json_trial(trials[i], "    ") << (i + 1 < trials.size() ? ",\n" : "\n");
+    }
+    j << "  ],\n";
+  } else {
+    j << "  \"run\": " << json_trial(trials.front(), "  ") << ",\n";
+  }
+  j << "  \"digest\": " << json_string(digest.hex()) << "\n}\n";
+  std::ofstream f(path);
+  f << j.str();
+  if (!f) throw std::runtime_error("cannot write " + path + ": check that the folder is writable");
+}
+
+int run_sim(const SimArgs& a) {
+  Session s;
+  s.config = load_config(a.config);
+  // The simulator replaces every driver; say so when the robot file named others.
+  std::string replaced;
+  auto use_sim = [&](std::string& driver, const char* what) {
+    if (driver == "none" || driver == "sim") return;
+    replaced += (replaced.empty() ? "" : ", ") + std::string(what) + " " + driver;
+    driver = "sim";
+  };
+  use_sim(s.config.camera.driver, "camera");
+  use_sim(s.config.rangers.driver, "rangers");
+  use_sim(s.config.imu.driver, "imu");
+  use_sim(s.config.motors.driver, "motors");
+  s.base = sim_base_model(s.config);
+  s.out = a.out;
+  s.quiet = a.quiet;
+  s.tty = isatty(STDERR_FILENO) != 0;
+  fs::create_directories(a.out);
+  if (!a.quiet) {
+    if (a.config.empty()) std::fprintf(stderr, "groundeye sim: robot: the built-in demo robot\n");
+    if (!replaced.empty()) {
+      std::fprintf(stderr, "groundeye sim: simulated drivers replace the robot file's (%s)\n",
+                   replaced.c_str());
+    }
+    if (!s.config.camera.intrinsics) {
+      std::fprintf(stderr,
+                   "groundeye sim: the robot file has no camera intrinsics: simulating a 60 "
+                   "degree pinhole\n");
+    }
+    std::fprintf(stderr, "groundeye sim: %s\n", kScriptedPathNote);
+  }
+  s.pipeline = std::make_unique<PerceptionPipeline>(s.config, s.camera, s.clock, s.timing,
+                                                    PipelineOptions{});
+  const core::Nanos period =
+      core::kNanosPerSecond / std::max<std::uint32_t>(s.config.camera.fps, 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<TrialResult> results;
+  std::string world_name;
+  std::uint64_t seed = 0;
+  if (a.trials > 0) {
+    // Lin et al. V.B: random rooms and textures, 10 consecutive views per trial.
+    seed = a.seed.value_or(1);
+    world_name = "random";
+    const sim::TrialOptions opt;
+    const auto interval = static_cast<core::Nanos>(opt.view_interval_s * core::kNanosPerSecond);
+    for (std::uint32_t k = 0; k < a.trials; ++k) {
+      const sim::World w = sim::random_world(seed, k, s.base, opt);
+      char prefix[32];
+      std::snprintf(prefix, sizeof prefix, "trial%03u_view", k);
+      results.push_back(run_world(s, w, opt.views, interval, 1, prefix, false, nullptr));
+      if (!a.quiet) {
+        std::fprintf(stderr, "%sgroundeye sim: trial %u/%u%s", s.tty ? "\r" : "", k + 1, a.trials,
+                     s.tty ? (k + 1 == a.trials ? "\n" : "   ") : "\n");
+      }
+    }
+  } else {
+    sim::World w;
+    try {
+      w = a.world.empty() ? sim::default_world(s.base) : sim::load_world_file(a.world, s.base);
+    } catch (const sim::WorldError& e) {
+      throw ConfigError(e.what());  // a bad input file: exit code 2, like a bad robot file
+    }
+    if (a.seed) w.seed = *a.seed;
+    world_name = w.name;
+    seed = w.seed;
+    const std::uint64_t frames =
+        a.frames > 0 ? a.frames
+                     : static_cast<std::uint64_t>(std::ceil(w.duration_s * core::kNanosPerSecond /
+                                                            static_cast<double>(period)));
+    results.push_back(
+        run_world(s, w, frames, period, a.overlays, "overlay_", true, w.name.c_str()));
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string metrics = (fs::path(a.out) / "metrics.json").string();
+  write_metrics(s, world_name, seed, results, a.trials > 0, wall_s, metrics);
+
+  std::uint64_t frames = 0, collisions = 0;
+  SegmentationScore seg;
+  for (const TrialResult& r : results) {
+    frames += r.frames;
+    collisions += r.collisions;
+    seg.add(r.segmentation);
+  }
+  char seg_text[96] = "segmentation: no floor model";
+  if (seg.frames > 0) {
+    std::snprintf(seg_text, sizeof seg_text, "pixel accuracy %.3f, mean Tanimoto %.3f",
+                  static_cast<double>(seg.correct) / static_cast<double>(seg.pixels),
+                  seg.tanimoto_sum / static_cast<double>(seg.frames));
+  }
+  std::printf(
+      "groundeye sim: %s%s, seed %llu: %llu frames in %.1f s (%.0f frames/s), %llu collisions, %s "
+      "-> %s\n",
+      world_name.c_str(), a.trials > 0 ? (" x" + std::to_string(a.trials) + " trials").c_str() : "",
+      static_cast<unsigned long long>(seed), static_cast<unsigned long long>(frames), wall_s,
+      wall_s > 0 ? static_cast<double>(frames) / wall_s : 0.0,
+      static_cast<unsigned long long>(collisions), seg_text, a.out.c_str());
+  if (frames == 0) {
+    std::fprintf(stderr, "groundeye sim: no frame reached the end of the pipeline\n");
+    return 4;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_sim_command(CLI::App& app) {
+  auto args = std::make_shared<SimArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sim",
+      "Run the perception pipeline in the simulated world (hal/sim), in lockstep: reproducible\n"
+      "to the byte from the seed. Writes to --out: overlay PNGs (camera frame, true floor\n"
+      "outline, predicted floor when the segmentation has a model), trajectory.png and\n"
+      "metrics.json. Until a planner exists the robot follows the world's scripted path\n"
+      "(default: straight, turn left on the spot, straight). Scenario worlds are in\n"
+      "hal/sim/worlds/.");
+  cmd->add_option(
+         "-c,--config", args->config,
+         "Robot file (YAML): geometry, camera and sensors; its drivers are replaced by the "
+         "simulated ones. Default: the built-in demo robot.")
+      ->check(CLI::ExistingFile);
+  CLI::Option* world = cmd->add_option("-w,--world", args->world,
+                                       "World file (YAML). Default: the built-in default world.");
+  world->check(CLI::ExistingFile);
+  CLI::Option* trials = cmd->add_option(
+      "--trials", args->trials,
+      "Run N random worlds (rooms, textures, obstacles, paths; 10 views each, as Lin et al. "
+      "V.B) instead of one world.");
+  trials->excludes(world);
+  cmd->add_option("--seed", args->seed,
+                  "Seed: of the random trials (default 1), or replaces the world file's seed.");
+  cmd->add_option("-n,--frames", args->frames,
+                  "Frames to run (default: the world's duration_s at camera.fps).");
+  cmd->add_option("--overlays", args->overlays, "Overlay PNGs to write, spread over the run.")
+      ->capture_default_str();
+  cmd->add_option("-o,--out", args->out, "Report folder.")->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "Print only the summary line.");
+  return {cmd, [args] { return run_sim(*args); }};
+}
+
+}  // namespace ge::app

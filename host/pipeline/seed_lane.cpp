@@ -1,0 +1,61 @@
+#include "host/pipeline/seed_lane.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace ge::pipeline {
+
+SeedLane::SeedLane(SeedLaneConfig config) : config_(std::move(config)) {
+  std::vector<std::size_t> order(config_.rangers.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::abs(config_.rangers[a].yaw_rad) < std::abs(config_.rangers[b].yaw_rad);
+  });
+  if (order.size() > 2) order.resize(2);
+  forward_ = order;
+}
+
+SeedState SeedLane::compute(std::span<const hal::RangeReading> ranges, const hal::ImuSample* imu,
+                            std::span<const vision::ImagePoint> ground_points,
+                            core::Nanos stamp_ns) const noexcept {
+  SeedState s;
+  s.stamp_ns = stamp_ns;
+  for (std::size_t i = 0; i < ranges.size() && i < config_.rangers.size(); ++i) {
+    const hal::RangeReading& r = ranges[i];
+    if ((r.status == hal::RangeStatus::kValid && r.range_mm < config_.safe_distance_mm) ||
+        r.status == hal::RangeStatus::kTooClose) {
+      s.obstacle_close = true;
+    }
+  }
+  if (config_.camera && forward_.size() == 2 && ranges.size() >= config_.rangers.size()) {
+    vision::CameraGeometry g = *config_.camera;
+    if (imu != nullptr && imu->attitude_valid) {
+      g.pitch_rad += static_cast<double>(imu->pitch_mrad) / 1000.0;
+      g.roll_rad += static_cast<double>(imu->roll_mrad) / 1000.0;
+    }
+    std::optional<vision::ImagePointF> pts[2];
+    bool usable = true;
+    for (int k = 0; k < 2; ++k) {
+      const RangerPlacement& p = config_.rangers[forward_[static_cast<std::size_t>(k)]];
+      const hal::RangeReading& r = ranges[forward_[static_cast<std::size_t>(k)]];
+      double range_mm = 0;
+      if (r.status == hal::RangeStatus::kValid) range_mm = r.range_mm;
+      else if (r.status == hal::RangeStatus::kNoEcho) range_mm = p.max_mm;
+      else usable = false;  // faulty or not yet measured: no base line this time
+      pts[k] = project_floor_point(g, p.x_mm + range_mm * std::cos(p.yaw_rad),
+                                   p.y_mm + range_mm * std::sin(p.yaw_rad));
+      if (!pts[k]) usable = false;
+    }
+    if (usable && std::abs(pts[0]->x - pts[1]->x) >= 1.0) {
+      s.has_base_line = true;
+      s.base_line = vision::BaseLine{vision::to_q4(*pts[0]), vision::to_q4(*pts[1])};
+    }
+  }
+  const std::size_t n = std::min(ground_points.size(), SeedState::kMaxGroundPoints);
+  std::copy_n(ground_points.begin(), n, s.ground_points.begin());
+  s.ground_point_count = static_cast<std::uint32_t>(n);
+  return s;
+}
+
+}  // namespace ge::pipeline

@@ -1,0 +1,52 @@
+#pragma once
+// The sensor side of the seed step: turns ranger readings and the IMU's attitude into a
+// SeedState for the segmentation stage (segment_stage.hpp).
+//   - HMMR eq. 1: each of the two most forward-looking rangers gives an obstacle base point
+//     on the floor at its range (its maximum range when there is no echo: "in the absence of
+//     any obstacles, the sonar sensors return the maximum range"), projected into the image
+//     with the camera's mounting and the IMU's roll and pitch; the line through the two is
+//     the eq. 2 base line.
+//   - Yu et al. Fig. 6: the safe region in front of the robot is used only while no ranger
+//     sees an obstacle closer than safe_distance_mm.
+// Runs at sensor rate on the sensor lane (or in the simulator's lockstep loop), never on the
+// frame path; a handful of points per call.
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "hal/imu.hpp"
+#include "hal/range_sensor.hpp"
+#include "host/pipeline/segment_stage.hpp"
+#include "host/vision/ground_projection.hpp"
+
+namespace ge::pipeline {
+
+struct RangerPlacement {
+  double x_mm = 0, y_mm = 0, yaw_rad = 0;
+  std::uint32_t max_mm = 4500;
+};
+
+struct SeedLaneConfig {
+  // Camera at the working resolution (intrinsics scaled); empty: uncalibrated, no base line.
+  std::optional<vision::CameraGeometry> camera;
+  std::vector<RangerPlacement> rangers;
+  std::uint32_t safe_distance_mm = 600;
+};
+
+class SeedLane {
+ public:
+  explicit SeedLane(SeedLaneConfig config);
+
+  // ranges: one reading per configured ranger (fewer: the rest count as absent).
+  // imu: the latest sample, or null. ground_points: from the motion lane (may be empty).
+  [[nodiscard]] SeedState compute(std::span<const hal::RangeReading> ranges, const hal::ImuSample* imu,
+                                  std::span<const vision::ImagePoint> ground_points,
+                                  core::Nanos stamp_ns) const noexcept;
+
+ private:
+  SeedLaneConfig config_;
+  std::vector<std::size_t> forward_;  // indices of the (up to) two most forward rangers
+};
+
+}  // namespace ge::pipeline

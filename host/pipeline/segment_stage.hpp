@@ -1,0 +1,56 @@
+#pragma once
+// Segmentation stage: finds the floor in each preprocessed frame (vision::FloorSegmenter)
+// and writes the floor mask and per-pixel floor confidence into the frame record.
+//
+// Seeds come from the latest sensor state (a latest-value channel written by the sensor
+// lane: ranges, attitude, ground feature points), read without blocking; when there is none
+// the stage seeds from the safe region alone. Input and output are SPSC rings of handles;
+// when the output is full the frame is dropped (released and counted).
+
+#include <array>
+#include <cstdint>
+
+#include "host/core/frame_pool.hpp"
+#include "host/core/latest_value.hpp"
+#include "host/core/spsc_ring.hpp"
+#include "host/core/stage.hpp"
+#include "host/pipeline/frame_record.hpp"
+#include "host/vision/floor_segmenter.hpp"
+
+namespace ge::pipeline {
+
+// What the sensor lane publishes for the seed step, already in image coordinates of the
+// working resolution (the lane owns the camera model; see vision/ground_projection.hpp).
+struct SeedState {
+  static constexpr std::size_t kMaxGroundPoints = 64;
+  bool obstacle_close = false;           // a ranger sees something inside the safe distance
+  bool has_base_line = false;            // two sonar base points projected (HMMR eq. 1)
+  vision::BaseLine base_line{};
+  std::uint32_t ground_point_count = 0;  // ground feature points (motion lane)
+  std::array<vision::ImagePoint, kMaxGroundPoints> ground_points{};
+  core::Nanos stamp_ns = 0;
+};
+
+class SegmentStage final : public core::Stage {
+ public:
+  SegmentStage(const FrameGeometry& geometry, core::FramePool<FrameRecord>& pool,
+               core::SpscRing<core::FrameHandle>& in, core::SpscRing<core::FrameHandle>& out,
+               const core::LatestValue<SeedState>* seeds,
+               const vision::SegmenterParams& params = {});
+
+  [[nodiscard]] core::StepResult step() noexcept override;
+
+  [[nodiscard]] std::uint64_t frames_without_model() const noexcept { return no_model_; }
+
+ private:
+  core::FramePool<FrameRecord>& pool_;
+  core::SpscRing<core::FrameHandle>& in_;
+  core::SpscRing<core::FrameHandle>& out_;
+  const core::LatestValue<SeedState>* seeds_;
+  std::uint64_t seed_cursor_ = 0;
+  core::LatestValue<SeedState>::Read seed_read_{};
+  vision::FloorSegmenter segmenter_;
+  std::uint64_t no_model_ = 0;
+};
+
+}  // namespace ge::pipeline

@@ -1,0 +1,279 @@
+#!/usr/bin/env python3
+"""Generates proto/generated/messages.hpp and proto/groundeye.dbc from proto/schema/groundeye.msg.
+
+Usage: generate.py            write the generated files
+       generate.py --check    exit 1 (and say which) when a checked-in file differs
+
+The generated files are checked in so that neither the host nor the firmware build needs
+Python; the `proto_generated_current` test runs --check so they cannot go stale.
+"""
+import pathlib
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SCHEMA = ROOT / "schema" / "groundeye.msg"
+HPP = ROOT / "generated" / "messages.hpp"
+DBC = ROOT / "groundeye.dbc"
+
+SIZES = {"u8": 1, "i8": 1, "u16": 2, "i16": 2, "u32": 4, "i32": 4}
+CTYPES = {"u8": "std::uint8_t", "i8": "std::int8_t", "u16": "std::uint16_t",
+          "i16": "std::int16_t", "u32": "std::uint32_t", "i32": "std::int32_t"}
+
+
+class Field:
+    def __init__(self, kind, name, unit, offset):
+        self.kind, self.name, self.unit, self.offset = kind, name, unit, offset
+
+
+class Group:
+    def __init__(self, entry_type, name, count):
+        self.entry_type, self.name, self.count = entry_type, name, count
+        self.fields = []
+        self.offset = 0
+        self.entry_size = 0
+
+
+class Message:
+    def __init__(self, name, type_id, can_id, sender):
+        self.name, self.type_id, self.can_id, self.sender = name, type_id, can_id, sender
+        self.items = []
+        self.size = 0
+
+
+def fail(lineno, text):
+    sys.exit(f"{SCHEMA}:{lineno}: {text}")
+
+
+def parse():
+    messages, msg, group = [], None, None
+    for lineno, raw in enumerate(SCHEMA.read_text().splitlines(), 1):
+        tokens = raw.split("#", 1)[0].split()
+        if not tokens:
+            continue
+        if tokens[0] == "message":
+            if msg or len(tokens) != 5:
+                fail(lineno, "expected: message <Name> <type id> <CAN id> <sender>")
+            if tokens[4] not in ("host", "mcu", "both"):
+                fail(lineno, f"sender must be host, mcu or both, not {tokens[4]}")
+            msg = Message(tokens[1], int(tokens[2], 0), int(tokens[3], 0), tokens[4])
+        elif tokens[0] == "group":
+            if not msg or group or len(tokens) != 4:
+                fail(lineno, "expected inside a message: group <EntryType> <name> <count>")
+            group = Group(tokens[1], tokens[2], int(tokens[3]))
+        elif tokens[0] == "end":
+            if group:
+                group.entry_size = sum(SIZES[f.kind] for f in group.fields)
+                if group.entry_size % 4:
+                    fail(lineno, f"group {group.name}: entry size {group.entry_size} not a multiple of 4")
+                group.offset = msg.size
+                msg.size += group.entry_size * group.count
+                msg.items.append(group)
+                group = None
+            elif msg:
+                if msg.size % 4:
+                    fail(lineno, f"{msg.name}: payload {msg.size} bytes is not a multiple of 4")
+                messages.append(msg)
+                msg = None
+            else:
+                fail(lineno, "end without message")
+        elif tokens[0] in SIZES:
+            if not msg:
+                fail(lineno, "field outside a message")
+            unit = tokens[2] if len(tokens) > 2 else ""
+            size = SIZES[tokens[0]]
+            if group:
+                off = sum(SIZES[f.kind] for f in group.fields)
+                if off % size:
+                    fail(lineno, f"{tokens[1]} at entry offset {off} is not {size}-aligned")
+                group.fields.append(Field(tokens[0], tokens[1], unit, off))
+            else:
+                if msg.size % size:
+                    fail(lineno, f"{tokens[1]} at offset {msg.size} is not {size}-aligned")
+                msg.items.append(Field(tokens[0], tokens[1], unit, msg.size))
+                msg.size += size
+        else:
+            fail(lineno, f"unknown keyword {tokens[0]}")
+    if msg:
+        sys.exit(f"{SCHEMA}: message {msg.name} has no end")
+    ids = [m.type_id for m in messages]
+    if len(set(ids)) != len(ids):
+        sys.exit(f"{SCHEMA}: duplicate type id")
+    can_ids = [m.can_id + k for m in messages for k in range(frames(m))]
+    if len(set(can_ids)) != len(can_ids) or max(can_ids) > 0x7FF:
+        sys.exit(f"{SCHEMA}: CAN IDs overlap or exceed 11 bits")
+    return messages
+
+
+def frames(m):
+    return (m.size + 7) // 8
+
+
+def snake(name):
+    out = ""
+    for i, c in enumerate(name):
+        if c.isupper() and i:
+            out += "_"
+        out += c.lower()
+    return out
+
+
+def put(kind, expr, offset):
+    size = SIZES[kind]
+    return f"put_le<{CTYPES[kind]}>(out.subspan<{offset}, {size}>(), {expr});"
+
+
+def get(kind, expr, offset):
+    size = SIZES[kind]
+    return f"{expr} = get_le<{CTYPES[kind]}>(in.subspan<{offset}, {size}>());"
+
+
+def gen_hpp(messages):
+    o = []
+    w = o.append
+    w("#pragma once")
+    w("// clang-format off")
+    w("// GENERATED by proto/tools/generate.py from proto/schema/groundeye.msg. Do not edit:")
+    w("// change the schema and run the generator.")
+    w("")
+    w("#include <array>")
+    w("#include <cstddef>")
+    w("#include <cstdint>")
+    w("#include <span>")
+    w("")
+    w('#include "proto/byte_order.hpp"')
+    w("")
+    w("namespace ge::proto {")
+    w("")
+    w("enum class MessageType : std::uint8_t {")
+    for m in messages:
+        w(f"  k{m.name} = 0x{m.type_id:02X},")
+    w("};")
+    w("")
+    w("enum class Sender : std::uint8_t { kHost, kMcu, kBoth };")
+    w("")
+    w("struct MessageInfo {")
+    w("  MessageType type;")
+    w("  const char* name;")
+    w("  std::size_t payload_size;")
+    w("  std::uint16_t can_base_id;  // frame k of the message on can_base_id + k")
+    w("  std::uint8_t can_frames;")
+    w("  Sender sender;")
+    w("};")
+    w("")
+    w(f"inline constexpr std::array<MessageInfo, {len(messages)}> kMessageTable{{{{")
+    for m in messages:
+        w(f'    {{MessageType::k{m.name}, "{m.name}", {m.size}, 0x{m.can_id:03X}, {frames(m)}, '
+          f"Sender::k{m.sender.capitalize()}}},")
+    w("}};")
+    w("")
+    w(f"inline constexpr std::size_t kMaxPayloadSize = {max(m.size for m in messages)};")
+    w("")
+    for m in messages:
+        for it in m.items:
+            if isinstance(it, Group):
+                w(f"struct {it.entry_type} {{")
+                for f in it.fields:
+                    w(f"  {CTYPES[f.kind]} {f.name} = 0;")
+                w("  friend constexpr bool operator==(const "
+                  f"{it.entry_type}&, const {it.entry_type}&) = default;")
+                w("};")
+                w("")
+        w(f"struct {m.name} {{")
+        w(f"  static constexpr MessageType kType = MessageType::k{m.name};")
+        w(f"  static constexpr std::size_t kPayloadSize = {m.size};")
+        for it in m.items:
+            if isinstance(it, Group):
+                w(f"  std::array<{it.entry_type}, {it.count}> {it.name}{{}};")
+            else:
+                w(f"  {CTYPES[it.kind]} {it.name} = 0;")
+        w(f"  friend constexpr bool operator==(const {m.name}&, const {m.name}&) = default;")
+        w("};")
+        w("")
+        w(f"constexpr void encode(const {m.name}& m, std::span<std::uint8_t, {m.size}> out) noexcept {{")
+        for it in m.items:
+            if isinstance(it, Group):
+                w(f"  for (std::size_t i = 0; i < {it.count}; ++i) {{")
+                w(f"    const auto e = out.subspan({it.offset} + i * {it.entry_size}).first<{it.entry_size}>();")
+                for f in it.fields:
+                    w(f"    put_le<{CTYPES[f.kind]}>(e.subspan<{f.offset}, {SIZES[f.kind]}>(), m.{it.name}[i].{f.name});")
+                w("  }")
+            else:
+                w("  " + put(it.kind, f"m.{it.name}", it.offset))
+        w("}")
+        w("")
+        w(f"constexpr void decode(std::span<const std::uint8_t, {m.size}> in, {m.name}& m) noexcept {{")
+        for it in m.items:
+            if isinstance(it, Group):
+                w(f"  for (std::size_t i = 0; i < {it.count}; ++i) {{")
+                w(f"    const auto e = in.subspan({it.offset} + i * {it.entry_size}).first<{it.entry_size}>();")
+                for f in it.fields:
+                    w(f"    m.{it.name}[i].{f.name} = get_le<{CTYPES[f.kind]}>(e.subspan<{f.offset}, {SIZES[f.kind]}>());")
+                w("  }")
+            else:
+                w("  " + get(it.kind, f"m.{it.name}", it.offset))
+        w("}")
+        w("")
+    w("}  // namespace ge::proto")
+    w("// clang-format on")
+    return "\n".join(o) + "\n"
+
+
+def gen_dbc(messages):
+    o = []
+    w = o.append
+    w('VERSION "groundeye-proto"')
+    w("")
+    w("NS_ :")
+    w("")
+    w("BS_:")
+    w("")
+    w("BU_: HOST MCU")
+    w("")
+    senders = {"host": "HOST", "mcu": "MCU", "both": "Vector__XXX"}
+    receivers = {"host": "MCU", "mcu": "HOST", "both": "HOST,MCU"}
+    comments = []
+    for m in messages:
+        flat = []
+        for it in m.items:
+            if isinstance(it, Group):
+                for i in range(it.count):
+                    for f in it.fields:
+                        flat.append((f"{it.name}{i}_{f.name}", f.kind, f.unit,
+                                     it.offset + i * it.entry_size + f.offset))
+            else:
+                flat.append((it.name, it.kind, it.unit, it.offset))
+        for k in range(frames(m)):
+            dlc = min(8, m.size - 8 * k)
+            name = m.name if frames(m) == 1 else f"{m.name}_{k}"
+            w(f"BO_ {m.can_id + k} {name}: {dlc} {senders[m.sender]}")
+            for sname, kind, unit, off in flat:
+                if 8 * k <= off < 8 * k + 8:
+                    bits = SIZES[kind] * 8
+                    signed = kind.startswith("i")
+                    lo, hi = (-(1 << (bits - 1)), (1 << (bits - 1)) - 1) if signed else (0, (1 << bits) - 1)
+                    w(f' SG_ {sname} : {(off - 8 * k) * 8}|{bits}@1{"-" if signed else "+"} (1,0) '
+                      f'[{lo}|{hi}] "{unit}" {receivers[m.sender]}')
+            w("")
+            comments.append(f'CM_ BO_ {m.can_id + k} "{m.name} (type 0x{m.type_id:02X}) frame {k + 1} '
+                            f'of {frames(m)}: payload bytes {8 * k}..{8 * k + dlc - 1}";')
+    o.extend(comments)
+    return "\n".join(o) + "\n"
+
+
+def main():
+    messages = parse()
+    outputs = {HPP: gen_hpp(messages), DBC: gen_dbc(messages)}
+    if "--check" in sys.argv[1:]:
+        stale = [str(p) for p, text in outputs.items() if not p.exists() or p.read_text() != text]
+        if stale:
+            print("stale generated files (run proto/tools/generate.py): " + ", ".join(stale))
+            return 1
+        print("generated files match the schema")
+        return 0
+    for p, text in outputs.items():
+        p.write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,115 @@
+// The floor segmentation of one frame against the OpenCV way of the same work, in the same
+// run (issue 4): cvtColor to HSV, calcHist of the seed region, calcBackProject, threshold,
+// morphologyEx open and close, floodFill from a seed. Both on one thread, at 320x240 and
+// 640x480, on the same synthetic scene (textured floor, wall, box, tape strip).
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <vector>
+
+#include "host/vision/floor_segmenter.hpp"
+
+namespace {
+
+struct Scene {
+  int w, h;
+  std::vector<std::uint8_t> y, u, v;
+  cv::Mat bgr;
+};
+
+Scene make_scene(int w, int h) {
+  Scene s{w, h, {}, {}, {}, cv::Mat(h, w, CV_8UC3)};
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  s.y.resize(n);
+  s.u.resize(n);
+  s.v.resize(n);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> noise(-8, 8);
+  for (int yy = 0; yy < h; ++yy) {
+    for (int x = 0; x < w; ++x) {
+      int Y = 130 + noise(rng), U = 112, V = 146;
+      if (yy < h * 2 / 5) {
+        Y = 215;
+        U = V = 128;
+      } else if (x > w / 2 && x < w * 3 / 4 && yy > h / 2 && yy < h * 3 / 4) {
+        Y = 80 + noise(rng);
+        U = 170;
+        V = 110;
+      } else if (yy > h * 3 / 5 && yy < h * 3 / 5 + h / 40) {
+        Y = 22;
+        U = V = 128;
+      }
+      const std::size_t i = static_cast<std::size_t>(yy) * w + x;
+      s.y[i] = static_cast<std::uint8_t>(std::clamp(Y, 0, 255));
+      s.u[i] = static_cast<std::uint8_t>(U);
+      s.v[i] = static_cast<std::uint8_t>(V);
+      const double c = 1.164 * (s.y[i] - 16), d = U - 128, e = V - 128;
+      s.bgr.at<cv::Vec3b>(yy, x) =
+          cv::Vec3b(cv::saturate_cast<std::uint8_t>(c + 2.018 * d),
+                    cv::saturate_cast<std::uint8_t>(c - 0.391 * d - 0.813 * e),
+                    cv::saturate_cast<std::uint8_t>(c + 1.596 * e));
+    }
+  }
+  return s;
+}
+
+void BM_Segment_Groundeye(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const Scene s = make_scene(w, h);
+  ge::vision::FloorSegmenter seg(w, h);
+  std::vector<std::uint8_t> mask(s.y.size()), conf(s.y.size());
+  const ge::vision::ConstPlaneView y(s.y.data(), w, h, w), u(s.u.data(), w, h, w),
+      v(s.v.data(), w, h, w);
+  const ge::vision::PlaneView m{mask.data(), w, h, w}, c{conf.data(), w, h, w};
+  const ge::vision::ImagePoint pts[] = {{w / 8, h * 3 / 5 + 2}};
+  ge::vision::SeedInputs in;
+  in.ground_points = pts;
+  for (auto _ : state) {
+    seg.segment(y, u, v, in, m, c);
+    benchmark::DoNotOptimize(mask.data());
+  }
+}
+
+void BM_Segment_OpenCV(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const Scene s = make_scene(w, h);
+  cv::Mat hsv, back, mask, hist;
+  // The same seed region as groundeye's default safe region (bottom 20%, middle 60%).
+  cv::Mat seed = cv::Mat::zeros(h, w, CV_8U);
+  seed(cv::Rect(w / 5, h * 4 / 5, w * 3 / 5, h / 5)).setTo(255);
+  const int channels[] = {0, 2};
+  const int bins[] = {30, 32};
+  const float hrange[] = {0, 180}, vrange[] = {0, 256};
+  const float* ranges[] = {hrange, vrange};
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
+  for (auto _ : state) {
+    cv::cvtColor(s.bgr, hsv, cv::COLOR_BGR2HSV);
+    cv::calcHist(&hsv, 1, channels, seed, hist, 2, bins, ranges);
+    cv::normalize(hist, hist, 0, 255, cv::NORM_MINMAX);
+    cv::calcBackProject(&hsv, 1, channels, hist, back, ranges);
+    cv::threshold(back, mask, 24, 255, cv::THRESH_BINARY);
+    cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
+    cv::floodFill(mask, cv::Point(w / 2, h - 1), 128);
+    benchmark::DoNotOptimize(mask.data);
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_Segment_Groundeye)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Segment_OpenCV)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMicrosecond);
+
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,38 @@
+# Firmware tier: proto/ and firmware/core on the host, against models of the peripherals
+# (firmware/virtual/sim_peripherals.hpp). The same sources build for the MCU image.
+add_executable(ge_firmware_tests
+  dbc_test.cpp
+  imu_test.cpp
+  node_test.cpp
+  proto_codec_test.cpp
+  ranger_scheduler_test.cpp
+  speed_loop_test.cpp
+)
+target_link_libraries(ge_firmware_tests PRIVATE ge_firmware_sim ge_proto ge_alloc_guard gtest_main
+                      ge_warnings)
+target_compile_definitions(ge_firmware_tests PRIVATE
+                           GE_PROTO_DBC_PATH="${CMAKE_SOURCE_DIR}/proto/groundeye.dbc")
+gtest_discover_tests(ge_firmware_tests PROPERTIES LABELS "firmware" DISCOVERY_MODE PRE_TEST)
+
+# The checked-in generated files must match the schema.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME proto_generated_current
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/proto/tools/generate.py --check)
+  set_tests_properties(proto_generated_current PROPERTIES LABELS "firmware")
+endif()
+
+# The host's MCU link driver against the node: lockstep, and the virtual MCU over a pty.
+add_executable(ge_mcu_link_tests mcu_link_test.cpp)
+target_link_libraries(ge_mcu_link_tests PRIVATE ge_hal_mcu ge_hal_mock ge_firmware_sim gtest_main
+                      ge_warnings util)
+# Cross builds run the tests under qemu-user, which does not follow exec() into a second
+# foreign binary: there the pty bench skips (the lockstep tests still run).
+if(CMAKE_CROSSCOMPILING)
+  target_compile_definitions(ge_mcu_link_tests PRIVATE GE_VIRTUAL_MCU_PATH="")
+else()
+  target_compile_definitions(ge_mcu_link_tests PRIVATE
+                             GE_VIRTUAL_MCU_PATH="$<TARGET_FILE:ge_virtual_mcu>")
+endif()
+add_dependencies(ge_mcu_link_tests ge_virtual_mcu)
+gtest_discover_tests(ge_mcu_link_tests PROPERTIES LABELS "firmware" DISCOVERY_MODE PRE_TEST)

@@ -1,0 +1,268 @@
+// The host's MCU link driver (hal/mcu) against the real node logic: in lockstep over a
+// MockSerialPort, and against the virtual MCU program over a pseudo-terminal.
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cerrno>
+#include <ctime>
+
+#include "firmware/core/node.hpp"
+#include "firmware/virtual/sim_peripherals.hpp"
+#include "hal/mcu/mcu_link.hpp"
+#include "hal/mock/mock_serial_port.hpp"
+
+namespace ge::hal::mcu {
+namespace {
+
+using firmware::Side;
+
+class McuLinkLockstepTest : public ::testing::Test {
+ protected:
+  McuLinkLockstepTest() {
+    rangers_.set_distance_mm(0, 900);
+    node_.start();
+  }
+  // Advances both clocks by 250 us steps, moving bytes both ways, for ms milliseconds.
+  void run_ms(int ms, bool host_services = true) {
+    for (int i = 0; i < ms * 4; ++i) {
+      clock_.advance(250 * core::kNanosPerMicro);
+      mcu_clock_.advance_us(250);
+      drive_.step(250e-6);
+      imu_.set_state(0.1, 0.0, 0.0, 0.0, 0.0);
+      std::array<std::uint8_t, 512> buf{};
+      const std::size_t n = port_.take_written(buf);
+      ASSERT_TRUE(mcu_link_.push_rx(std::span<const std::uint8_t>(buf.data(), n)));
+      node_.poll();
+      const std::size_t m = mcu_link_.take_tx(buf);
+      ASSERT_TRUE(port_.inject(std::span<const std::uint8_t>(buf.data(), m)).ok());
+      if (host_services) link_.service();
+    }
+  }
+  void connect() {
+    ASSERT_TRUE(link_.begin_connect().ok());
+    run_ms(5);
+    ASSERT_TRUE(link_.connected());
+  }
+
+  core::ManualClock clock_;
+  mock::MockSerialPort port_{8192};
+  McuLink link_{port_, clock_};
+  firmware::sim::SimClock mcu_clock_;
+  firmware::sim::SimByteLink mcu_link_;
+  firmware::sim::SimRangers rangers_{mcu_clock_};
+  firmware::sim::SimMpu6050 imu_;
+  firmware::sim::SimDrive drive_;
+  firmware::sim::SimInput estop_;
+  firmware::Node node_{firmware::NodePeripherals{mcu_clock_, mcu_link_, rangers_, rangers_, imu_,
+                                                 drive_, drive_, estop_},
+                       firmware::BoardInfo{}};
+};
+
+TEST_F(McuLinkLockstepTest, ConnectsDrivesAndReadsAllThreeFaces) {
+  connect();
+  ASSERT_TRUE(link_.motors().enable().ok());
+  for (int i = 0; i < 50; ++i) {
+    ASSERT_TRUE(link_.motors().set_velocity({300, -300}).ok());
+    run_ms(10);
+  }
+  auto st = link_.motors().state();
+  ASSERT_TRUE(st.ok());
+  EXPECT_TRUE(st->enabled);
+  EXPECT_NEAR(st->velocity_mm_s[0], 300, 25);
+  EXPECT_NEAR(st->velocity_mm_s[1], -300, 25);
+  std::array<RangeReading, 4> r{};
+  ASSERT_EQ(link_.ranges().count(), 4u);
+  ASSERT_TRUE(link_.ranges().read(r).ok());
+  EXPECT_EQ(r[0].status, RangeStatus::kValid);
+  EXPECT_NEAR(r[0].range_mm, 900, 2);
+  auto imu = link_.imu().read();
+  ASSERT_TRUE(imu.ok());
+  EXPECT_TRUE(imu->attitude_valid);
+  EXPECT_NEAR(imu->roll_mrad, 100, 5);
+  EXPECT_NEAR(imu->accel_mm_s2[2], 9758, 60);  // cos(0.1) g
+}
+
+TEST_F(McuLinkLockstepTest, RefusesCommandsBeyondItsLimitBeforeSendingThem) {
+  connect();
+  ASSERT_TRUE(link_.motors().enable().ok());
+  EXPECT_EQ(link_.motors().set_velocity({1500, 0}).error().code, core::ErrorCode::kOutOfRange);
+  EXPECT_EQ(link_.motors().set_velocity({0, 0}).ok(), true);
+}
+
+TEST_F(McuLinkLockstepTest, WhenTheHostStopsServicingTheMcuStopsTheRobot) {
+  connect();
+  ASSERT_TRUE(link_.motors().enable().ok());
+  for (int i = 0; i < 40; ++i) {
+    ASSERT_TRUE(link_.motors().set_velocity({500, 500}).ok());
+    run_ms(10);
+  }
+  ASSERT_GT(drive_.speed_mm_s(Side::kLeft), 400.0);
+  run_ms(120, false);  // host hangs: no heartbeats
+  EXPECT_EQ(node_.failsafe_state(), proto::FailsafeState::kCommLost);
+  run_ms(400, false);
+  EXPECT_LT(drive_.speed_mm_s(Side::kLeft), 25.0);
+  auto st = link_.motors().state();
+  ASSERT_TRUE(st.ok());
+  EXPECT_TRUE(st->faults[0] & kMotorFaultCommLost);
+}
+
+TEST_F(McuLinkLockstepTest, SurvivesGarbageOnTheLineBothWays) {
+  connect();
+  ASSERT_TRUE(port_.inject_garbage(300, 9).ok());  // into the host's input
+  const std::array<std::uint8_t, 6> junk{0x00, 0x11, 0x22, 0x33, 0x44, 0x00};
+  ASSERT_TRUE(mcu_link_.push_rx(junk));  // into the MCU's input
+  ASSERT_TRUE(link_.motors().enable().ok());
+  for (int i = 0; i < 30; ++i) {
+    ASSERT_TRUE(link_.motors().set_velocity({200, 200}).ok());
+    run_ms(10);
+  }
+  EXPECT_GT(link_.stats().frame_errors(), 0u);
+  EXPECT_GT(node_.link_stats().frame_errors(), 0u);
+  EXPECT_NEAR(drive_.speed_mm_s(Side::kLeft), 200.0, 20.0);
+  ASSERT_TRUE(link_.mcu_status().has_value());
+}
+
+// ---- the virtual MCU over a pseudo-terminal ----
+
+// A SerialPort on a tty file descriptor (the pty master): just enough for this test.
+class PtySerialPort final : public SerialPort {
+ public:
+  explicit PtySerialPort(int fd) noexcept : fd_(fd) {}
+  [[nodiscard]] core::Status write(std::span<const std::uint8_t> data) noexcept override {
+    std::size_t done = 0;
+    while (done < data.size()) {
+      const ssize_t n = ::write(fd_, data.data() + done, data.size() - done);
+      if (n > 0) {
+        done += static_cast<std::size_t>(n);
+      } else if (errno == EAGAIN) {
+        pollfd p{fd_, POLLOUT, 0};
+        ::poll(&p, 1, 10);
+      } else {
+        return core::make_error(core::ErrorCode::kIo, "pty write failed", errno);
+      }
+    }
+    return {};
+  }
+  [[nodiscard]] core::Result<std::size_t> read(std::span<std::uint8_t> buf,
+                                               core::Nanos timeout_ns) noexcept override {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(timeout_ns / core::kNanosPerMilli)) <= 0)
+      return core::make_error(core::ErrorCode::kWouldBlock, "nothing to read");
+    const ssize_t n = ::read(fd_, buf.data(), buf.size());
+    if (n > 0) return static_cast<std::size_t>(n);
+    if (n < 0 && errno == EAGAIN) return core::make_error(core::ErrorCode::kWouldBlock, "nothing");
+    return core::make_error(core::ErrorCode::kDisconnected, "pty closed", errno);
+  }
+  void flush_input() noexcept override { tcflush(fd_, TCIFLUSH); }
+
+ private:
+  int fd_;
+};
+
+class VirtualMcuTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (GE_VIRTUAL_MCU_PATH[0] == '\0') GTEST_SKIP() << "cross build: no virtual MCU to exec";
+    char name[128] = {};
+    int slave = -1;
+    ASSERT_EQ(openpty(&master_, &slave, name, nullptr, nullptr), 0);
+    termios t{};
+    tcgetattr(slave, &t);
+    cfmakeraw(&t);
+    tcsetattr(slave, TCSANOW, &t);
+    tcgetattr(master_, &t);
+    cfmakeraw(&t);
+    tcsetattr(master_, TCSANOW, &t);
+    fcntl(master_, F_SETFL, fcntl(master_, F_GETFL) | O_NONBLOCK);
+    pid_ = fork();
+    ASSERT_GE(pid_, 0);
+    if (pid_ == 0) {
+      ::close(master_);
+      execl(GE_VIRTUAL_MCU_PATH, GE_VIRTUAL_MCU_PATH, "--tty", name, "--seconds", "30",
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    ::close(slave);
+  }
+  void TearDown() override {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+    }
+    if (master_ >= 0) ::close(master_);
+  }
+  // The bench runs in real time: the host services the link every 5 ms for ms.
+  void service_for_ms(McuLink& link, int ms, bool heartbeats = true) {
+    for (int t = 0; t < ms; t += 5) {
+      if (heartbeats) link.service();
+      timespec nap{0, 5'000'000};
+      nanosleep(&nap, nullptr);
+    }
+  }
+  int master_ = -1;
+  pid_t pid_ = -1;
+  core::MonotonicClock clock_;
+};
+
+TEST_F(VirtualMcuTest, HostDriverAgreesVersionDrivesSeesFailsafeAndSurvivesCorruption) {
+  PtySerialPort port(master_);
+  McuLink link(port, clock_);
+  ASSERT_TRUE(link.connect(3 * core::kNanosPerSecond).ok());
+  ASSERT_TRUE(link.motors().enable().ok());
+  // Real time on a shared machine: the virtual MCU may get less CPU than it asks for, so
+  // wait for the speed with a deadline (3 s) rather than for a fixed time.
+  auto st = link.motors().state();
+  for (int i = 0; i < 300; ++i) {
+    ASSERT_TRUE(link.motors().set_velocity({300, 300}).ok());
+    service_for_ms(link, 10);
+    st = link.motors().state();
+    if (i >= 60 && st.ok() && std::abs(st->velocity_mm_s[0] - 300) < 40) break;
+  }
+  ASSERT_TRUE(st.ok());
+  EXPECT_NEAR(st->velocity_mm_s[0], 300, 40);
+  std::array<RangeReading, 4> r{};
+  ASSERT_TRUE(link.ranges().read(r).ok());
+  EXPECT_EQ(r[0].status, RangeStatus::kValid);
+  EXPECT_NEAR(r[0].range_mm, 500, 3);
+  EXPECT_EQ(r[2].status, RangeStatus::kNoEcho);
+  auto imu = link.imu().read();
+  ASSERT_TRUE(imu.ok());
+  EXPECT_NEAR(imu->pitch_mrad, 50, 5);
+
+  // Corrupted frames from the host: counted by the MCU, the session goes on.
+  const std::array<std::uint8_t, 12> junk{0x00, 0x05, 0x01, 0x10, 0xAA, 0x00,
+                                          0x03, 0x77, 0x66, 0x55, 0x44, 0x00};
+  ASSERT_TRUE(port.write(junk).ok());
+  for (int i = 0; i < 70; ++i) {
+    ASSERT_TRUE(link.motors().set_velocity({300, 300}).ok());
+    service_for_ms(link, 10);
+  }
+  ASSERT_TRUE(link.mcu_status().has_value());
+  EXPECT_GE(link.mcu_status()->cobs_errors + link.mcu_status()->crc_errors +
+                link.mcu_status()->bad_length,
+            2);
+  EXPECT_EQ(link.mcu_status()->failsafe, static_cast<std::uint8_t>(proto::FailsafeState::kActive));
+
+  // Heartbeats stop for 200 ms: the MCU's failsafe engages and the robot stops; when
+  // heartbeats return it stays disarmed until the host enables it again.
+  service_for_ms(link, 200, false);
+  service_for_ms(link, 600);
+  st = link.motors().state();
+  ASSERT_TRUE(st.ok());
+  EXPECT_LT(std::abs(st->velocity_mm_s[0]), 30);
+  EXPECT_FALSE(st->enabled);
+  EXPECT_GE(link.mcu_status()->heartbeat_timeouts, 1);
+  EXPECT_EQ(link.mcu_status()->failsafe,
+            static_cast<std::uint8_t>(proto::FailsafeState::kDisarmed));
+}
+
+}  // namespace
+}  // namespace ge::hal::mcu

@@ -1,0 +1,113 @@
+// World files: every shipped scenario loads; a bad file fails with a named error (file,
+// line, key, value, what is allowed).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "hal/sim/world_file.hpp"
+
+namespace ge::hal::sim {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+std::string error_of(const std::string& yaml) {
+  try {
+    (void)load_world_string(yaml, "bad.yaml", BaseModel{});
+  } catch (const WorldError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(SimWorldFile, AMinimalWorldNeedsOnlyAName) {
+  const World w = load_world_string("world: { name: tiny }", "tiny.yaml", BaseModel{});
+  EXPECT_EQ(w.name, "tiny");
+  EXPECT_TRUE(w.obstacles.empty());
+}
+
+TEST(SimWorldFile, AnUnknownKeyIsNamedWithASuggestion) {
+  EXPECT_THAT(error_of("world: { name: x }\nobstacles:\n  - { kind: box, x_mm: 900, length_mm: 1, "
+                       "width_mm: 1, heigth_mm: 5 }\n"),
+              AllOf(HasSubstr("bad.yaml:3:"), HasSubstr("unknown key 'heigth_mm'"),
+                    HasSubstr("did you mean 'height_mm'")));
+}
+
+TEST(SimWorldFile, AMissingKeyIsNamed) {
+  EXPECT_THAT(error_of("world: { name: x }\nobstacles:\n  - { kind: box, x_mm: 900 }\n"),
+              AllOf(HasSubstr("bad.yaml:3:"), HasSubstr("missing key 'obstacles[0].length_mm'")));
+  EXPECT_THAT(error_of("world: { seed: 3 }\n"), HasSubstr("missing key 'world.name'"));
+}
+
+TEST(SimWorldFile, AWrongTypeIsNamed) {
+  EXPECT_THAT(
+      error_of("world: { name: x, duration_s: long }\n"),
+      AllOf(HasSubstr("bad.yaml:1:"), HasSubstr("world.duration_s: 'long' is not a number")));
+  EXPECT_THAT(error_of("world: { name: x }\nfloor: { colour: [1, 2] }\n"),
+              HasSubstr("floor.colour: expected a list of 3 whole numbers"));
+}
+
+TEST(SimWorldFile, ANegativeSizeIsOutOfRangeWithWhatIsAllowed) {
+  EXPECT_THAT(
+      error_of("world: { name: x }\nobstacles:\n  - { kind: box, x_mm: 900, length_mm: 300, "
+               "width_mm: 300, height_mm: -5 }\n"),
+      AllOf(HasSubstr("bad.yaml:3:"), HasSubstr("obstacles[0].height_mm: -5 is not allowed"),
+            HasSubstr("must be a number greater than 0")));
+}
+
+TEST(SimWorldFile, AKeyThatDoesNotApplyToTheKindIsNamed) {
+  EXPECT_THAT(error_of("world: { name: x }\nobstacles:\n  - { kind: box, x_mm: 900, length_mm: 1, "
+                       "width_mm: 1, height_mm: 1, radius_mm: 5 }\n"),
+              HasSubstr("obstacles[0].radius_mm: does not apply to a box"));
+}
+
+TEST(SimWorldFile, AnObstacleOnTheRobotsStartIsRejected) {
+  EXPECT_THAT(error_of("world: { name: x }\nobstacles:\n  - { kind: box, name: crate, x_mm: 100, "
+                       "length_mm: 300, width_mm: 300, height_mm: 300 }\n"),
+              AllOf(HasSubstr("bad.yaml:3:"), HasSubstr("obstacles[0] (box 'crate'"),
+                    HasSubstr("overlaps the robot's start footprint")));
+}
+
+TEST(SimWorldFile, AnUnknownKindIsNamedWithTheChoices) {
+  EXPECT_THAT(
+      error_of("world: { name: x }\nobstacles:\n  - { kind: boxx }\n"),
+      AllOf(HasSubstr("obstacles[0].kind: 'boxx' is not allowed"), HasSubstr("one of: box")));
+}
+
+TEST(SimWorldFile, TheDefaultWorldLoads) {
+  const World w = default_world(BaseModel{});
+  EXPECT_EQ(w.name, "default");
+  EXPECT_FALSE(w.obstacles.empty());
+}
+
+class ShippedWorld : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedWorld, Loads) {
+  const World w = load_world_file(std::string(GE_SIM_WORLDS_DIR) + "/" + GetParam(), BaseModel{});
+  EXPECT_FALSE(w.name.empty());
+}
+
+std::vector<std::string> shipped_worlds() {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(GE_SIM_WORLDS_DIR)) {
+    if (e.path().extension() == ".yaml") names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Worlds, ShippedWorld, ::testing::ValuesIn(shipped_worlds()),
+                         [](const auto& param_info) {
+                           std::string n = param_info.param.substr(0, param_info.param.size() - 5);
+                           for (char& c : n) {
+                             if (c == '-') c = '_';
+                           }
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace ge::hal::sim

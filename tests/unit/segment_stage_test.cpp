@@ -1,0 +1,164 @@
+// The segmentation stage on mock-camera frames, and the seed lane (HMMR eq. 1 base points,
+// the safe-region switch).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hal/mock/mock_camera.hpp"
+#include "hal/mock/test_scene.hpp"
+#include "host/core/clock.hpp"
+#include "host/core/frame_mailbox.hpp"
+#include "host/core/frame_pool.hpp"
+#include "host/core/latest_value.hpp"
+#include "host/core/spsc_ring.hpp"
+#include "host/pipeline/capture_stage.hpp"
+#include "host/pipeline/preprocess_stage.hpp"
+#include "host/pipeline/seed_lane.hpp"
+#include "host/pipeline/segment_stage.hpp"
+#include "tests/support/alloc_guard.hpp"
+
+namespace ge::pipeline {
+namespace {
+
+using core::StepResult;
+
+struct SegRig {
+  SegRig()
+      : camera(clock, hal::CameraFormat{640, 480, hal::PixelFormat::kYuyv, 30}),
+        pool(6, [this](std::size_t) { return FrameRecord(geometry); }),
+        capture(camera, pool, mailbox, 0),
+        preprocess(geometry, pool, mailbox, a, clock),
+        segment(geometry, pool, a, b, &seeds) {
+    EXPECT_TRUE(camera.start().ok());
+  }
+  core::ManualClock clock{1};
+  FrameGeometry geometry{640, 480, 2};
+  hal::mock::MockCamera camera;
+  core::FramePool<FrameRecord> pool;
+  core::FrameMailbox mailbox;
+  core::SpscRing<core::FrameHandle> a{4}, b{4};
+  core::LatestValue<SeedState> seeds;
+  CaptureStage capture;
+  PreprocessStage preprocess;
+  SegmentStage segment;
+
+  // One frame through; the result is released so the pool never runs dry.
+  void frame(FrameRecord* keep = nullptr) {
+    ASSERT_EQ(capture.step(), StepResult::kWorked);
+    ASSERT_EQ(preprocess.step(), StepResult::kWorked);
+    ASSERT_EQ(segment.step(), StepResult::kWorked);
+    core::FrameHandle* h = b.front();
+    ASSERT_NE(h, nullptr);
+    if (keep != nullptr) *keep = pool[*h];
+    pool.release(*h);
+    b.pop();
+    clock.advance(33 * core::kNanosPerMilli);
+  }
+};
+
+TEST(SegmentStage, MarksTheMockScenesFloorAndNotItsBox) {
+  SegRig rig;
+  FrameRecord rec(rig.geometry);
+  rig.frame(&rec);
+  ASSERT_TRUE(rec.floor_valid);
+  const vision::ConstPlaneView m = rec.floor_mask();
+  // Ground truth from the mock scene itself, at working resolution (every other pixel).
+  std::uint64_t agree = 0, total = 0;
+  const hal::CameraFormat fmt{640, 480, hal::PixelFormat::kYuyv, 30};
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const bool truth = hal::mock::test_scene_is_floor(fmt, 0, static_cast<std::uint32_t>(2 * x),
+                                                        static_cast<std::uint32_t>(2 * y));
+      agree += (m.row(y)[x] != 0) == truth;
+      ++total;
+    }
+  EXPECT_GE(static_cast<double>(agree) / static_cast<double>(total), 0.97);
+}
+
+TEST(SegmentStage, SteadyStateFramesMakeNoAllocation) {
+  SegRig rig;
+  SeedState s;
+  s.ground_point_count = 2;
+  s.ground_points[0] = {60, 200};
+  s.ground_points[1] = {250, 220};
+  rig.seeds.publish(s);
+  for (int i = 0; i < 5; ++i) rig.frame();
+  ge::test::expect_no_allocations([&] {
+    for (int i = 0; i < 1000; ++i) rig.frame();
+  }, "capture + preprocess + segment over 1000 frames");
+}
+
+TEST(SegmentStage, ACloseObstacleTurnsTheSafeRegionOff) {
+  SegRig rig;
+  SeedState s;
+  s.obstacle_close = true;  // and no other seed: nothing is known to be floor
+  rig.seeds.publish(s);
+  FrameRecord rec(rig.geometry);
+  rig.frame(&rec);
+  EXPECT_FALSE(rec.floor_valid);
+  EXPECT_EQ(rig.segment.frames_without_model(), 1u);
+}
+
+SeedLaneConfig two_front_sonars() {
+  SeedLaneConfig c;
+  vision::CameraGeometry g;
+  g.fx = g.fy = 250;
+  g.cx = 160;
+  g.cy = 120;
+  g.height_mm = 300;
+  g.pitch_rad = 20.0 * M_PI / 180.0;
+  c.camera = g;
+  c.rangers = {{100, 80, 0.1, 4500}, {100, -80, -0.1, 4500}, {0, 150, 1.57, 4500}};
+  return c;
+}
+
+TEST(SeedLane, TwoEchoesGiveABaseLineThroughTheirFloorPoints) {
+  const SeedLane lane(two_front_sonars());
+  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kValid, 0},
+                                 {1500, hal::RangeStatus::kValid, 0},
+                                 {300, hal::RangeStatus::kValid, 0}};  // side sonar: ignored for the line
+  const SeedState s = lane.compute(r, nullptr, {}, 7);
+  ASSERT_TRUE(s.has_base_line);
+  // Both points 1.5 m ahead and symmetric: the line is level, left point on the left.
+  EXPECT_NEAR(s.base_line.a.y_q4, s.base_line.b.y_q4, 2);
+  EXPECT_LT(s.base_line.a.x_q4, 160 * 16);
+  EXPECT_GT(s.base_line.b.x_q4, 160 * 16);
+  EXPECT_TRUE(s.obstacle_close);  // the side sonar's 300 mm is inside the safe distance
+  EXPECT_EQ(s.stamp_ns, 7);
+}
+
+TEST(SeedLane, NoEchoPutsTheBasePointAtMaximumRange) {
+  const SeedLane lane(two_front_sonars());
+  const hal::RangeReading near[] = {{1000, hal::RangeStatus::kValid, 0}, {1000, hal::RangeStatus::kValid, 0},
+                                    {4000, hal::RangeStatus::kValid, 0}};
+  const hal::RangeReading none[] = {{0, hal::RangeStatus::kNoEcho, 0}, {0, hal::RangeStatus::kNoEcho, 0},
+                                    {4000, hal::RangeStatus::kValid, 0}};
+  const SeedState a = lane.compute(near, nullptr, {}, 0);
+  const SeedState b = lane.compute(none, nullptr, {}, 0);
+  ASSERT_TRUE(a.has_base_line && b.has_base_line);
+  EXPECT_LT(b.base_line.a.y_q4, a.base_line.a.y_q4);  // farther: higher in the image
+  EXPECT_FALSE(b.obstacle_close);
+}
+
+TEST(SeedLane, ImuPitchMovesTheBaseLine) {
+  const SeedLane lane(two_front_sonars());
+  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kValid, 0}, {1500, hal::RangeStatus::kValid, 0},
+                                 {4000, hal::RangeStatus::kValid, 0}};
+  hal::ImuSample nose_down;
+  nose_down.attitude_valid = true;
+  nose_down.pitch_mrad = 50;
+  const SeedState level = lane.compute(r, nullptr, {}, 0);
+  const SeedState pitched = lane.compute(r, &nose_down, {}, 0);
+  EXPECT_LT(pitched.base_line.a.y_q4, level.base_line.a.y_q4);  // looking further down
+}
+
+TEST(SeedLane, FaultyRangerGivesNoBaseLine) {
+  const SeedLane lane(two_front_sonars());
+  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kFault, 0}, {1500, hal::RangeStatus::kValid, 0},
+                                 {4000, hal::RangeStatus::kValid, 0}};
+  EXPECT_FALSE(lane.compute(r, nullptr, {}, 0).has_base_line);
+}
+
+}  // namespace
+}  // namespace ge::pipeline
