@@ -43,6 +43,12 @@ endif()
 
 find_package(Threads REQUIRED)
 
+# 32-bit targets (armhf): 64-bit file offsets and inode numbers, or stat()/readdir() fail with
+# EOVERFLOW on large filesystems (and always under qemu-user on a 64-bit host).
+if(CMAKE_SIZEOF_VOID_P EQUAL 4)
+  add_compile_definitions(_FILE_OFFSET_BITS=64)
+endif()
+
 # OpenCV: Debian splits it per module and ships OpenCVConfig.cmake only with the
 # libopencv-dev meta-package (which pulls in Qt, ~1.9 GB), so find the modules we use
 # directly. Defines GE_OPENCV_FOUND and an imported target ge::opencv_<module> per module.

@@ -47,7 +47,7 @@ enum MotorStateFlag : std::uint8_t {
 };
 
 enum MotorFaultBit : std::uint16_t {
-  kFaultEncoder = 1u << 0,  // encoder frozen while driven hard
+  kFaultEncoder = 1u << 0,  // encoder frozen while driven hard, or counting implausibly fast
   kFaultCommLost = 1u << 5,
   kFaultEstop = 1u << 6,
 };

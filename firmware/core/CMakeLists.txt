@@ -1,6 +1,7 @@
 # ge_firmware_core: portable MCU logic (README.md). Builds for the host (tests, virtual MCU)
 # and for arm-none-eabi (the board image) from the same sources.
 add_library(ge_firmware_core STATIC
+  can_link.cpp
   complementary_filter.cpp
   failsafe.cpp
   motor_control.cpp

@@ -93,6 +93,7 @@ void Node::on_motor_command(const proto::MotorCommand& m, std::uint32_t now_us) 
   have_cmd_seq_ = true;
   last_cmd_seq_ = m.seq;
   if ((m.flags & proto::kCommandClearFaults) != 0) {
+    motors_.clear_faults();
     if (!failsafe_.clear_estop(p_.estop.active())) ++link_.stats().rejected_commands;
   }
   const bool enable = (m.flags & proto::kCommandEnable) != 0;
@@ -240,8 +241,8 @@ void Node::send_motor_state(std::uint32_t now_us) noexcept {
   std::uint16_t faults = 0;
   if (st == FailsafeState::kCommLost) faults |= proto::kFaultCommLost;
   if (st == FailsafeState::kEstop) faults |= proto::kFaultEstop;
-  m.left_faults = faults;
-  m.right_faults = faults;
+  m.left_faults = static_cast<std::uint16_t>(faults | motors_.faults(Side::kLeft));
+  m.right_faults = static_cast<std::uint16_t>(faults | motors_.faults(Side::kRight));
   m.applied_seq = last_cmd_seq_;
   m.flags = static_cast<std::uint8_t>((st == FailsafeState::kActive ? proto::kStateEnabled : 0) |
                                       (st == FailsafeState::kCommLost ? proto::kStateFailsafe : 0) |

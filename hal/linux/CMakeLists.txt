@@ -14,6 +14,7 @@ add_library(ge_hal_linux STATIC
   termios_serial_port.cpp
   witmotion_parser.cpp
   witmotion_imu.cpp
+  v4l2_camera.cpp
   hcsr04_echo_timer.cpp
   hcsr04_array.cpp
 )
@@ -30,7 +31,7 @@ endif()
 find_path(GE_GPIOD_INCLUDE_DIR gpiod.h)
 find_library(GE_GPIOD_LIBRARY gpiod)
 if(GE_GPIOD_INCLUDE_DIR AND GE_GPIOD_LIBRARY)
-  add_library(ge_hal_gpiod STATIC gpiod_line.cpp)
+  add_library(ge_hal_gpiod STATIC gpiod_line.cpp hcsr04_gpiod_rangers.cpp)
   target_include_directories(ge_hal_gpiod SYSTEM PUBLIC ${GE_GPIOD_INCLUDE_DIR})
   target_link_libraries(ge_hal_gpiod PUBLIC ge_hal_linux ${GE_GPIOD_LIBRARY} PRIVATE ge_warnings)
 endif()

@@ -19,49 +19,100 @@ core::Error err(core::ErrorCode c, const char* m) noexcept {
 }  // namespace
 
 McuLink::McuLink(SerialPort& port, const core::Clock& clock, McuLinkConfig config) noexcept
-    : port_(port), clock_(clock), config_(config) {}
+    : port_(&port), clock_(clock), config_(config) {}
+
+McuLink::McuLink(CanBus& bus, const core::Clock& clock, McuLinkConfig config) noexcept
+    : can_(&bus), clock_(clock), config_(config) {}
 
 template <typename M>
 core::Status McuLink::send(const M& m) noexcept {
+  if (can_ != nullptr) {
+    // One message, several frames in order (proto/can_mapping.hpp); no seq byte on CAN.
+    std::array<proto::CanPayloadFrame, proto::kMaxCanFramesPerMessage> frames{};
+    const std::size_t k = proto::message_to_can(m, frames);
+    for (std::size_t i = 0; i < k; ++i) {
+      CanFrame f;
+      f.id = frames[i].id;
+      f.dlc = frames[i].dlc;
+      f.data = frames[i].data;
+      if (auto s = can_->send(f); !s) return s;
+    }
+    return {};
+  }
   std::array<std::uint8_t, proto::kMaxWireFrameSize> wire{};
   const std::size_t n = proto::encode_message(m, tx_seq_++, wire);
-  return port_.write(std::span<const std::uint8_t>(wire.data(), n));
+  return port_->write(std::span<const std::uint8_t>(wire.data(), n));
 }
 
-core::Status McuLink::begin_connect() noexcept {
-  agreed_ = false;
-  refused_ = false;
-  enabled_ = false;
-  port_.flush_input();
-  decoder_.reset();
+core::Status McuLink::send_hello() noexcept {
   const proto::Hello hello{proto::kProtocolVersion, proto::kMinProtocolVersion,
                            static_cast<std::uint8_t>(proto::Role::kHost), 0, 0};
   return send(hello);
 }
 
+core::Status McuLink::receive(core::Nanos timeout_ns) noexcept {
+  if (can_ != nullptr) {
+    // Bounded: at most 256 frames per call (a full second of the node's reports).
+    for (int i = 0; i < 256; ++i) {
+      auto r = can_->receive(i == 0 ? timeout_ns : 0);
+      if (!r.ok()) {
+        if (r.error().code == core::ErrorCode::kWouldBlock) return {};
+        return r.error();
+      }
+      const CanFrame& cf = r.value();
+      if (cf.extended || cf.remote || cf.dlc > 8) continue;  // not the node's traffic
+      proto::Frame f;
+      if (can_rx_.push(static_cast<std::uint16_t>(cf.id), cf.dlc, cf.data, f)) {
+        ++decoder_.stats().frames_ok;
+        on_frame(f, clock_.now_ns());
+      }
+    }
+    return {};
+  }
+  std::array<std::uint8_t, 256> buf{};
+  for (int i = 0; i < 64; ++i) {  // bounded: at most 16 KiB per call
+    auto r = port_->read(buf, i == 0 ? timeout_ns : 0);
+    if (!r.ok()) {
+      if (r.error().code == core::ErrorCode::kWouldBlock) return {};
+      return r.error();
+    }
+    const core::Nanos now = clock_.now_ns();
+    std::span<const std::uint8_t> in(buf.data(), r.value());
+    while (!in.empty()) {
+      proto::Frame f;
+      const auto step = decoder_.feed(in, f);
+      in = in.subspan(step.consumed);
+      if (step.frame_ended && step.error == proto::FrameError::kNone) on_frame(f, now);
+    }
+  }
+  return {};
+}
+
+core::Status McuLink::begin_connect() noexcept {
+  agreed_ = false;
+  refused_ = false;
+  hello_ok_ = false;
+  enabled_ = false;
+  status_.reset();
+  if (port_ != nullptr) {
+    port_->flush_input();
+    decoder_.reset();
+  } else {
+    for (int i = 0; i < 256 && can_->receive(0).ok(); ++i) {
+    }
+  }
+  return send_hello();
+}
+
 core::Status McuLink::connect(core::Nanos timeout_ns) noexcept {
   if (auto s = begin_connect(); !s) return s;
-  const proto::Hello hello{proto::kProtocolVersion, proto::kMinProtocolVersion,
-                           static_cast<std::uint8_t>(proto::Role::kHost), 0, 0};
   const core::Nanos deadline = clock_.now_ns() + timeout_ns;
   core::Nanos resend = clock_.now_ns() + 100 * core::kNanosPerMilli;
   while (!agreed_ && !refused_ && clock_.now_ns() < deadline) {
-    std::array<std::uint8_t, 256> buf{};
-    auto r = port_.read(buf, 5 * core::kNanosPerMilli);
+    if (auto s = receive(5 * core::kNanosPerMilli); !s) return s;
     const core::Nanos now = clock_.now_ns();
-    if (r.ok()) {
-      std::span<const std::uint8_t> in(buf.data(), r.value());
-      while (!in.empty()) {
-        proto::Frame f;
-        const auto step = decoder_.feed(in, f);
-        in = in.subspan(step.consumed);
-        if (step.frame_ended && step.error == proto::FrameError::kNone) on_frame(f, now);
-      }
-    } else if (r.error().code != core::ErrorCode::kWouldBlock) {
-      return r.error();
-    }
     if (!agreed_ && now >= resend) {  // the MCU may have been booting: ask again
-      if (auto s = send(hello); !s) return s;
+      if (auto s = send_hello(); !s) return s;
       resend = now + 100 * core::kNanosPerMilli;
     }
   }
@@ -69,11 +120,30 @@ core::Status McuLink::connect(core::Nanos timeout_ns) noexcept {
     return err(core::ErrorCode::kNotSupported,
                "MCU speaks no protocol version this host accepts: update the firmware or host");
   if (!agreed_)
-    return err(core::ErrorCode::kTimeout,
-               "no Hello from the MCU: check the serial device, baud rate and MCU power");
+    return err(
+        core::ErrorCode::kTimeout,
+        "no Hello from the MCU: check the serial device or CAN bus, baud rate and MCU power");
   next_heartbeat_ns_ = clock_.now_ns();
   service();
   return {};
+}
+
+void McuLink::on_status(const proto::Status& m, core::Nanos now) noexcept {
+  if (agreed_ && status_ && m.rx_frames_ok < status_->rx_frames_ok) {
+    // The MCU's receive counter went back: it restarted and forgot the session. Its
+    // failsafe holds the motors disarmed; the owner must enable() again.
+    ++mcu_restarts_;
+    agreed_ = false;
+    hello_ok_ = false;
+    enabled_ = false;
+    (void)send_hello();
+  } else if (!agreed_ && hello_ok_ && m.rx_frames_ok >= 1) {
+    // The Status that follows the MCU's answer to a Hello counts that Hello; the one sent
+    // at boot counts nothing (the boot Hello proves no session).
+    agreed_ = true;
+    next_heartbeat_ns_ = now;
+  }
+  status_ = m;
 }
 
 void McuLink::on_frame(const proto::Frame& f, core::Nanos now) noexcept {
@@ -82,23 +152,13 @@ void McuLink::on_frame(const proto::Frame& f, core::Nanos now) noexcept {
     case proto::MessageType::kHello: {
       proto::Hello h;
       if (!decode_message(f, h) || h.role != static_cast<std::uint8_t>(proto::Role::kMcu)) break;
-      const bool ok = h.min_protocol_version <= proto::kProtocolVersion &&
-                      proto::kProtocolVersion <= h.protocol_version;
-      if (agreed_) {
-        // Unsolicited Hello: the MCU restarted and forgot the session. Its failsafe has
-        // disarmed the motors; the owner must enable() again.
-        ++mcu_restarts_;
-        enabled_ = false;
-        agreed_ = false;
-        const proto::Hello again{proto::kProtocolVersion, proto::kMinProtocolVersion,
-                                 static_cast<std::uint8_t>(proto::Role::kHost), 0, 0};
-        (void)send(again);
-        break;
-      }
-      agreed_ = ok;
-      refused_ = !ok;
+      // While agreed, a Hello is the answer to a Hello sent again before the first answer
+      // came (a slow link): a restart shows in the Status counters instead (on_status).
+      if (agreed_) break;
+      hello_ok_ = h.min_protocol_version <= proto::kProtocolVersion &&
+                  proto::kProtocolVersion <= h.protocol_version;
+      refused_ = !hello_ok_;
       ranger_count_ = h.ranger_count;
-      if (agreed_) next_heartbeat_ns_ = now;
       break;
     }
     case proto::MessageType::kRangeReport: {
@@ -122,12 +182,19 @@ void McuLink::on_frame(const proto::Frame& f, core::Nanos now) noexcept {
       if (decode_message(f, m)) {
         motor_msg_ = m;
         motor_rx_ns_ = now;
+        // The MCU stopped on its own (heartbeat time-out, e-stop), or has acted on our
+        // latest command and is still not driving (it refused the enable, or timed out
+        // and disarmed while our reports went unread): it stays disarmed until a new
+        // enable(), so commands are refused here until the owner decides to drive again.
+        const bool stopped = (m.flags & (proto::kStateFailsafe | proto::kStateEstop)) != 0;
+        const bool idle = m.applied_seq == cmd_seq_ && (m.flags & proto::kStateEnabled) == 0;
+        if (stopped || idle) enabled_ = false;
       }
       break;
     }
     case proto::MessageType::kStatus: {
       proto::Status m;
-      if (decode_message(f, m)) status_ = m;
+      if (decode_message(f, m)) on_status(m, now);
       break;
     }
     default:
@@ -137,19 +204,9 @@ void McuLink::on_frame(const proto::Frame& f, core::Nanos now) noexcept {
 }
 
 void McuLink::service() noexcept {
-  std::array<std::uint8_t, 256> buf{};
-  for (int i = 0; i < 64; ++i) {  // bounded: at most 16 KiB per call
-    auto r = port_.read(buf, 0);
-    if (!r.ok()) break;
-    const core::Nanos now = clock_.now_ns();
-    std::span<const std::uint8_t> in(buf.data(), r.value());
-    while (!in.empty()) {
-      proto::Frame f;
-      const auto step = decoder_.feed(in, f);
-      in = in.subspan(step.consumed);
-      if (step.frame_ended && step.error == proto::FrameError::kNone) on_frame(f, now);
-    }
-  }
+  // A transport error is retried on the next call; if it persists the link goes silent and
+  // the faces answer kDisconnected (check_live).
+  (void)receive(0);
   const core::Nanos now = clock_.now_ns();
   if (agreed_ && now >= next_heartbeat_ns_) {
     next_heartbeat_ns_ = now + config_.heartbeat_period_ns;

@@ -1,6 +1,7 @@
 #pragma once
 // McuLink: the host's driver for the groundeye MCU node (firmware/), over any
-// hal::SerialPort, on the shared codec (proto/). One link gives three HAL faces:
+// hal::SerialPort (COBS frames, proto/frame.hpp) or any hal::CanBus (the CAN mapping,
+// proto/can_mapping.hpp), on the shared codec. One link gives three HAL faces:
 // ranges() (RangeSensorArray), imu() (Imu) and motors() (MotorController).
 //
 // Non-blocking after connect(): every face's call first services the link (reads what has
@@ -13,12 +14,14 @@
 #include <optional>
 #include <span>
 
+#include "hal/can_bus.hpp"
 #include "hal/imu.hpp"
 #include "hal/motor_controller.hpp"
 #include "hal/range_sensor.hpp"
 #include "hal/serial_port.hpp"
 #include "host/core/clock.hpp"
 #include "host/core/result.hpp"
+#include "proto/can_mapping.hpp"
 #include "proto/frame.hpp"
 
 namespace ge::hal::mcu {
@@ -32,12 +35,17 @@ struct McuLinkConfig {
 class McuLink {
  public:
   McuLink(SerialPort& port, const core::Clock& clock, McuLinkConfig config = {}) noexcept;
+  // The same node over CAN: the MCU's board mirrors its link onto bxCAN.
+  McuLink(CanBus& bus, const core::Clock& clock, McuLinkConfig config = {}) noexcept;
   McuLink(const McuLink&) = delete;
   McuLink& operator=(const McuLink&) = delete;
 
-  // Sends Hello and services the link until the MCU's Hello arrives with a version range
-  // that includes ours, or timeout_ns passes (kTimeout), or it answers with a range that
-  // does not (kNotSupported). Blocks up to timeout_ns: start-up path.
+  // Sends Hello (again every 100 ms) and services the link until the MCU has agreed, or
+  // timeout_ns passes (kTimeout), or it answers with a version range that excludes ours
+  // (kNotSupported). Agreed means: the MCU's Hello with a range that includes ours, then
+  // its Status counting at least one frame received. A Hello alone is not proof, since
+  // the MCU also sends one when it boots, before it has read anything of ours.
+  // Blocks up to timeout_ns: start-up path.
   [[nodiscard]] core::Status connect(core::Nanos timeout_ns) noexcept;
   // The non-blocking half of connect(): sends Hello; service() then completes the
   // handshake (connected() turns true). For lockstep simulation, where time only moves
@@ -51,9 +59,16 @@ class McuLink {
   [[nodiscard]] MotorController& motors() noexcept { return motors_; }
 
   [[nodiscard]] bool connected() const noexcept { return agreed_; }
+  // Receive statistics: serial framing errors, or on CAN the messages reassembled.
   [[nodiscard]] const proto::LinkStats& stats() const noexcept { return decoder_.stats(); }
+  [[nodiscard]] const proto::CanStats& can_stats() const noexcept { return can_rx_.stats(); }
   // The MCU's last Status (its own link statistics, failsafe state, reset cause).
   [[nodiscard]] const std::optional<proto::Status>& mcu_status() const noexcept { return status_; }
+  // The MCU's last MotorState as sent (its own time stamp, applied command seq, duties).
+  [[nodiscard]] const std::optional<proto::MotorState>& mcu_motor_state() const noexcept {
+    return motor_msg_;
+  }
+  [[nodiscard]] std::uint16_t last_command_seq() const noexcept { return cmd_seq_; }
   [[nodiscard]] std::uint32_t mcu_restarts() const noexcept { return mcu_restarts_; }
 
  private:
@@ -93,18 +108,26 @@ class McuLink {
   [[nodiscard]] core::Status send_command(std::int16_t left, std::int16_t right,
                                           std::uint8_t flags) noexcept;
   void on_frame(const proto::Frame& f, core::Nanos now) noexcept;
+  void on_status(const proto::Status& m, core::Nanos now) noexcept;
+  // Reads what the transport has (waiting up to timeout_ns for the first data) and hands
+  // every whole message to on_frame. False on a transport error other than kWouldBlock.
+  [[nodiscard]] core::Status receive(core::Nanos timeout_ns) noexcept;
+  [[nodiscard]] core::Status send_hello() noexcept;
   [[nodiscard]] core::Status check_live() const noexcept;
 
-  SerialPort& port_;
+  SerialPort* port_ = nullptr;  // exactly one of port_ and can_ is set
+  CanBus* can_ = nullptr;
   const core::Clock& clock_;
   McuLinkConfig config_;
   proto::FrameDecoder decoder_{};
+  proto::CanReassembler can_rx_{};
   Ranges ranges_{*this};
   ImuFace imu_{*this};
   Motors motors_{*this};
 
   bool agreed_ = false;
   bool refused_ = false;
+  bool hello_ok_ = false;  // the MCU's Hello arrived with a version range including ours
   std::uint8_t ranger_count_ = 0;
   std::uint8_t tx_seq_ = 0;
   std::uint16_t cmd_seq_ = 0;

@@ -37,12 +37,18 @@ if(NOT GE_OPENCV_FOUND)
   message(FATAL_ERROR "OpenCV core/imgproc/imgcodecs not found: run ./scripts/setup")
 endif()
 
+if(NOT TARGET ge_hal_modbus OR NOT TARGET ge_hal_gpiod)
+  message(FATAL_ERROR "libmodbus or libgpiod not found (the zlac_modbus and hcsr04 drivers): "
+                      "run ./scripts/setup (installs libmodbus-dev, libgpiod-dev)")
+endif()
 add_library(ge_app STATIC drivers.cpp perception_pipeline.cpp run_report.cpp image_files.cpp)
 target_link_libraries(ge_app PUBLIC ge_config ge_pipeline ge_hal_mock ge_hal_sim
+                      ge_hal_linux ge_hal_modbus ge_hal_gpiod
                       PUBLIC ge::opencv_core ge::opencv_imgproc ge::opencv_imgcodecs ge::opencv_videoio
                       PRIVATE ge_warnings)
 
-add_executable(groundeye main.cpp cmd_run.cpp cmd_config.cpp cmd_sim.cpp cmd_label.cpp cmd_eval.cpp)
+add_executable(groundeye main.cpp cmd_run.cpp cmd_config.cpp cmd_sim.cpp cmd_label.cpp cmd_eval.cpp
+                         cmd_devices.cpp)
 target_include_directories(groundeye SYSTEM PRIVATE ${GE_CLI11_INCLUDE_DIR})
 target_link_libraries(groundeye PRIVATE ge_app ge_warnings)
 # groundeye sim: world files and its report's pictures.

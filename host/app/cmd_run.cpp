@@ -31,6 +31,7 @@ struct RunArgs {
   bool unpaced = false;
   std::string out = "out/run";
   bool quiet = false;
+  std::string motors = "on";  // "off": perception only, no motor controller is built
 };
 
 int run(const RunArgs& a) {
@@ -41,7 +42,13 @@ int run(const RunArgs& a) {
                  "(mock drivers; `groundeye config show` prints it)\n");
   }
   const ge::core::MonotonicClock clock;
-  Drivers drivers = make_drivers(config, clock, {.pace_camera = !a.unpaced});
+  Drivers drivers =
+      make_drivers(config, clock, {.pace_camera = !a.unpaced, .motors = a.motors == "on"});
+  if (drivers.motors == nullptr && !a.quiet) {
+    std::fprintf(stderr,
+                 "groundeye: --motors off: perception only, motors.driver (%s) not opened\n",
+                 config.motors.driver.c_str());
+  }
 
   std::filesystem::create_directories(a.out);
   if (const ge::core::Status s = drivers.camera->start(); !s.ok()) {
@@ -139,6 +146,11 @@ Command add_run_command(CLI::App& app) {
   cmd->add_option("-o,--out", args->out, "Folder for stats.json, frame.png and floor.png.")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print only where the results are.");
+  cmd->add_option("--motors", args->motors,
+                  "on: build the motor controller the robot file names (held stopped); off: "
+                  "perception only, the motor controller is not opened.")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   return {cmd, [args] { return run(*args); }};
 }
 

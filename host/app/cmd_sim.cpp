@@ -31,6 +31,7 @@
 #include "host/app/perception_pipeline.hpp"
 #include "host/app/robot_config.hpp"
 #include "host/core/clock.hpp"
+#include "host/pipeline/seed_lane.hpp"
 
 #ifndef GE_VERSION
 #define GE_VERSION "unknown"
@@ -56,6 +57,7 @@ struct SimArgs {
   std::optional<std::uint64_t> seed;
   std::uint64_t frames = 0;
   std::uint32_t overlays = 6;
+  std::uint32_t ground_points = 16;
   bool quiet = false;
 };
 
@@ -334,9 +336,56 @@ struct Session {
   SwitchCamera camera;
   std::unique_ptr<PerceptionPipeline> pipeline;
   std::string out;
+  std::uint32_t ground_points = 16;
   bool quiet = false;
   bool tty = false;
 };
+
+// The seed lane's view of the robot: the camera at working resolution and the rangers.
+pipeline::SeedLaneConfig seed_lane_config(const RobotConfig& c) {
+  pipeline::SeedLaneConfig lc;
+  const sim::CameraModel m = sim_camera_model(c);
+  const double f = static_cast<double>(c.decimation());
+  vision::CameraGeometry g;
+  g.fx = m.fx / f;
+  g.fy = m.fy / f;
+  g.cx = (m.cx + 0.5) / f - 0.5;
+  g.cy = (m.cy + 0.5) / f - 0.5;
+  g.x_mm = m.x_mm;
+  g.y_mm = m.y_mm;
+  g.height_mm = m.height_mm;
+  g.pitch_rad = m.pitch_deg * M_PI / 180.0;
+  g.yaw_rad = m.yaw_deg * M_PI / 180.0;
+  lc.camera = g;
+  for (const RangerConfig& r : c.rangers.sensors) {
+    lc.rangers.push_back(
+        {r.x_mm, r.y_mm, r.yaw_deg * M_PI / 180.0, r.max_mm, r.beam_width_deg * M_PI / 180.0});
+  }
+  return lc;
+}
+
+// Stand-in for the motion lane (a later issue): ground feature points are floor pixels of
+// the previous frame's ground truth, taken only where a 9 x 9 neighbourhood is all floor so
+// that a point still lies on the floor after the robot has moved for one frame. Returned at
+// working resolution; deterministic from the world's seed.
+void sample_ground_points(const sim::GroundTruth& t, int width, int height, int factor,
+                          std::uint32_t wanted, std::uint64_t& rng_state,
+                          std::vector<vision::ImagePoint>& out) {
+  out.clear();
+  auto floor_at = [&](int x, int y) {
+    return t.labels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                    static_cast<std::size_t>(x)] == static_cast<std::uint8_t>(sim::Label::kFloor);
+  };
+  for (std::uint32_t attempt = 0; attempt < wanted * 8 && out.size() < wanted; ++attempt) {
+    rng_state = rng_state * 6364136223846793005ULL + 1442695040888963407ULL;  // PCG step
+    const int x = 4 + static_cast<int>((rng_state >> 33) % static_cast<std::uint64_t>(width - 8));
+    const int y = 4 + static_cast<int>((rng_state >> 17) % static_cast<std::uint64_t>(height - 8));
+    bool interior = true;
+    for (int dy = -4; dy <= 4 && interior; dy += 2)
+      for (int dx = -4; dx <= 4 && interior; dx += 2) interior = floor_at(x + dx, y + dy);
+    if (interior) out.push_back({x / factor, y / factor});
+  }
+}
 
 // One world: frames camera periods (or views view_interval_ns apart), lockstep.
 TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
@@ -361,6 +410,10 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   r.seed = world.seed;
   Digest digest;
   std::vector<hal::RangeReading> ranges(d.rangers ? d.rangers->count() : 0);
+  const pipeline::SeedLane seed_lane(seed_lane_config(s.config));
+  std::vector<vision::ImagePoint> ground_points;
+  ground_points.reserve(s.ground_points);
+  std::uint64_t point_rng = world.seed * 2654435761ULL + 1;
   std::vector<TrajectoryPoint> trail;
   trail.reserve(frames + 1);
   trail.push_back({sim_world.base().x_mm, sim_world.base().y_mm, sim_world.odometry().x_mm,
@@ -385,14 +438,20 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
         if (rr.status == hal::RangeStatus::kNoEcho) ++r.sonar_no_echo;
       }
     }
+    std::optional<hal::ImuSample> imu_sample;
     if (d.imu) {
       if (const core::Result<hal::ImuSample> imu = d.imu->read(); imu.ok()) {
         ++r.imu_samples;
         digest.add_value(imu.value().gyro_mrad_s);
         digest.add_value(imu.value().accel_mm_s2);
         digest.add_value(imu.value().yaw_mrad);
+        imu_sample = imu.value();
       }
     }
+    // The sensor lane, in lockstep: sonar base line (HMMR eq. 1-2), safe-region switch,
+    // ground points, published for the segment stage of the frame captured next.
+    s.pipeline->seed_channel().publish(seed_lane.compute(
+        ranges, imu_sample ? &*imu_sample : nullptr, ground_points, s.clock.now_ns()));
     if (s.pipeline->step_once()) {
       const pipeline::FrameRecord* f = s.pipeline->last_frame();
       const sim::GroundTruth* t = camera->truth(f->info.sequence);
@@ -401,7 +460,13 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
       if (t != nullptr) {
         digest.add(t->labels.data(), t->labels.size());
         digest.add(t->depth_mm.data(), t->depth_mm.size() * sizeof(std::uint16_t));
-        if (f->floor_valid) score_frame(*f, *t, width, factor, r.segmentation);
+        // Frames without a floor model count too (their mask is empty), so a failure to
+        // segment is never left out of the figures.
+        score_frame(*f, *t, width, factor, r.segmentation);
+        if (s.ground_points > 0) {
+          sample_ground_points(*t, width, height, factor, s.ground_points, point_rng,
+                               ground_points);
+        }
         const std::uint64_t k = r.frames - 1;
         const bool save = overlays > 0 && (k * overlays) / frames != ((k + 1) * overlays) / frames;
         if (save) {
@@ -584,6 +649,7 @@ int run_sim(const SimArgs& a) {
   s.base = sim_base_model(s.config);
   s.out = a.out;
   s.quiet = a.quiet;
+  s.ground_points = a.ground_points;
   s.tty = isatty(STDERR_FILENO) != 0;
   fs::create_directories(a.out);
   if (!a.quiet) {
@@ -704,6 +770,11 @@ Command add_sim_command(CLI::App& app) {
   cmd->add_option("--overlays", args->overlays, "Overlay PNGs to write, spread over the run.")
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out, "Report folder.")->capture_default_str();
+  cmd->add_option("--ground-points", args->ground_points,
+                  "Ground feature points per frame handed to the segmentation (sampled from the\n"
+                  "previous frame's true floor, standing in for the motion lane); 0: none.")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print only the summary line.");
   return {cmd, [args] { return run_sim(*args); }};
 }

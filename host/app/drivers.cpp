@@ -1,7 +1,15 @@
 #include "host/app/drivers.hpp"
 
+#include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "hal/linux/hcsr04_gpiod_rangers.hpp"
+#include "hal/linux/odrive_can_motors.hpp"
+#include "hal/linux/v4l2_camera.hpp"
+#include "hal/linux/witmotion_serial_imu.hpp"
+#include "hal/linux/zlac_modbus_motors.hpp"
 
 #include "hal/mock/mock_camera.hpp"
 #include "hal/mock/mock_imu.hpp"
@@ -28,6 +36,79 @@ hal::sim::SimWorld& sim_world(const RobotConfig& c, const DriverOptions& o, cons
                       "the world from --world FILE or the default world)");
   }
   return *o.sim_world;
+}
+
+// A device the robot file names is not there or refused (start-up: an exception).
+[[noreturn]] void device_failed(const RobotConfig& c, const std::string& key,
+                                const core::Error& e) {
+  throw std::runtime_error(
+      c.source + ": " + key + ": " + e.message +
+      (e.os_errno != 0 ? std::string(" (") + std::strerror(e.os_errno) + ")" : std::string()));
+}
+
+std::unique_ptr<hal::MotorController> make_odrive(const RobotConfig& c, const core::Clock& clock) {
+  hal::linux_hal::OdriveConfig o;
+  o.node_ids = {c.motors.left_node_id, c.motors.right_node_id};
+  o.wheel_radius_mm = c.motors.wheel_radius_mm;
+  o.gear_ratio = c.motors.gear_ratio;
+  o.max_speed_mm_s = c.motors.limits.max_speed_mm_s;
+  o.max_accel_mm_s2 = c.motors.limits.max_accel_mm_s2;
+  o.max_decel_mm_s2 = c.motors.limits.max_decel_mm_s2;
+  auto m = hal::linux_hal::OdriveCanMotors::open(c.motors.can_interface, clock, o);
+  if (!m.ok()) device_failed(c, "motors.can_interface: " + c.motors.can_interface, m.error());
+  return std::move(m).value();
+}
+
+std::unique_ptr<hal::MotorController> make_zlac(const RobotConfig& c, const core::Clock& clock) {
+  hal::linux_hal::ModbusRtuConfig link;
+  link.device = c.motors.serial_port;
+  link.baud = c.motors.baud;
+  link.slave_id = static_cast<int>(c.motors.slave_id);
+  hal::linux_hal::ZlacConfig z;
+  z.wheel_radius_mm = c.motors.wheel_radius_mm;
+  z.max_speed_mm_s = c.motors.limits.max_speed_mm_s;
+  z.max_accel_mm_s2 = c.motors.limits.max_accel_mm_s2;
+  z.max_decel_mm_s2 = c.motors.limits.max_decel_mm_s2;
+  auto m = std::make_unique<hal::linux_hal::ZlacModbusMotors>(clock, link, z);
+  if (const core::Status s = m->open(); !s.ok()) {
+    device_failed(c, "motors.serial_port: " + c.motors.serial_port, s.error());
+  }
+  return m;
+}
+
+std::unique_ptr<hal::Imu> make_witmotion(const RobotConfig& c, const core::Clock& clock) {
+  hal::linux_hal::SerialConfig port;
+  port.device = c.imu.serial_port;
+  port.baud = c.imu.baud;
+  auto imu = std::make_unique<hal::linux_hal::WitmotionSerialImu>(clock, port);
+  if (const core::Status s = imu->open(); !s.ok()) {
+    device_failed(c, "imu.serial_port: " + c.imu.serial_port, s.error());
+  }
+  return imu;
+}
+
+std::unique_ptr<hal::RangeSensorArray> make_hcsr04(const RobotConfig& c, const core::Clock& clock) {
+  std::vector<hal::linux_hal::Hcsr04Wiring> wiring;
+  for (const RangerConfig& r : c.rangers.sensors) {
+    hal::linux_hal::Hcsr04Wiring w;
+    w.chip = r.gpio_chip;
+    w.trigger_line = static_cast<unsigned>(r.trigger_line);  // >= 0: the loader checked
+    w.echo_line = static_cast<unsigned>(r.echo_line);
+    w.limits.min_mm = r.min_mm;
+    w.limits.max_mm = r.max_mm;
+    wiring.push_back(w);
+  }
+  std::size_t failed = 0;
+  auto rangers = hal::linux_hal::Hcsr04GpiodRangers::open(wiring, clock, failed);
+  if (!rangers.ok()) {
+    const RangerConfig& r = c.rangers.sensors[failed];
+    device_failed(c,
+                  "rangers.sensors[" + std::to_string(failed) + "] (" + r.name + ", " +
+                      r.gpio_chip + " lines " + std::to_string(r.trigger_line) + "/" +
+                      std::to_string(r.echo_line) + ")",
+                  rangers.error());
+  }
+  return std::move(rangers).value();
 }
 
 }  // namespace
@@ -76,6 +157,13 @@ Drivers make_drivers(const RobotConfig& c, const core::Clock& clock, const Drive
         options.pace_camera && c.camera.fps > 0 ? core::kNanosPerSecond / c.camera.fps : 0;
     d.camera = std::make_unique<hal::sim::SimCamera>(
         sim_world(c, options, "camera.driver"), sim_camera_model(c), period, c.pipeline.frame_pool);
+  } else if (c.camera.driver == "v4l2") {
+    hal::linux_hal::V4l2CameraConfig v;
+    v.device = c.camera.device;
+    v.width = c.camera.width;
+    v.height = c.camera.height;
+    v.fps = c.camera.fps;
+    d.camera = std::make_unique<hal::linux_hal::V4l2Camera>(clock, v);  // start() opens it
   } else {
     no_driver(c, "camera.driver", c.camera.driver);
   }
@@ -91,6 +179,8 @@ Drivers make_drivers(const RobotConfig& c, const core::Clock& clock, const Drive
     }
     d.rangers = std::make_unique<hal::sim::SimRangeSensorArray>(
         sim_world(c, options, "rangers.driver"), std::move(sensors));
+  } else if (c.rangers.driver == "hcsr04") {
+    d.rangers = make_hcsr04(c, clock);
   } else if (c.rangers.driver != "none") {
     no_driver(c, "rangers.driver", c.rangers.driver);
   }
@@ -99,15 +189,23 @@ Drivers make_drivers(const RobotConfig& c, const core::Clock& clock, const Drive
     d.imu = std::make_unique<hal::mock::MockImu>(clock);
   } else if (c.imu.driver == "sim") {
     d.imu = std::make_unique<hal::sim::SimImu>(sim_world(c, options, "imu.driver"));
+  } else if (c.imu.driver == "witmotion") {
+    d.imu = make_witmotion(c, clock);
   } else if (c.imu.driver != "none") {
     no_driver(c, "imu.driver", c.imu.driver);
   }
 
-  if (c.motors.driver == "mock") {
+  if (!options.motors) {
+    // Perception only (`groundeye run --motors off`): the motor port is not even opened.
+  } else if (c.motors.driver == "mock") {
     d.motors = std::make_unique<hal::mock::MockMotorController>(clock);
   } else if (c.motors.driver == "sim") {
     d.motors =
         std::make_unique<hal::sim::SimMotorController>(sim_world(c, options, "motors.driver"));
+  } else if (c.motors.driver == "odrive_can") {
+    d.motors = make_odrive(c, clock);
+  } else if (c.motors.driver == "zlac_modbus") {
+    d.motors = make_zlac(c, clock);
   } else {
     no_driver(c, "motors.driver", c.motors.driver);
   }

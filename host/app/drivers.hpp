@@ -23,13 +23,15 @@ struct Drivers {
   std::unique_ptr<hal::Camera> camera;
   std::unique_ptr<hal::RangeSensorArray> rangers;  // null when rangers.driver is none
   std::unique_ptr<hal::Imu> imu;                   // null when imu.driver is none
-  std::unique_ptr<hal::MotorController> motors;
+  std::unique_ptr<hal::MotorController> motors;    // null when DriverOptions::motors is false
 };
 
 struct DriverOptions {
   // Pace the camera at camera.fps on the clock (a real camera is paced by its sensor);
   // false delivers frames as fast as they are asked for (throughput runs).
   bool pace_camera = true;
+  // false builds no motor controller (Drivers::motors stays null): perception only.
+  bool motors = true;
   // The simulated world the "sim" drivers live in; required when any driver is "sim"
   // (`groundeye sim` builds it from a world file).
   hal::sim::SimWorld* sim_world = nullptr;

@@ -810,6 +810,13 @@ constexpr auto visit_ranger = [](auto& v, RangerConfig& r) {
           "Shortest range the sensor measures; less than max_mm.");
   v.field("max_mm", r.max_mm, Whole{1, 10000}, Presence::kOptional,
           "Longest range; no echo within it means free space up to it.");
+  v.field("gpio_chip", r.gpio_chip, Text{}, Presence::kOptional,
+          "hcsr04: the GPIO chip of the trigger and echo lines (name or /dev path).");
+  v.field("trigger_line", r.trigger_line, Whole{-1, 1023, Whole::kAny, "-1: not wired"},
+          Presence::kOptional, "hcsr04: line offset of the trigger pin on gpio_chip.");
+  v.field("echo_line", r.echo_line, Whole{-1, 1023, Whole::kAny, "-1: not wired"},
+          Presence::kOptional,
+          "hcsr04: line offset of the echo pin (through a 5 V to 3.3 V divider).");
 };
 
 constexpr auto visit_rangers = [](auto& v, RangersConfig& r) {
@@ -823,6 +830,10 @@ constexpr auto visit_rangers = [](auto& v, RangersConfig& r) {
 constexpr auto visit_imu = [](auto& v, ImuConfig& i) {
   v.field("driver", i.driver, OneOf{kImuDrivers}, Presence::kOptional,
           "Which IMU implementation; none for a robot without an IMU.");
+  v.field("serial_port", i.serial_port, Text{}, Presence::kOptional,
+          "witmotion: the serial device (better a stable /dev/serial/by-id/ name).");
+  v.field("baud", i.baud, Whole{1200, 4000000, Whole::kAny, "a standard rate"}, Presence::kOptional,
+          "witmotion: the IMU's serial rate.");
 };
 
 constexpr auto visit_limits = [](auto& v, MotorLimits& l) {
@@ -838,6 +849,23 @@ constexpr auto visit_motors = [](auto& v, MotorsConfig& m) {
   v.field("driver", m.driver, OneOf{kMotorDrivers}, Presence::kRequired,
           "Which motor controller implementation the program builds.");
   v.section("limits", m.limits, visit_limits, "The motion envelope commands are clamped to.");
+  v.field("wheel_radius_mm", m.wheel_radius_mm, Real{0.0, 1000.0, true}, Presence::kOptional,
+          "odrive_can, zlac_modbus: drive wheel or track sprocket pitch radius.");
+  v.field("gear_ratio", m.gear_ratio, Real{0.0, 1000.0, true}, Presence::kOptional,
+          "odrive_can: motor turns per wheel turn.");
+  v.field("can_interface", m.can_interface, Text{}, Presence::kOptional,
+          "odrive_can: the SocketCAN interface (bring it up first: ip link set can0 up type "
+          "can bitrate 250000).");
+  v.field("left_node_id", m.left_node_id, Whole{0, 63}, Presence::kOptional,
+          "odrive_can: CAN node id of the left side's axis.");
+  v.field("right_node_id", m.right_node_id, Whole{0, 63}, Presence::kOptional,
+          "odrive_can: CAN node id of the right side's axis; differs from left_node_id.");
+  v.field("serial_port", m.serial_port, Text{}, Presence::kOptional,
+          "zlac_modbus: the RS-485 adapter's serial device.");
+  v.field("baud", m.baud, Whole{1200, 4000000, Whole::kAny, "a standard rate"}, Presence::kOptional,
+          "zlac_modbus: the Modbus RTU rate.");
+  v.field("slave_id", m.slave_id, Whole{1, 247}, Presence::kOptional,
+          "zlac_modbus: the controller's Modbus address.");
 };
 
 constexpr auto visit_thread = [](auto& v, ThreadConfig& t) {
@@ -1008,6 +1036,50 @@ void check_rangers(const Context& ctx, RangersConfig& rangers) {
   }
 }
 
+// The rates termios can set (hal/linux/termios_serial_port.cpp).
+constexpr std::uint32_t kStandardBauds[] = {1200,   2400,    4800,    9600,   19200,
+                                            38400,  57600,   115200,  230400, 460800,
+                                            921600, 1000000, 2000000, 4000000};
+
+void check_baud(const Context& ctx, const std::string& path, std::uint32_t baud) {
+  if (std::find(std::begin(kStandardBauds), std::end(kStandardBauds), baud) !=
+      std::end(kStandardBauds)) {
+    return;
+  }
+  std::string rates;
+  for (std::uint32_t b : kStandardBauds) rates += (rates.empty() ? "" : ", ") + std::to_string(b);
+  ctx.fail_at(path, path + ": " + std::to_string(baud) +
+                        " is not allowed: must be a standard serial rate (" + rates + ")");
+}
+
+void check_device_keys(const Context& ctx, const RobotConfig& c) {
+  check_baud(ctx, "imu.baud", c.imu.baud);
+  check_baud(ctx, "motors.baud", c.motors.baud);
+  if (c.motors.driver == "odrive_can" && c.motors.left_node_id == c.motors.right_node_id) {
+    ctx.fail_at(ctx.given("motors.right_node_id") ? "motors.right_node_id" : "motors.left_node_id",
+                "motors.right_node_id: " + std::to_string(c.motors.right_node_id) +
+                    " is not allowed: it equals motors.left_node_id; each ODrive axis needs its "
+                    "own CAN node id");
+  }
+  if (c.rangers.driver != "hcsr04") return;
+  for (std::size_t i = 0; i < c.rangers.sensors.size(); ++i) {
+    const RangerConfig& r = c.rangers.sensors[i];
+    const std::string path = "rangers.sensors[" + std::to_string(i) + "]";
+    for (const auto& [key, line] :
+         {std::pair{"trigger_line", r.trigger_line}, std::pair{"echo_line", r.echo_line}}) {
+      if (line >= 0) continue;
+      ctx.fail_at(ctx.given(path + "." + key) ? path + "." + key : path,
+                  path + "." + key + ": the hcsr04 driver needs the line offset of the " +
+                      (std::string(key) == "echo_line" ? "echo" : "trigger") +
+                      " pin (0 to 1023); `gpioinfo` lists the lines");
+    }
+    if (r.trigger_line == r.echo_line) {
+      ctx.fail_at(path + ".echo_line", path + ".echo_line: " + std::to_string(r.echo_line) +
+                                           " is not allowed: it is also the trigger_line");
+    }
+  }
+}
+
 void check_base(const Context& ctx, const BaseConfig& base) {
   if (base.track_width_mm <= base.width_mm) return;
   if (ctx.given("base.track_width_mm")) {
@@ -1075,6 +1147,7 @@ RobotConfig load_robot_config_string(std::string_view yaml, std::string_view sou
   check_base(ctx, config.base);
   check_intrinsics(ctx, config.camera);
   check_rangers(ctx, config.rangers);
+  check_device_keys(ctx, config);
   check_working_resolution(ctx, config);
   config.source = source_name;
   return config;

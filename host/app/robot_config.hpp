@@ -24,11 +24,13 @@ namespace ge::app {
 // The implementations the composition root can build, by the name a robot file uses. This is
 // the one place to add a name when a driver lands (and its case in host/app/drivers.cpp);
 // the loader rejects any name not listed here and prints the list.
-// Planned: camera v4l2, sim, replay; motors odrive_can, zlac_modbus, mcu_serial.
-inline constexpr std::string_view kCameraDrivers[] = {"mock", "sim"};
-inline constexpr std::string_view kRangerDrivers[] = {"none", "mock", "sim"};  // none: no rangers
-inline constexpr std::string_view kImuDrivers[] = {"none", "mock", "sim"};     // none: no IMU
-inline constexpr std::string_view kMotorDrivers[] = {"mock", "sim"};
+// Planned: camera replay; motors mcu_serial.
+inline constexpr std::string_view kCameraDrivers[] = {"mock", "sim", "v4l2"};
+inline constexpr std::string_view kRangerDrivers[] = {"none", "mock", "sim",
+                                                      "hcsr04"};  // none: no rangers
+inline constexpr std::string_view kImuDrivers[] = {"none", "mock", "sim",
+                                                   "witmotion"};  // none: no IMU
+inline constexpr std::string_view kMotorDrivers[] = {"mock", "sim", "odrive_can", "zlac_modbus"};
 
 // The source name of the built-in default robot (RobotConfig::source, error messages).
 inline constexpr std::string_view kBuiltInSource = "<built-in default>";
@@ -107,6 +109,10 @@ struct RangerConfig {
   double beam_width_deg = 15;   // full cone angle (HC-SR04 class sonar: about 15 degrees)
   std::uint32_t min_mm = 20;    // readings below are "too close"
   std::uint32_t max_mm = 4500;  // no echo within this means free space (HMMR sonars: 450 cm)
+  // hcsr04 driver: the GPIO chip and line offsets of the trigger and echo pins.
+  std::string gpio_chip = "gpiochip0";
+  std::int32_t trigger_line = -1;  // -1: not wired (the hcsr04 driver needs both lines)
+  std::int32_t echo_line = -1;
   bool operator==(const RangerConfig&) const = default;
 };
 
@@ -117,7 +123,9 @@ struct RangersConfig {
 };
 
 struct ImuConfig {
-  std::string driver = "none";  // one of kImuDrivers
+  std::string driver = "none";               // one of kImuDrivers
+  std::string serial_port = "/dev/ttyUSB1";  // witmotion: the USB-serial adapter
+  std::uint32_t baud = 9600;                 // witmotion: WitMotion's factory rate
   bool operator==(const ImuConfig&) const = default;
 };
 
@@ -133,6 +141,17 @@ struct MotorLimits {
 struct MotorsConfig {
   std::string driver;  // one of kMotorDrivers
   MotorLimits limits;
+  // odrive_can and zlac_modbus: drive geometry (track sprocket or wheel).
+  double wheel_radius_mm = 50.0;
+  double gear_ratio = 1.0;  // motor turns per wheel turn (hub motors: 1)
+  // odrive_can: the SocketCAN interface and the CAN node id of each side's axis.
+  std::string can_interface = "can0";
+  std::uint32_t left_node_id = 0;
+  std::uint32_t right_node_id = 1;
+  // zlac_modbus: the RS-485 adapter and the controller's Modbus address.
+  std::string serial_port = "/dev/ttyUSB0";
+  std::uint32_t baud = 115200;
+  std::uint32_t slave_id = 1;
   bool operator==(const MotorsConfig&) const = default;
 };
 

@@ -40,9 +40,12 @@ SeedState SeedLane::compute(std::span<const hal::RangeReading> ranges, const hal
       const RangerPlacement& p = config_.rangers[forward_[static_cast<std::size_t>(k)]];
       const hal::RangeReading& r = ranges[forward_[static_cast<std::size_t>(k)]];
       double range_mm = 0;
-      if (r.status == hal::RangeStatus::kValid) range_mm = r.range_mm;
-      else if (r.status == hal::RangeStatus::kNoEcho) range_mm = p.max_mm;
-      else usable = false;  // faulty or not yet measured: no base line this time
+      if (r.status == hal::RangeStatus::kValid)
+        range_mm = r.range_mm;
+      else if (r.status == hal::RangeStatus::kNoEcho)
+        range_mm = p.max_mm;
+      else
+        usable = false;  // faulty or not yet measured: no base line this time
       pts[k] = project_floor_point(g, p.x_mm + range_mm * std::cos(p.yaw_rad),
                                    p.y_mm + range_mm * std::sin(p.yaw_rad));
       if (!pts[k]) usable = false;
@@ -50,6 +53,32 @@ SeedState SeedLane::compute(std::span<const hal::RangeReading> ranges, const hal
     if (usable && std::abs(pts[0]->x - pts[1]->x) >= 1.0) {
       s.has_base_line = true;
       s.base_line = vision::BaseLine{vision::to_q4(*pts[0]), vision::to_q4(*pts[1])};
+      // The obstacle band: the image columns of both cones' edges at their echo ranges.
+      bool both_echo = true;
+      double x_min = 1e9, x_max = -1e9;
+      for (int k = 0; k < 2 && both_echo; ++k) {
+        const std::size_t idx = forward_[static_cast<std::size_t>(k)];
+        const RangerPlacement& p = config_.rangers[idx];
+        const hal::RangeReading& r = ranges[idx];
+        if (r.status != hal::RangeStatus::kValid) {
+          both_echo = false;
+          break;
+        }
+        for (const double side : {-0.5, 0.5}) {
+          const double a = p.yaw_rad + side * p.beam_width_rad;
+          const auto q = project_floor_point(g, p.x_mm + r.range_mm * std::cos(a),
+                                             p.y_mm + r.range_mm * std::sin(a));
+          if (!q) continue;
+          x_min = std::min(x_min, q->x);
+          x_max = std::max(x_max, q->x);
+        }
+      }
+      if (both_echo && x_max > x_min) {
+        s.has_obstacle_band = true;
+        s.obstacle_band =
+            vision::ObstacleBand{s.base_line, static_cast<std::int32_t>(std::lround(x_min * 16)),
+                                 static_cast<std::int32_t>(std::lround(x_max * 16))};
+      }
     }
   }
   const std::size_t n = std::min(ground_points.size(), SeedState::kMaxGroundPoints);

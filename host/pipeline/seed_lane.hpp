@@ -6,6 +6,8 @@
 //     any obstacles, the sonar sensors return the maximum range"), projected into the image
 //     with the camera's mounting and the IMU's roll and pitch; the line through the two is
 //     the eq. 2 base line.
+//   - Where both echoes are real (not "no echo"), the columns their cones cover at the echo
+//     range form an obstacle band: above the base line there, nothing is floor.
 //   - Yu et al. Fig. 6: the safe region in front of the robot is used only while no ranger
 //     sees an obstacle closer than safe_distance_mm.
 // Runs at sensor rate on the sensor lane (or in the simulator's lockstep loop), never on the
@@ -25,6 +27,7 @@ namespace ge::pipeline {
 struct RangerPlacement {
   double x_mm = 0, y_mm = 0, yaw_rad = 0;
   std::uint32_t max_mm = 4500;
+  double beam_width_rad = 0.26;  // full cone angle (HC-SR04 class: about 15 degrees)
 };
 
 struct SeedLaneConfig {
@@ -40,7 +43,8 @@ class SeedLane {
 
   // ranges: one reading per configured ranger (fewer: the rest count as absent).
   // imu: the latest sample, or null. ground_points: from the motion lane (may be empty).
-  [[nodiscard]] SeedState compute(std::span<const hal::RangeReading> ranges, const hal::ImuSample* imu,
+  [[nodiscard]] SeedState compute(std::span<const hal::RangeReading> ranges,
+                                  const hal::ImuSample* imu,
                                   std::span<const vision::ImagePoint> ground_points,
                                   core::Nanos stamp_ns) const noexcept;
 

@@ -29,13 +29,15 @@ core::StepResult SegmentStage::step() noexcept {
     const SeedState& s = seed_read_.value;
     in.safe_region = !s.obstacle_close;
     if (s.has_base_line) in.sonar_base_line = s.base_line;
+    if (s.has_obstacle_band) in.obstacle_band = s.obstacle_band;
     in.ground_points = std::span<const vision::ImagePoint>(
-        s.ground_points.data(), std::min<std::size_t>(s.ground_point_count, SeedState::kMaxGroundPoints));
+        s.ground_points.data(),
+        std::min<std::size_t>(s.ground_point_count, SeedState::kMaxGroundPoints));
   }
   using P = FrameRecord::Plane;
   const vision::SegmentResult r =
-      segmenter_.segment(rec.plane(P::kY), rec.plane(P::kU), rec.plane(P::kV), in,
-                         rec.floor_mask(), rec.floor_confidence());
+      segmenter_.segment(rec.plane(P::kY), rec.plane(P::kU), rec.plane(P::kV), in, rec.floor_mask(),
+                         rec.floor_confidence());
   rec.floor_valid = r.model_valid;
   if (!r.model_valid) ++no_model_;
   if (!out_.try_push(h)) {

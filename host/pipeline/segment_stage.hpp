@@ -23,9 +23,13 @@ namespace ge::pipeline {
 // working resolution (the lane owns the camera model; see vision/ground_projection.hpp).
 struct SeedState {
   static constexpr std::size_t kMaxGroundPoints = 64;
-  bool obstacle_close = false;           // a ranger sees something inside the safe distance
-  bool has_base_line = false;            // two sonar base points projected (HMMR eq. 1)
+  bool obstacle_close = false;  // a ranger sees something inside the safe distance
+  bool has_base_line = false;   // two sonar base points projected (HMMR eq. 1)
   vision::BaseLine base_line{};
+  // Where the rangers' echoes say an obstacle stands: image columns [x0, x1] of their cones
+  // at the echo range, above the base line there is no floor (the obstacle, or what it hides).
+  bool has_obstacle_band = false;
+  vision::ObstacleBand obstacle_band{};
   std::uint32_t ground_point_count = 0;  // ground feature points (motion lane)
   std::array<vision::ImagePoint, kMaxGroundPoints> ground_points{};
   core::Nanos stamp_ns = 0;

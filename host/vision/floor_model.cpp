@@ -63,9 +63,9 @@ void scores_q8(const std::array<std::uint32_t, N>& smoothed,
                std::array<std::uint8_t, N>& out) noexcept {
   const std::uint32_t peak = *std::max_element(smoothed.begin(), smoothed.end());
   for (std::size_t i = 0; i < N; ++i) {
-    out[i] = peak == 0 ? 0
-                       : static_cast<std::uint8_t>(
-                             (static_cast<std::uint64_t>(smoothed[i]) * 255 + peak / 2) / peak);
+    const std::uint64_t q =
+        peak == 0 ? 0 : (static_cast<std::uint64_t>(smoothed[i]) * 255 + peak / 2) / peak;
+    out[i] = static_cast<std::uint8_t>(q);
   }
 }
 

@@ -85,9 +85,10 @@ void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u
 struct FloorModelParams {
   std::uint32_t alpha_q8 = 192;              // HMMR eq. 5: alpha = 0.75, current frame's share
   std::uint32_t min_seed_weight = 255 * 12;  // fewer than ~12 full-weight samples: no model
-  // A colour is floor when both its chroma score and its luma score reach this (about 10%
-  // of the density of the most floor-like bin).
-  std::uint8_t score_threshold = 24;
+  // A colour is floor when both its chroma score and its luma score reach this (about 19%
+  // of the density of the most floor-like bin; chosen on `groundeye sim --trials 20 --seed 3`
+  // from 24, 48 and 80: mean Tanimoto 0.816, 0.846, 0.840).
+  std::uint8_t score_threshold = 48;
 };
 
 class FloorModel {

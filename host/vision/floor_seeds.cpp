@@ -43,9 +43,12 @@ const std::array<std::uint8_t, 256>& tanh_q8_table() noexcept {
   return table;
 }
 
-void seed_below_line(const PlaneView& weight, const BaseLine& line,
-                     std::int32_t scale_px) noexcept {
-  const auto& table = tanh_q8_table();
+void seed_below_line(const PlaneView& weight, const BaseLine& line, std::int32_t scale_px,
+                     std::uint32_t gain_q8) noexcept {
+  std::array<std::uint8_t, 256> table = tanh_q8_table();
+  if (gain_q8 < 256) {
+    for (auto& t : table) t = static_cast<std::uint8_t>((t * gain_q8) >> 8);
+  }
   // Signed distance below the line, t = ((x - ax) * dy - (y - ay) * dx) / |d| with d = b - a
   // oriented left to right, so that image rows below the line (larger y) are positive.
   std::int64_t dx = line.b.x_q4 - line.a.x_q4;
@@ -77,6 +80,20 @@ void seed_below_line(const PlaneView& weight, const BaseLine& line,
       const std::uint8_t cval = table[static_cast<std::size_t>(idx)];
       if (cval > row[x]) row[x] = cval;
     }
+  }
+}
+
+void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
+                      std::int32_t margin_px) noexcept {
+  const double ax = band.line.a.x_q4 / 16.0, ay = band.line.a.y_q4 / 16.0;
+  const double bx = band.line.b.x_q4 / 16.0, by = band.line.b.y_q4 / 16.0;
+  const double slope = std::abs(bx - ax) < 1e-9 ? 0.0 : (by - ay) / (bx - ax);
+  const int x0 = std::max(0, static_cast<int>(std::floor(band.x0_q4 / 16.0)));
+  const int x1 = std::min(mask.width - 1, static_cast<int>(std::ceil(band.x1_q4 / 16.0)));
+  for (int x = x0; x <= x1; ++x) {
+    const double line_y = ay + (x - ax) * slope;
+    const int rows = std::clamp(static_cast<int>(std::floor(line_y)) - margin_px, 0, mask.height);
+    for (int y = 0; y < rows; ++y) mask.row(y)[x] = 0;
   }
 }
 

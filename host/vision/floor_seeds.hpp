@@ -33,10 +33,22 @@ struct BaseLine {
   ImagePointQ4 a;
   ImagePointQ4 b;
 };
+// The rangers' view of an obstacle in the image: between columns x0 and x1 (Q4), nothing
+// more than margin_px above the base line through the echoes' floor points is floor.
+struct ObstacleBand {
+  BaseLine line;
+  std::int32_t x0_q4 = 0;
+  std::int32_t x1_q4 = 0;
+};
+// Clears mask above the band's line (by more than margin_px) within its columns.
+void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
+                      std::int32_t margin_px) noexcept;
 // tanh(t) for t = i / 32, i = 0..255 (t up to 8, where tanh is 1 to 8 digits), in Q8: the
 // eq. 2 lookup table.
 [[nodiscard]] const std::array<std::uint8_t, 256>& tanh_q8_table() noexcept;
-void seed_below_line(const PlaneView& weight, const BaseLine& line, std::int32_t scale_px) noexcept;
+// gain_q8 scales the confidence (256: as eq. 2; less: a weaker seed).
+void seed_below_line(const PlaneView& weight, const BaseLine& line, std::int32_t scale_px,
+                     std::uint32_t gain_q8 = 256) noexcept;
 
 // Ground feature points from the motion lane (Gittoes & Green III.A-B: regions around the
 // features on the ground are known floor): a full-weight disc of radius_px around each.

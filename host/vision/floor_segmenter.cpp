@@ -11,6 +11,7 @@ FloorSegmenter::FloorSegmenter(int width, int height, const SegmenterParams& par
       height_(height),
       params_(params),
       seeds_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height)),
+      model_seeds_(seeds_.size()),
       raw_(seeds_.size()),
       scratch_(seeds_.size()),
       visited_(seeds_.size()),
@@ -28,20 +29,26 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   const PlaneView seeds = view(seeds_);
   const PlaneView raw = view(raw_);
 
-  // 1. Seeds.
+  // 1. Seeds: one plane anchors the connected floor, the other weighs the floor model.
+  const PlaneView model_seeds = view(model_seeds_);
   clear_plane(seeds);
   if (in.safe_region) seed_safe_region(seeds, params_.safe_region);
-  if (in.sonar_base_line) {
-    seed_below_line(seeds, *in.sonar_base_line,
-                    std::max<std::int32_t>(1, height_ / params_.line_scale_div));
-  }
   seed_points(seeds, in.ground_points, params_.point_radius_px);
+  const bool line = in.sonar_base_line.has_value();
+  const std::int32_t line_scale = std::max<std::int32_t>(1, height_ / params_.line_scale_div);
+  if (line && params_.line_model_gain_q8 < 256) {
+    std::copy(seeds_.begin(), seeds_.end(), model_seeds_.begin());
+    seed_below_line(model_seeds, *in.sonar_base_line, line_scale, params_.line_model_gain_q8);
+  }
+  if (line) seed_below_line(seeds, *in.sonar_base_line, line_scale);
+  const ConstPlaneView hist_seeds =
+      line && params_.line_model_gain_q8 < 256 ? view(model_seeds_) : view(seeds_);
 
-  // 2. Model (eq. 4 over the seeds, eq. 5 with the previous frame's floor).
-  // Every other pixel of every other row: the seed regions are hundreds of pixels or more,
-  // and a quarter of them estimates the distribution as well.
+  // 2. Model (eq. 4 over the seeds, eq. 5 with the previous frame's floor). Every other
+  // pixel of every other row: the seed regions are hundreds of pixels or more, and a quarter
+  // of them estimates the distribution as well.
   current_.clear();
-  accumulate_floor_histogram(y, u, v, view(seeds_), current_, 2);
+  accumulate_floor_histogram(y, u, v, hist_seeds, current_, 2);
   result.model_valid =
       model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model);
 
@@ -60,6 +67,9 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
                                   static_cast<std::uint32_t>(height_) * params_.fill_max_q8) >>
                                  8;
     for (const ImagePoint& p : in.ground_points) {
+      // Only anomalous floor needs the fill: a point whose colour the model already calls
+      // floor adds nothing the classification has not.
+      if (p.x < 0 || p.y < 0 || p.x >= width_ || p.y >= height_ || raw.row(p.y)[p.x] != 0) continue;
       filler_.grow_similar(y, u, v, p, params_.fill_tolerance, budget, view(visited_), raw);
     }
   }
@@ -69,6 +79,9 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
     morph_open(raw, view(scratch_), params_.morph_radius);
     morph_close(raw, view(scratch_), params_.morph_radius);
   }
+  // The rangers' echoes overrule appearance above the obstacle's base (sensor fusion in the
+  // spirit of HMMR III: the sonar finds what the camera cannot tell from the floor).
+  if (in.obstacle_band) clear_above_band(raw, *in.obstacle_band, params_.band_margin_px);
   result.floor_pixels =
       filler_.keep_connected(view(raw_), view(seeds_), params_.connect_min_seed, mask);
   for (int row = 0; row < height_; ++row) {

@@ -32,11 +32,19 @@ struct SegmenterParams {
   std::int32_t point_radius_px = 3;     // seed disc around a ground point
   std::uint8_t connect_min_seed = 128;  // seeds this sure anchor the connected floor
   std::int32_t line_scale_div = 24;     // eq. 2's t is in units of height / line_scale_div
+  // Weight of the sonar base-line seeds in the floor model (Q8; 256 = eq. 2's confidence).
+  // Everything below the line is floor only as far as the sonar cones see: an obstacle
+  // beside the cones lies below the line too. Its colour is concentrated in a few bins while
+  // a textured floor spreads over many, so at full weight it would read as floor. The line
+  // still anchors the connected floor at full strength.
+  std::uint32_t line_model_gain_q8 = 64;
+  std::int32_t band_margin_px = 2;  // obstacle band: floor may reach this far above its line
 };
 
 struct SeedInputs {
   bool safe_region = true;                    // false when a ranger sees an obstacle close by
   std::optional<BaseLine> sonar_base_line;    // from two sonar ranges (ground_projection.hpp)
+  std::optional<ObstacleBand> obstacle_band;  // where valid echoes put an obstacle
   std::span<const ImagePoint> ground_points;  // from the motion lane, working-resolution pixels
 };
 
@@ -75,7 +83,7 @@ class FloorSegmenter {
   int width_;
   int height_;
   SegmenterParams params_;
-  std::vector<std::uint8_t> seeds_, raw_, scratch_, visited_;
+  std::vector<std::uint8_t> seeds_, model_seeds_, raw_, scratch_, visited_;
   FloorHistogram current_, previous_;
   bool have_previous_ = false;
   FloorModel model_;

@@ -31,7 +31,8 @@ struct ImagePointF {
 // The pixel of the floor point (x_mm, y_mm) in the robot frame; nothing when the point is
 // behind the camera or at/above the horizon.
 [[nodiscard]] inline std::optional<ImagePointF> project_floor_point(const CameraGeometry& g,
-                                                                    double x_mm, double y_mm) noexcept {
+                                                                    double x_mm,
+                                                                    double y_mm) noexcept {
   // Into the camera's level frame: forward f, left l, up u (the floor is at u = -height).
   const double dx = x_mm - g.x_mm, dy = y_mm - g.y_mm;
   const double cyaw = std::cos(g.yaw_rad), syaw = std::sin(g.yaw_rad);

@@ -163,8 +163,10 @@ std::uint32_t RegionFiller::keep_connected(const ConstPlaneView& mask, const Con
         }
       }
       // Advance whichever run ends first; the other may overlap the next one too.
-      if (runs_[a].x1 < runs_[b].x1) ++a;
-      else ++b;
+      if (runs_[a].x1 < runs_[b].x1)
+        ++a;
+      else
+        ++b;
     }
   }
   // 3. Write out the seeded components.

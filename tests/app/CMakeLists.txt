@@ -33,6 +33,10 @@ ge_cli_test(ConfigCheckNamesTheBadValueAndWhatIsAllowed 2 "bad_width_robot\\.yam
             config check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_width_robot.yaml)
 ge_cli_test(RunWithABadRobotFileStopsBeforeStarting 2 "camera\\.width: 641"
             run --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_width_robot.yaml)
+ge_cli_test(ConfigCheckAcceptsTheRealDriverRobots 0
+            "odrive-tracked\\.yaml: ok.*motors odrive_can.*zlac-wheeled\\.yaml: ok.*motors zlac_modbus"
+            config check ${CMAKE_SOURCE_DIR}/host/app/robots/odrive-tracked.yaml
+            ${CMAKE_SOURCE_DIR}/host/app/robots/zlac-wheeled.yaml)
 ge_cli_test(ConfigShowPrintsTheDemoRobot 0 "driver: mock" config show)
 ge_cli_test(ConfigSchemaListsKeys 0 "camera\\.width.*pipeline\\.ring_capacity" config schema)
 ge_cli_test(RunProcessesFramesAndSaysWhereTheResultsAre 0
@@ -75,3 +79,15 @@ ge_cli_test(SimBadWorldFileIsNamed 2 "bad_world\\.yaml:4:[0-9]+: obstacles\\[0\\
             sim --world ${CMAKE_SOURCE_DIR}/tests/sim/data/bad_world.yaml)
 ge_cli_test(SimTrialsExcludeAWorld 2 "excludes"
             sim --trials 2 --world ${CMAKE_SOURCE_DIR}/hal/sim/worlds/default.yaml)
+
+# groundeye devices (hal/linux/v4l2_camera.hpp); an empty folder stands for a machine
+# without cameras, /dev/null's folder for one whose nodes are not cameras.
+file(MAKE_DIRECTORY ${GE_CLI_OUT}/no-cameras)
+ge_cli_test(DevicesHelpExplainsIt 0 "formats, frame sizes and frame.*--dir" devices --help)
+ge_cli_test(DevicesWithoutCamerasSaysSo 0 "no V4L2 capture devices found in .*no-cameras \\(0 video nodes\\)"
+            devices --dir ${GE_CLI_OUT}/no-cameras)
+ge_cli_test(RunMotorsOffOpensNoMotorController 0 "results: .*--motors off: perception only, motors\\.driver \\(mock\\) not opened"
+            run --motors off --frames 5 --unpaced --out ${GE_CLI_OUT}/run-motors-off)
+ge_cli_test(RunMotorsTakesOnlyOnOrOff 2 "--motors" run --motors maybe)
+ge_cli_test(RunNamesAMissingV4l2Camera 3 "camera \\(v4l2 /nonexistent/video9\\) did not start: /nonexistent/video9: no such device node"
+            run --motors off --config ${CMAKE_CURRENT_SOURCE_DIR}/data/v4l2_missing_camera.yaml)

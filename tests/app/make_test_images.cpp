@@ -28,7 +28,8 @@ void scene(int w, int h, cv::Mat& bgr, cv::Mat& truth) {
         c = cv::Vec3b(170, 60, 30);
       } else {
         const int k = n(rng);
-        c = cv::Vec3b(cv::saturate_cast<uchar>(70 + k), cv::saturate_cast<uchar>(105 + k), cv::saturate_cast<uchar>(150 + k));
+        c = cv::Vec3b(cv::saturate_cast<uchar>(70 + k), cv::saturate_cast<uchar>(105 + k),
+                      cv::saturate_cast<uchar>(150 + k));
       }
       bgr.at<cv::Vec3b>(y, x) = c;
       truth.at<uchar>(y, x) = (!wall && !box) ? 255 : 0;

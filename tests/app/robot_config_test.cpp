@@ -322,8 +322,8 @@ TEST(RobotConfigErrors, ListWhereANumberBelongsNamesTheKind) {
 
 TEST(RobotConfigErrors, ScalarWhereASectionBelongsShowsTheKeysItTakes) {
   const std::string message = error_of(with_extra("imu: mock\n"));
-  EXPECT_THAT(message, HasSubstr("robots/x.yaml:9:1: imu: expected a mapping of keys (driver), "
-                                 "found the value 'mock'"));
+  EXPECT_THAT(message, HasSubstr("robots/x.yaml:9:1: imu: expected a mapping of keys (driver, "
+                                 "serial_port, baud), found the value 'mock'"));
 }
 
 TEST(RobotConfigErrors, RobotNameMustBeAnIdentifier) {
@@ -383,22 +383,24 @@ TEST(RobotConfigErrors, ThreadPriorityAbove99IsRejectedWithTheMeaningOfTheRange)
 
 TEST(RobotConfigErrors, UnknownCameraDriverListsTheAllowedDrivers) {
   const std::string message =
-      error_of(with_camera("  driver: v4l2\n  width: 640\n  height: 480\n"));
-  EXPECT_THAT(message, HasSubstr("robots/x.yaml:4:11: camera.driver: 'v4l2' is not allowed: "
-                                 "must be one of: mock"));
+      error_of(with_camera("  driver: usb_cam\n  width: 640\n  height: 480\n"));
+  EXPECT_THAT(message, HasSubstr("robots/x.yaml:4:11: camera.driver: 'usb_cam' is not allowed: "
+                                 "must be one of: " +
+                                 names(kCameraDrivers)));
 }
 
 TEST(RobotConfigErrors, UnknownMotorDriverListsTheAllowedDrivers) {
   RobotText text;
-  text.motors = "  driver: odrive_can\n";
+  text.motors = "  driver: roboclaw\n";
   EXPECT_THAT(error_of(text.str()),
-              HasSubstr("robots/x.yaml:8:11: motors.driver: 'odrive_can' is not allowed: must "
-                        "be one of: mock"));
+              HasSubstr("robots/x.yaml:8:11: motors.driver: 'roboclaw' is not allowed: must "
+                        "be one of: " +
+                        names(kMotorDrivers)));
 }
 
 TEST(RobotConfigErrors, UnknownRangerDriverListsNoneAmongTheAllowed) {
-  const std::string message = error_of(with_extra("rangers:\n  driver: hcsr04\n"));
-  EXPECT_THAT(message, HasSubstr("rangers.driver: 'hcsr04' is not allowed: must be one of: " +
+  const std::string message = error_of(with_extra("rangers:\n  driver: lidar\n"));
+  EXPECT_THAT(message, HasSubstr("rangers.driver: 'lidar' is not allowed: must be one of: " +
                                  names(kRangerDrivers)));
 }
 
@@ -604,6 +606,56 @@ TEST(RobotConfigSchema, SummaryNamesTheRobotDriversAndResolutions) {
   EXPECT_EQ(summary(default_robot_config()),
             "demo (<built-in default>): tracked base; camera mock 640 x 480 @ 30 fps -> 320 x "
             "240, uncalibrated; rangers mock x2; imu mock; motors mock, max 500 mm/s");
+}
+
+// --- Device driver keys (hal/linux) ---------------------------------------------------------
+
+TEST(RobotConfigDeviceKeys, OdriveKeysLoadWithTheirValues) {
+  RobotText text;
+  text.motors =
+      "  driver: odrive_can\n  can_interface: can1\n  left_node_id: 3\n  right_node_id: 4\n"
+      "  wheel_radius_mm: 42.5\n  gear_ratio: 9.7\n";
+  const RobotConfig c = load(text.str());
+  EXPECT_EQ(c.motors.can_interface, "can1");
+  EXPECT_EQ(c.motors.left_node_id, 3u);
+  EXPECT_EQ(c.motors.right_node_id, 4u);
+  EXPECT_DOUBLE_EQ(c.motors.wheel_radius_mm, 42.5);
+  EXPECT_DOUBLE_EQ(c.motors.gear_ratio, 9.7);
+}
+
+TEST(RobotConfigDeviceKeys, OdriveAxesNeedTwoNodeIds) {
+  RobotText text;
+  text.motors = "  driver: odrive_can\n  left_node_id: 2\n  right_node_id: 2\n";
+  EXPECT_THAT(error_of(text.str()),
+              HasSubstr("robots/x.yaml:10:18: motors.right_node_id: 2 is not allowed: it equals "
+                        "motors.left_node_id"));
+}
+
+TEST(RobotConfigDeviceKeys, ANonStandardBaudIsNamedWithTheRatesAllowed) {
+  RobotText text;
+  text.motors = "  driver: zlac_modbus\n  baud: 100000\n";
+  EXPECT_THAT(error_of(text.str()),
+              HasSubstr("motors.baud: 100000 is not allowed: must be a standard serial rate "
+                        "(1200, 2400"));
+  EXPECT_THAT(error_of(with_extra("imu:\n  driver: witmotion\n  baud: 9601\n")),
+              HasSubstr("imu.baud: 9601 is not allowed"));
+}
+
+TEST(RobotConfigDeviceKeys, Hcsr04SensorsNeedTheirTriggerAndEchoLines) {
+  const std::string ok = with_extra(
+      "rangers:\n  driver: hcsr04\n  sensors:\n"
+      "    - { gpio_chip: gpiochip1, trigger_line: 17, echo_line: 27 }\n");
+  const RobotConfig c = load(ok);
+  EXPECT_EQ(c.rangers.sensors[0].gpio_chip, "gpiochip1");
+  EXPECT_EQ(c.rangers.sensors[0].trigger_line, 17);
+  EXPECT_EQ(c.rangers.sensors[0].echo_line, 27);
+  EXPECT_THAT(
+      error_of(with_extra("rangers:\n  driver: hcsr04\n  sensors:\n    - { trigger_line: 17 }\n")),
+      HasSubstr("rangers.sensors[0].echo_line: the hcsr04 driver needs the line offset of the "
+                "echo pin"));
+  EXPECT_THAT(error_of(with_extra("rangers:\n  driver: hcsr04\n  sensors:\n"
+                                  "    - { trigger_line: 5, echo_line: 5 }\n")),
+              HasSubstr("echo_line: 5 is not allowed: it is also the trigger_line"));
 }
 
 }  // namespace

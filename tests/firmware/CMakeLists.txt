@@ -2,6 +2,7 @@
 # (firmware/virtual/sim_peripherals.hpp). The same sources build for the MCU image.
 add_executable(ge_firmware_tests
   dbc_test.cpp
+  encoder_fault_test.cpp
   imu_test.cpp
   node_test.cpp
   proto_codec_test.cpp
@@ -35,4 +36,29 @@ else()
                              GE_VIRTUAL_MCU_PATH="$<TARGET_FILE:ge_virtual_mcu>")
 endif()
 add_dependencies(ge_mcu_link_tests ge_virtual_mcu)
-gtest_discover_tests(ge_mcu_link_tests PROPERTIES LABELS "firmware" DISCOVERY_MODE PRE_TEST)
+# RUN_SERIAL: the virtual-MCU bench runs in real time (a 100 ms heartbeat time-out); it
+# must not share the two cores with the rest of the suite.
+gtest_discover_tests(ge_mcu_link_tests PROPERTIES LABELS "firmware" RUN_SERIAL TRUE DISCOVERY_MODE PRE_TEST)
+
+# McuLink over CAN against the node behind firmware/core's CanByteLink: MockCanBus pairs
+# and SocketCanBus over a socketpair (tests/linux/can_socketpair.hpp).
+add_executable(ge_mcu_link_can_tests mcu_link_can_test.cpp)
+target_link_libraries(ge_mcu_link_can_tests PRIVATE ge_hal_mcu ge_hal_mock ge_hal_linux
+                      ge_firmware_sim gtest_main ge_warnings)
+gtest_discover_tests(ge_mcu_link_can_tests PROPERTIES LABELS "firmware" DISCOVERY_MODE PRE_TEST)
+
+# The real image in qemu-system-arm -M netduinoplus2 against McuLink over the termios
+# serial port (qemu_firmware_test.cpp). Registered where firmware/ builds the image; exits
+# 77 (skipped) when qemu-system-arm is not installed.
+if(TARGET ge_firmware_image)
+  add_executable(ge_firmware_qemu_tests qemu_firmware_test.cpp qemu_machine.cpp)
+  target_link_libraries(ge_firmware_qemu_tests PRIVATE ge_hal_mcu ge_hal_linux gtest ge_warnings)
+  target_compile_definitions(ge_firmware_qemu_tests PRIVATE
+                             GE_FIRMWARE_ELF="${GE_FIRMWARE_IMAGE_ELF}")
+  add_dependencies(ge_firmware_qemu_tests ge_firmware_image)
+  add_test(NAME firmware_qemu_netduinoplus2 COMMAND ge_firmware_qemu_tests)
+  # RUN_SERIAL: QEMU keeps one core busy for the whole run, which starves the real-time
+  # virtual MCU bench (mcu_link_test.cpp) into spurious heartbeat time-outs on 2 cores.
+  set_tests_properties(firmware_qemu_netduinoplus2 PROPERTIES LABELS "firmware"
+                       SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

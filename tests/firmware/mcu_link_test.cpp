@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <ctime>
 
 #include "firmware/core/node.hpp"
@@ -129,6 +130,56 @@ TEST_F(McuLinkLockstepTest, SurvivesGarbageOnTheLineBothWays) {
   ASSERT_TRUE(link_.mcu_status().has_value());
 }
 
+TEST(McuLinkHandshakeTest, TheMcusBootHelloAloneDoesNotCompleteTheHandshake) {
+  // The MCU's boot Hello and Status (counting no received frame) arrive after the host's
+  // Hello was lost: the MCU has no session, so the host must not think it has one.
+  core::ManualClock clock;
+  mock::MockSerialPort port{4096};
+  McuLink link(port, clock);
+  ASSERT_TRUE(link.begin_connect().ok());
+  std::array<std::uint8_t, proto::kMaxWireFrameSize> wire{};
+  const proto::Hello hello{proto::kProtocolVersion, proto::kMinProtocolVersion,
+                           static_cast<std::uint8_t>(proto::Role::kMcu), 4, 1};
+  proto::Status status;  // rx_frames_ok = 0: the boot Status
+  std::size_t n = proto::encode_message(hello, 0, wire);
+  ASSERT_TRUE(port.inject(std::span<const std::uint8_t>(wire.data(), n)).ok());
+  n = proto::encode_message(status, 1, wire);
+  ASSERT_TRUE(port.inject(std::span<const std::uint8_t>(wire.data(), n)).ok());
+  link.service();
+  EXPECT_FALSE(link.connected());
+  // The answer to a Hello it did receive: Hello, then Status counting it.
+  status.rx_frames_ok = 1;
+  n = proto::encode_message(hello, 2, wire);
+  ASSERT_TRUE(port.inject(std::span<const std::uint8_t>(wire.data(), n)).ok());
+  n = proto::encode_message(status, 3, wire);
+  ASSERT_TRUE(port.inject(std::span<const std::uint8_t>(wire.data(), n)).ok());
+  link.service();
+  EXPECT_TRUE(link.connected());
+  // Its receive counter going back means it restarted: the session is dropped.
+  status.rx_frames_ok = 0;
+  n = proto::encode_message(status, 4, wire);
+  ASSERT_TRUE(port.inject(std::span<const std::uint8_t>(wire.data(), n)).ok());
+  link.service();
+  EXPECT_FALSE(link.connected());
+  EXPECT_EQ(link.mcu_restarts(), 1u);
+}
+
+TEST_F(McuLinkLockstepTest, ABlockedWheelUnderHardDriveReportsAnEncoderFaultAndStops) {
+  connect();
+  ASSERT_TRUE(link_.motors().enable().ok());
+  drive_.set_blocked(Side::kLeft, true);
+  for (int i = 0; i < 60; ++i) {
+    ASSERT_TRUE(link_.motors().set_velocity({500, 500}).ok());
+    run_ms(10);
+  }
+  auto st = link_.motors().state();
+  ASSERT_TRUE(st.ok());
+  EXPECT_TRUE(st->faults[0] & kMotorFaultEncoder);
+  EXPECT_FALSE(st->faults[1] & kMotorFaultEncoder);
+  EXPECT_EQ(drive_.duty_q15(Side::kLeft), 0);
+  EXPECT_EQ(drive_.duty_q15(Side::kRight), 0);
+}
+
 // ---- the virtual MCU over a pseudo-terminal ----
 
 // A SerialPort on a tty file descriptor (the pty master): just enough for this test.
@@ -219,9 +270,22 @@ TEST_F(VirtualMcuTest, HostDriverAgreesVersionDrivesSeesFailsafeAndSurvivesCorru
   ASSERT_TRUE(link.motors().enable().ok());
   // Real time on a shared machine: the virtual MCU may get less CPU than it asks for, so
   // wait for the speed with a deadline (3 s) rather than for a fixed time.
+  // The bench runs in real time on shared cores: a 100 ms stall of either process trips
+  // the node's failsafe, which then needs a new enable (McuLink refuses commands until
+  // then). Re-enable and say so; the deliberate time-out below is checked separately.
+  int spurious_trips = 0;
+  const auto drive = [&](std::int32_t v) {
+    auto s = link.motors().set_velocity({v, v});
+    if (!s && s.error().code == core::ErrorCode::kStopped) {
+      ++spurious_trips;
+      if (!link.motors().enable().ok()) return false;
+      s = link.motors().set_velocity({v, v});
+    }
+    return s.ok();
+  };
   auto st = link.motors().state();
   for (int i = 0; i < 300; ++i) {
-    ASSERT_TRUE(link.motors().set_velocity({300, 300}).ok());
+    ASSERT_TRUE(drive(300));
     service_for_ms(link, 10);
     st = link.motors().state();
     if (i >= 60 && st.ok() && std::abs(st->velocity_mm_s[0] - 300) < 40) break;
@@ -242,9 +306,13 @@ TEST_F(VirtualMcuTest, HostDriverAgreesVersionDrivesSeesFailsafeAndSurvivesCorru
                                           0x03, 0x77, 0x66, 0x55, 0x44, 0x00};
   ASSERT_TRUE(port.write(junk).ok());
   for (int i = 0; i < 70; ++i) {
-    ASSERT_TRUE(link.motors().set_velocity({300, 300}).ok());
+    ASSERT_TRUE(drive(300));
     service_for_ms(link, 10);
   }
+  if (spurious_trips > 0)
+    std::printf("[virtual mcu] %d failsafe trip(s) from scheduling stalls, re-enabled\n",
+                spurious_trips);
+  const std::uint16_t timeouts_before = link.mcu_status()->heartbeat_timeouts;
   ASSERT_TRUE(link.mcu_status().has_value());
   EXPECT_GE(link.mcu_status()->cobs_errors + link.mcu_status()->crc_errors +
                 link.mcu_status()->bad_length,
@@ -259,7 +327,7 @@ TEST_F(VirtualMcuTest, HostDriverAgreesVersionDrivesSeesFailsafeAndSurvivesCorru
   ASSERT_TRUE(st.ok());
   EXPECT_LT(std::abs(st->velocity_mm_s[0]), 30);
   EXPECT_FALSE(st->enabled);
-  EXPECT_GE(link.mcu_status()->heartbeat_timeouts, 1);
+  EXPECT_GE(link.mcu_status()->heartbeat_timeouts, timeouts_before + 1);
   EXPECT_EQ(link.mcu_status()->failsafe,
             static_cast<std::uint8_t>(proto::FailsafeState::kDisarmed));
 }

@@ -51,6 +51,7 @@ TEST_F(SpeedLoopTest, AccelerationLimitBoundsTheSetPointSlope) {
 
 TEST_F(SpeedLoopTest, AntiWindupLimitsOvershootAfterABlockedWheelIsReleased) {
   motors_.configure(SpeedLoopGains{}, DriveGeometry{});
+  motors_.set_stall_ticks(0);  // the loop alone: the stall fault has its own tests
   drive_.set_blocked(Side::kLeft, true);
   run(2000, 500);                                               // 2 s pinned at full duty
   EXPECT_GE(motors_.duty_q15(Side::kLeft), kDutyMaxQ15 - 400);  // pinned at the limit

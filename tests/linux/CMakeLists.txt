@@ -10,9 +10,10 @@ add_executable(ge_linux_tests
   witmotion_parser_test.cpp
   termios_serial_port_test.cpp
   hcsr04_test.cpp
+  v4l2_camera_test.cpp
 )
 target_include_directories(ge_linux_tests PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(ge_linux_tests PRIVATE ge_hal_linux ge_hal_mock gtest_main ge_warnings util)
+target_link_libraries(ge_linux_tests PRIVATE ge_hal_linux ge_hal_mock gmock gtest_main ge_warnings util)
 # Under qemu-user (cross builds) some socket control messages are not translated.
 target_compile_definitions(ge_linux_tests
                            PRIVATE GE_TESTS_UNDER_QEMU_USER=$<BOOL:${CMAKE_CROSSCOMPILING}>)

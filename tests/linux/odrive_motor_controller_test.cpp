@@ -4,6 +4,7 @@
 #include "hal/linux/odrive_motor_controller.hpp"
 
 #include <gtest/gtest.h>
+#include <net/if.h>
 
 #include <atomic>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include <thread>
 
 #include "hal/linux/odrive_sim.hpp"
+#include "hal/linux/socketcan_bus.hpp"
 #include "hal/mock/mock_can_bus.hpp"
 #include "tests/linux/can_socketpair.hpp"
 
@@ -252,6 +254,57 @@ TEST(OdriveMotorController, HeartbeatAgeIsMeasuredOnTheInjectedClock) {
   EXPECT_NE(st->faults[1] & kMotorFaultCommLost, 0u);
   EXPECT_EQ(ctl.counters().heartbeat_losses, 2u);
   EXPECT_EQ(ctl.counters().stops_commanded, 1u);
+}
+
+// The same driver and simulated ODrive over a real vcan0 (the kernel tier's VM has one):
+// CAN_RAW sockets, kernel filters and timestamps instead of a socketpair.
+TEST(OdriveOverVcan, EnablesDrivesAndReportsALostHeartbeatOverARealCanInterface) {
+  if (::if_nametoindex("vcan0") == 0) GTEST_SKIP() << "no vcan0 here (the kernel tier has one)";
+  core::Result<SocketCanBus> host_bus = SocketCanBus::open("vcan0");
+  core::Result<SocketCanBus> sim_bus = SocketCanBus::open("vcan0");
+  ASSERT_TRUE(host_bus.ok()) << host_bus.error().message;
+  ASSERT_TRUE(sim_bus.ok()) << sim_bus.error().message;
+  const core::MonotonicClock clock;
+  SimOdriveConfig sc;
+  sc.node_ids = {0, 1};
+  sc.heartbeat_period_ns = 20 * core::kNanosPerMilli;
+  SimOdrive sim(*sim_bus, clock, sc);
+  std::atomic<bool> stop{false};
+  std::thread sim_thread([&] {
+    while (!stop.load(std::memory_order_acquire)) sim.step(core::kNanosPerMilli);
+  });
+  struct Joiner {
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Joiner() {
+      stop.store(true, std::memory_order_release);
+      t.join();
+    }
+  } joiner{stop, sim_thread};
+
+  OdriveMotorController ctl(*host_bus, clock, test_config());
+  const core::Status s = ctl.enable();
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(sim.axis(0).state, od::AxisState::kClosedLoopControl);
+  const auto mm_s = static_cast<std::int32_t>(std::lround(2 * std::numbers::pi * 50.0));
+  ASSERT_TRUE(eventually([&] {
+    return ctl.set_velocity({mm_s, mm_s}).ok() &&
+           std::abs(sim.axis(1).input_vel_rev_s + 2.0F) < 0.005F;
+  }));
+  EXPECT_NEAR(sim.axis(0).input_vel_rev_s, 2.0, 0.005);
+  EXPECT_TRUE(host_bus->kernel_timestamps());
+
+  sim.set_silent(1, true);
+  ASSERT_TRUE(eventually([&] {
+    core::Result<MotorState> st = ctl.state();
+    return st.ok() && (st->faults[1] & kMotorFaultCommLost) != 0;
+  }));
+  EXPECT_TRUE(eventually([&] { return sim.axis(0).input_vel_rev_s == 0.0F; }));
+  sim.set_silent(1, false);
+  EXPECT_TRUE(eventually([&] {
+    core::Result<MotorState> st = ctl.state();
+    return st.ok() && st->faults[1] == kMotorFaultNone;
+  }));
 }
 
 }  // namespace

@@ -485,3 +485,43 @@ TEST(GroundProjection, FartherPointsAreHigherInTheImage) {
 
 }  // namespace
 }  // namespace ge::vision
+
+namespace ge::vision {
+namespace {
+
+TEST(ObstacleBand, ClearsOnlyAboveTheLineWithinItsColumns) {
+  Plane m(40, 30, 255);
+  // A level line at row 20 over columns 10..20.
+  const ObstacleBand band{{{10 * 16, 20 * 16}, {20 * 16, 20 * 16}}, 10 * 16, 20 * 16};
+  clear_above_band(m.view(), band, 2);
+  EXPECT_EQ(m.at(15, 0), 0);
+  EXPECT_EQ(m.at(15, 17), 0);    // more than 2 px above the line
+  EXPECT_EQ(m.at(15, 18), 255);  // within the margin
+  EXPECT_EQ(m.at(15, 25), 255);  // below the line
+  EXPECT_EQ(m.at(5, 0), 255);    // outside the band's columns
+  EXPECT_EQ(m.at(25, 0), 255);
+}
+
+TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
+  // The wall is floor-coloured here: appearance alone calls it floor, the echo does not.
+  Scene s = make_scene(160, 120, 6, false);
+  for (int yy = 0; yy < 48; ++yy)
+    for (int x = 0; x < 160; ++x) {
+      s.y.at(x, yy) = s.y.at(x, 100);
+      s.u.at(x, yy) = s.u.at(x, 100);
+      s.v.at(x, yy) = s.v.at(x, 100);
+    }
+  Plane mask(160, 120), conf(160, 120);
+  FloorSegmenter seg(160, 120);
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(20, 20), 255) << "without the band the floor-coloured wall reads as floor";
+  SeedInputs in;
+  in.obstacle_band = ObstacleBand{{{0, 48 * 16}, {159 * 16, 48 * 16}}, 0, 159 * 16};
+  seg.reset();
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(20, 20), 0);
+  EXPECT_EQ(mask.at(20, 100), 255);
+}
+
+}  // namespace
+}  // namespace ge::vision

@@ -84,9 +84,11 @@ TEST(SegmentStage, SteadyStateFramesMakeNoAllocation) {
   s.ground_points[1] = {250, 220};
   rig.seeds.publish(s);
   for (int i = 0; i < 5; ++i) rig.frame();
-  ge::test::expect_no_allocations([&] {
-    for (int i = 0; i < 1000; ++i) rig.frame();
-  }, "capture + preprocess + segment over 1000 frames");
+  ge::test::expect_no_allocations(
+      [&] {
+        for (int i = 0; i < 1000; ++i) rig.frame();
+      },
+      "capture + preprocess + segment over 1000 frames");
 }
 
 TEST(SegmentStage, ACloseObstacleTurnsTheSafeRegionOff) {
@@ -115,9 +117,10 @@ SeedLaneConfig two_front_sonars() {
 
 TEST(SeedLane, TwoEchoesGiveABaseLineThroughTheirFloorPoints) {
   const SeedLane lane(two_front_sonars());
-  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kValid, 0},
-                                 {1500, hal::RangeStatus::kValid, 0},
-                                 {300, hal::RangeStatus::kValid, 0}};  // side sonar: ignored for the line
+  const hal::RangeReading r[] = {
+      {1500, hal::RangeStatus::kValid, 0},
+      {1500, hal::RangeStatus::kValid, 0},
+      {300, hal::RangeStatus::kValid, 0}};  // side sonar: ignored for the line
   const SeedState s = lane.compute(r, nullptr, {}, 7);
   ASSERT_TRUE(s.has_base_line);
   // Both points 1.5 m ahead and symmetric: the line is level, left point on the left.
@@ -130,9 +133,11 @@ TEST(SeedLane, TwoEchoesGiveABaseLineThroughTheirFloorPoints) {
 
 TEST(SeedLane, NoEchoPutsTheBasePointAtMaximumRange) {
   const SeedLane lane(two_front_sonars());
-  const hal::RangeReading near[] = {{1000, hal::RangeStatus::kValid, 0}, {1000, hal::RangeStatus::kValid, 0},
+  const hal::RangeReading near[] = {{1000, hal::RangeStatus::kValid, 0},
+                                    {1000, hal::RangeStatus::kValid, 0},
                                     {4000, hal::RangeStatus::kValid, 0}};
-  const hal::RangeReading none[] = {{0, hal::RangeStatus::kNoEcho, 0}, {0, hal::RangeStatus::kNoEcho, 0},
+  const hal::RangeReading none[] = {{0, hal::RangeStatus::kNoEcho, 0},
+                                    {0, hal::RangeStatus::kNoEcho, 0},
                                     {4000, hal::RangeStatus::kValid, 0}};
   const SeedState a = lane.compute(near, nullptr, {}, 0);
   const SeedState b = lane.compute(none, nullptr, {}, 0);
@@ -143,7 +148,8 @@ TEST(SeedLane, NoEchoPutsTheBasePointAtMaximumRange) {
 
 TEST(SeedLane, ImuPitchMovesTheBaseLine) {
   const SeedLane lane(two_front_sonars());
-  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kValid, 0}, {1500, hal::RangeStatus::kValid, 0},
+  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kValid, 0},
+                                 {1500, hal::RangeStatus::kValid, 0},
                                  {4000, hal::RangeStatus::kValid, 0}};
   hal::ImuSample nose_down;
   nose_down.attitude_valid = true;
@@ -155,9 +161,37 @@ TEST(SeedLane, ImuPitchMovesTheBaseLine) {
 
 TEST(SeedLane, FaultyRangerGivesNoBaseLine) {
   const SeedLane lane(two_front_sonars());
-  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kFault, 0}, {1500, hal::RangeStatus::kValid, 0},
+  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kFault, 0},
+                                 {1500, hal::RangeStatus::kValid, 0},
                                  {4000, hal::RangeStatus::kValid, 0}};
   EXPECT_FALSE(lane.compute(r, nullptr, {}, 0).has_base_line);
+}
+
+}  // namespace
+}  // namespace ge::pipeline
+
+namespace ge::pipeline {
+namespace {
+
+TEST(SeedLane, TwoEchoesGiveAnObstacleBandAroundTheCentre) {
+  const SeedLane lane(two_front_sonars());
+  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kValid, 0},
+                                 {1500, hal::RangeStatus::kValid, 0},
+                                 {4000, hal::RangeStatus::kValid, 0}};
+  const SeedState s = lane.compute(r, nullptr, {}, 0);
+  ASSERT_TRUE(s.has_obstacle_band);
+  EXPECT_LT(s.obstacle_band.x0_q4, 160 * 16);
+  EXPECT_GT(s.obstacle_band.x1_q4, 160 * 16);
+}
+
+TEST(SeedLane, NoEchoGivesNoObstacleBand) {
+  const SeedLane lane(two_front_sonars());
+  const hal::RangeReading r[] = {{0, hal::RangeStatus::kNoEcho, 0},
+                                 {1500, hal::RangeStatus::kValid, 0},
+                                 {4000, hal::RangeStatus::kValid, 0}};
+  const SeedState s = lane.compute(r, nullptr, {}, 0);
+  EXPECT_TRUE(s.has_base_line);
+  EXPECT_FALSE(s.has_obstacle_band);
 }
 
 }  // namespace

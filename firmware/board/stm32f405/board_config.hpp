@@ -14,6 +14,11 @@ struct Pin {
 inline constexpr std::uint32_t kHseHz = 8'000'000;   // H405 crystal (Feather: 12 MHz, PLLM 12)
 inline constexpr std::uint32_t kHostBaud = 230'400;  // USART1, PA9 TX / PA10 RX, AF7
 inline constexpr std::uint32_t kCanBitrate = 500'000;
+// The timer input clock of QEMU's STM32F405 (netduinoplus2) TIM2-TIM5 models: a fixed
+// 1 GHz of emulated time, whatever RCC says (QEMU 7.2 models no RCC). Used only when the
+// clock tree finds no RCC (drivers.cpp, init_clock_tree), so emulated microseconds stay
+// microseconds.
+inline constexpr std::uint32_t kEmulatorTimerClockHz = 1'000'000'000;
 
 // HC-SR04 x4: echo on TIM2 CH1..CH4 (PA0..PA3, AF1, both-edge capture), trigger PB0..PB3.
 inline constexpr std::uint8_t kRangerCount = 4;

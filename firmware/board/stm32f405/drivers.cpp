@@ -35,6 +35,15 @@ void nvic_enable(std::uint32_t irq) noexcept {
 
 Clocks init_clock_tree() noexcept {
   Clocks c;
+  // RCC_CR resets to HSION | HSIRDY (RM0090 7.3.1) and the core is running on HSI when this
+  // executes, so on silicon HSIRDY always reads set. Zero means nothing answers at RCC:
+  // QEMU's netduinoplus2, whose timer models count at their own fixed clock.
+  if ((reg(rcc::kCr) & rcc::kCrHsirdy) == 0) {
+    c.rcc_present = false;
+    c.tim_apb1_hz = kEmulatorTimerClockHz;
+    c.tim_apb2_hz = kEmulatorTimerClockHz;
+    return c;
+  }
   reg(rcc::kApb1enr) |= 1u << 28;  // PWR
   reg(rcc::kCr) |= rcc::kCrHseon;
   // Bounded waits: ~1e5 polls is several ms at 16 MHz, far past a crystal's start-up time.
@@ -190,6 +199,15 @@ std::size_t UartLink::write(std::span<const std::uint8_t> bytes) noexcept {
   std::size_t n = 0;
   while (n < bytes.size() && tx_.push(bytes[n])) ++n;
   reg(addr::kUsart1 + usart::kCr1) |= usart::kCr1Txeie;
+  // Also feed DR while TXE reads set. On silicon this moves a byte or two (TXE clears as DR
+  // fills) and the TXE interrupt sends the rest. QEMU's USART model transmits synchronously
+  // and never raises the TXE interrupt, so there this loop is the transmitter. Interrupts
+  // are masked because the ISR is the ring's other consumer.
+  __asm volatile("cpsid i" ::: "memory");
+  std::uint8_t b = 0;
+  while ((reg(addr::kUsart1 + usart::kSr) & usart::kSrTxe) != 0 && tx_.pop(b))
+    reg(addr::kUsart1 + usart::kDr) = b;
+  __asm volatile("cpsie i" ::: "memory");
   return n;
 }
 
@@ -451,39 +469,19 @@ bool BxCan::receive(proto::CanPayloadFrame& f) noexcept {
 
 std::size_t UartCanLink::write(std::span<const std::uint8_t> bytes) noexcept {
   const std::size_t n = uart_.write(bytes);
-  if (!can_.running()) return n;
-  std::span<const std::uint8_t> in = bytes.first(n);
-  while (!in.empty()) {
-    proto::Frame f;
-    const auto step = tx_tap_.feed(in, f);
-    in = in.subspan(step.consumed);
-    if (!step.frame_ended || step.error != proto::FrameError::kNone) continue;
-    std::array<proto::CanPayloadFrame, proto::kMaxCanFramesPerMessage> frames{};
-    const std::size_t k = proto::to_can_frames(f.type, f.payload_view(), frames);
-    for (std::size_t j = 0; j < k; ++j)
-      if (!can_.send(frames[j])) break;  // mailboxes full: CAN copy dropped, serial unaffected
-  }
+  // Mailboxes full: the CAN copy is dropped (counted by the bridge), serial is unaffected.
+  if (can_.running()) (void)bridge_.node_wrote(bytes.first(n), can_);
   return n;
 }
 
 std::size_t UartCanLink::read(std::span<std::uint8_t> buf) noexcept {
-  std::size_t n = uart_.read(buf);
-  if (!can_.running()) return n;
-  // Whole frames only: a CAN-borne message is appended to the serial stream between frames.
-  if (pending_pos_ == pending_size_) {
-    proto::CanPayloadFrame cf;
-    proto::Frame f;
-    pending_size_ = pending_pos_ = 0;
-    while (can_.receive(cf)) {
-      if (cf.dlc > 8) continue;
-      if (rx_can_.push(cf.id, cf.dlc, cf.data, f)) {
-        pending_size_ = proto::encode_frame(f.type, 0, f.payload_view(), pending_);
-        break;
-      }
-    }
-  }
-  while (n < buf.size() && pending_pos_ < pending_size_) buf[n++] = pending_[pending_pos_++];
-  return n;
+  // A CAN-borne frame is read whole before serial bytes, and starts only when the UART has
+  // nothing: it then joins the serial stream between bursts. (A serial frame arriving in
+  // two bursts around it breaks and is counted; a host uses one bus at a time.)
+  if (bridge_.mid_frame()) return bridge_.read_into(buf, can_);
+  const std::size_t n = uart_.read(buf);
+  if (n != 0 || !can_.running()) return n;
+  return bridge_.read_into(buf, can_);
 }
 
 }  // namespace ge::board

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include "firmware/core/can_link.hpp"
 #include "firmware/core/peripherals.hpp"
 #include "proto/can_mapping.hpp"
 #include "proto/enums.hpp"
@@ -18,7 +19,8 @@ struct Clocks {
   std::uint32_t pclk2_hz = 16'000'000;
   std::uint32_t tim_apb1_hz = 16'000'000;  // x2 when the APB1 prescaler is not 1
   std::uint32_t tim_apb2_hz = 16'000'000;
-  bool hse_pll = false;  // false: HSE or PLL did not start; running on HSI 16 MHz
+  bool hse_pll = false;     // false: HSE or PLL did not start; running on HSI 16 MHz
+  bool rcc_present = true;  // false: RCC reads as zero, i.e. an emulator without an RCC model
 };
 
 // HSE 8 MHz -> PLL 168 MHz, AHB 168, APB1 42, APB2 84 (RM0090 6.3.2). Every wait has a
@@ -146,11 +148,11 @@ class Watchdog {
 };
 
 // bxCAN1 at 500 kbit/s, accept-all filter into FIFO0, three transmit mailboxes.
-class BxCan {
+class BxCan final : public firmware::CanFramePort {
  public:
   void init(const Clocks& c) noexcept;
-  bool send(const proto::CanPayloadFrame& f) noexcept;
-  bool receive(proto::CanPayloadFrame& f) noexcept;
+  [[nodiscard]] bool send(const proto::CanPayloadFrame& f) noexcept override;
+  [[nodiscard]] bool receive(proto::CanPayloadFrame& f) noexcept override;
   [[nodiscard]] bool running() const noexcept { return running_; }
 
  private:
@@ -171,11 +173,7 @@ class UartCanLink final : public firmware::ByteLink {
  private:
   UartLink& uart_;
   BxCan& can_;
-  proto::FrameDecoder tx_tap_{};
-  proto::CanReassembler rx_can_{};
-  std::array<std::uint8_t, proto::kMaxWireFrameSize> pending_{};
-  std::size_t pending_size_ = 0;
-  std::size_t pending_pos_ = 0;
+  firmware::CanMessageBridge bridge_{};
 };
 
 }  // namespace ge::board

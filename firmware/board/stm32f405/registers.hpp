@@ -45,6 +45,7 @@ inline constexpr std::uint32_t kAhb1enr = addr::kRcc + 0x30;
 inline constexpr std::uint32_t kApb1enr = addr::kRcc + 0x40;
 inline constexpr std::uint32_t kApb2enr = addr::kRcc + 0x44;
 inline constexpr std::uint32_t kCsr = addr::kRcc + 0x74;
+inline constexpr std::uint32_t kCrHsirdy = 1u << 1;
 inline constexpr std::uint32_t kCrHseon = 1u << 16, kCrHserdy = 1u << 17;
 inline constexpr std::uint32_t kCrPllon = 1u << 24, kCrPllrdy = 1u << 25;
 // CSR reset flags (bit 24 RMVF clears them).
