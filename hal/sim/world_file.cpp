@@ -1,5 +1,7 @@
 #include "hal/sim/world_file.hpp"
 
+#include "host/core/did_you_mean.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -38,36 +40,7 @@ std::string number(double v) {
   return buf;
 }
 
-// Optimal string alignment distance: Levenshtein plus adjacent transpositions, so the
-// commonest typo ("heigth") is one edit away.
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min(
-          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-      }
-    }
-  }
-  return d[a.size()][b.size()];
-}
-
-std::string did_you_mean(std::string_view word, std::span<const std::string_view> candidates) {
-  std::string_view best;
-  std::size_t best_d = word.size() <= 4 ? 2 : 3;
-  for (std::string_view c : candidates) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  return best.empty() ? std::string() : "; did you mean '" + std::string(best) + "'?";
-}
+using core::did_you_mean;
 
 std::string kind_of(const YAML::Node& n) {
   switch (n.Type()) {
