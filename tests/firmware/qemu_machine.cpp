@@ -11,7 +11,6 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 namespace ge::test {
@@ -73,15 +72,22 @@ bool QemuMachine::start(core::Nanos timeout_ns) {
   }
   ::close(log_fd);
 
-  const std::regex pty_line(R"(char device redirected to (/dev/pts/[0-9]+))");
+  // QEMU prints "char device redirected to /dev/pts/N (label serial0)". Plain string search:
+  // GCC 12's std::regex trips -Wmaybe-uninitialized in optimised sanitizer builds.
+  const std::string marker = "char device redirected to ";
   const core::MonotonicClock clock;
   const core::Nanos deadline = clock.now_ns() + timeout_ns;
   while (clock.now_ns() < deadline) {
-    std::smatch m;
     const std::string text = log();
-    if (std::regex_search(text, m, pty_line)) {
-      pty_ = m[1];
-      return true;
+    if (const std::size_t at = text.find(marker); at != std::string::npos) {
+      const std::size_t start = at + marker.size();
+      std::size_t end = start;
+      while (end < text.size() && text[end] != ' ' && text[end] != '\n') ++end;
+      // Only a complete path: the line may still be arriving.
+      if (end < text.size() && text.compare(start, 9, "/dev/pts/") == 0) {
+        pty_ = text.substr(start, end - start);
+        return true;
+      }
     }
     if (!running()) {
       error_ = "QEMU exited before naming its pty; its output:\n" + text;
