@@ -27,7 +27,8 @@ void stop_motors(hal::MotorController* motors) noexcept {
 }  // namespace ge::app
 
 namespace {
-constexpr const char* kVersion = "0.1.0";
+// The project version, from CMake (project(... VERSION ...)).
+constexpr const char* kVersion = GE_VERSION;
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -1,5 +1,7 @@
 #include "host/app/run_report.hpp"
 
+#include "host/app/image_files.hpp"
+
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -151,24 +153,11 @@ void write_frame_png(const pipeline::FrameRecord& frame, const std::string& path
 }
 
 void write_floor_overlay_png(const pipeline::FrameRecord& frame, const std::string& path) {
-  cv::Mat img = frame_bgr(frame);
   const vision::ConstPlaneView m = frame.floor_mask();
-  for (int y = 0; y < img.rows; ++y) {
-    auto* row = img.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < img.cols; ++x) {
-      if (m.row(y)[x] == 0) continue;
-      // 40% green over floor pixels; a boundary pixel (floor next to non-floor) solid green.
-      const bool edge =
-          (x > 0 && m.row(y)[x - 1] == 0) || (x + 1 < img.cols && m.row(y)[x + 1] == 0) ||
-          (y > 0 && m.row(y - 1)[x] == 0) || (y + 1 < img.rows && m.row(y + 1)[x] == 0);
-      const cv::Vec3b c = row[x];
-      row[x] = edge ? cv::Vec3b(0, 255, 0)
-                    : cv::Vec3b(static_cast<std::uint8_t>(c[0] * 0.6),
-                                static_cast<std::uint8_t>(c[1] * 0.6 + 102),
-                                static_cast<std::uint8_t>(c[2] * 0.6));
-    }
-  }
-  write_png(img, path);
+  // A header over the record's plane; floor_overlay only reads it.
+  const cv::Mat mask(m.height, m.width, CV_8U, const_cast<std::uint8_t*>(m.data),
+                     static_cast<std::size_t>(m.stride));
+  write_png(floor_overlay(frame_bgr(frame), mask), path);
 }
 
 }  // namespace ge::app
