@@ -55,3 +55,7 @@ target_link_libraries(groundeye PRIVATE ge_app ge_warnings)
 target_link_libraries(groundeye PRIVATE ge_hal_sim_yaml ge::opencv_core ge::opencv_imgproc
                       ge::opencv_imgcodecs)
 target_compile_definitions(groundeye PRIVATE GE_VERSION="${PROJECT_VERSION}")
+
+# --- mapping: map export files and pictures ---
+
+# --- calibration: camera files and groundeye calibrate ---

@@ -91,3 +91,5 @@ ge_cli_test(RunMotorsOffOpensNoMotorController 0 "results: .*--motors off: perce
 ge_cli_test(RunMotorsTakesOnlyOnOrOff 2 "--motors" run --motors maybe)
 ge_cli_test(RunNamesAMissingV4l2Camera 3 "camera \\(v4l2 /nonexistent/video9\\) did not start: /nonexistent/video9: no such device node"
             run --motors off --config ${CMAKE_CURRENT_SOURCE_DIR}/data/v4l2_missing_camera.yaml)
+
+# --- calibration (groundeye calibrate) ---

@@ -29,3 +29,10 @@ target_link_libraries(ge_segmentation_tests PRIVATE ge_vision)
 
 ge_unit_test(ge_segment_stage_tests segment_stage_test.cpp)
 target_link_libraries(ge_segment_stage_tests PRIVATE ge_pipeline ge_hal_mock)
+
+# Areas with their own test lists (each folder owns its CMakeLists.txt).
+foreach(area mapping nav)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
