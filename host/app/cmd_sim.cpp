@@ -170,7 +170,8 @@ struct TrajectoryPoint {
 struct TrialResult {
   std::string world;
   std::uint64_t seed = 0;
-  std::uint64_t frames = 0;  // frames that reached the end of the pipeline
+  std::vector<std::string> scenarios;  // what the world contains (scenario_tags)
+  std::uint64_t frames = 0;            // frames that reached the end of the pipeline
   std::uint64_t collisions = 0;
   std::vector<sim::CollisionEvent> events;
   double distance_mm = 0.0;
@@ -181,6 +182,34 @@ struct TrialResult {
   std::string digest;
   std::vector<std::string> images;
 };
+
+// The scenarios a world contains, for the per-scenario figures (issue 4: tape and paper on
+// the floor, textured floors, lighting changes, floor-coloured obstacles). A world counts
+// towards each scenario it contains; "plain" is a uniform floor with none of them.
+std::vector<std::string> scenario_tags(const sim::World& w) {
+  std::vector<std::string> tags;
+  auto has_patch = [&](sim::PatchKind k) {
+    return std::any_of(w.patches.begin(), w.patches.end(),
+                       [k](const sim::FloorPatch& p) { return p.kind == k; });
+  };
+  if (has_patch(sim::PatchKind::kTape)) tags.emplace_back("tape");
+  if (has_patch(sim::PatchKind::kPaper)) tags.emplace_back("paper");
+  if (has_patch(sim::PatchKind::kSpecular)) tags.emplace_back("glossy patch");
+  if (has_patch(sim::PatchKind::kCovering)) tags.emplace_back("floor covering change");
+  if (w.floor.texture != sim::Texture::kUniform) {
+    tags.emplace_back("textured floor");
+    tags.emplace_back(std::string(sim::to_string(w.floor.texture)) + " floor");
+  }
+  if (!w.lighting.changes.empty()) tags.emplace_back("lighting change");
+  if (w.lighting.auto_exposure) tags.emplace_back("auto exposure");
+  if (w.lighting.white_balance_drift > 0) tags.emplace_back("white balance drift");
+  if (std::any_of(w.obstacles.begin(), w.obstacles.end(),
+                  [](const sim::Obstacle& o) { return o.floor_coloured; })) {
+    tags.emplace_back("floor-coloured obstacle");
+  }
+  if (tags.empty()) tags.emplace_back("plain");
+  return tags;
+}
 
 cv::Mat frame_bgr(const pipeline::FrameRecord& f, int width, int height) {
   const cv::Mat yuyv(height, width, CV_8UC2, const_cast<std::uint8_t*>(f.raw.data()));
@@ -560,6 +589,12 @@ std::string json_trial(const TrialResult& r, const std::string& indent) {
     << indent << "  \"world\": " << json_string(r.world) << ",\n"
     << indent << "  \"seed\": " << r.seed << ",\n"
     << indent << "  \"frames\": " << r.frames << ",\n";
+  if (!r.scenarios.empty()) {
+    j << indent << "  \"scenarios\": [";
+    for (std::size_t i = 0; i < r.scenarios.size(); ++i)
+      j << (i ? ", " : "") << json_string(r.scenarios[i]);
+    j << "],\n";
+  }
   if (r.segmentation.frames > 0)
     j << indent << "  \"segmentation\": " << json_segmentation(r.segmentation) << ",\n";
   j << indent << "  \"collisions\": " << r.collisions << ",\n"
@@ -604,6 +639,26 @@ void write_metrics(const Session& s, const std::string& world_name, std::uint64_
   // A concern the pipeline does not have yet is absent (distance, navigation); segmentation
   // only when the segment stage produced floor models.
   if (all.frames > 0) j << "  \"segmentation\": " << json_segmentation(all) << ",\n";
+  // Per scenario (trials only): the segmentation of the trials whose world contains it.
+  std::vector<std::pair<std::string, SegmentationScore>> by_scenario;
+  for (const TrialResult& r : trials) {
+    for (const std::string& tag : r.scenarios) {
+      auto it = std::find_if(by_scenario.begin(), by_scenario.end(),
+                             [&](const auto& e) { return e.first == tag; });
+      if (it == by_scenario.end()) it = by_scenario.insert(by_scenario.end(), {tag, {}});
+      it->second.add(r.segmentation);
+    }
+  }
+  if (trial_mode && all.frames > 0 && !by_scenario.empty()) {
+    std::sort(by_scenario.begin(), by_scenario.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    j << "  \"segmentation_by_scenario\": {\n";
+    for (std::size_t i = 0; i < by_scenario.size(); ++i) {
+      j << "    " << json_string(by_scenario[i].first) << ": "
+        << json_segmentation(by_scenario[i].second) << (i + 1 < by_scenario.size() ? ",\n" : "\n");
+    }
+    j << "  },\n";
+  }
   j << "  \"timing\": {";
   bool first = true;
   for (const core::Stage* st : s.pipeline->runner().stages()) {
@@ -684,6 +739,7 @@ int run_sim(const SimArgs& a) {
       char prefix[32];
       std::snprintf(prefix, sizeof prefix, "trial%03u_view", k);
       results.push_back(run_world(s, w, opt.views, interval, 1, prefix, false, nullptr));
+      results.back().scenarios = scenario_tags(w);
       if (!a.quiet) {
         std::fprintf(stderr, "%sgroundeye sim: trial %u/%u%s", s.tty ? "\r" : "", k + 1, a.trials,
                      s.tty ? (k + 1 == a.trials ? "\n" : "   ") : "\n");
