@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -154,13 +155,30 @@ struct Pose2 {
   bool operator==(const Pose2&) const = default;
 };
 
-// Until a planner exists the robot drives a scripted path: track speed commands held for a
-// duration each. After the last segment it stops.
+// Without a goal or a joystick script the robot drives a scripted path: track speed
+// commands held for a duration each. After the last segment it stops.
 struct PathSegment {
   double left_mm_s = 0.0;
   double right_mm_s = 0.0;
   double duration_s = 1.0;
   bool operator==(const PathSegment&) const = default;
+};
+
+// Where the planner drives (groundeye sim's navigation): a point on the floor, world frame.
+struct Goal {
+  double x_mm = 0.0;
+  double y_mm = 0.0;
+  bool operator==(const Goal&) const = default;
+};
+
+// A scripted operator for the semi-autonomous mode (HMMR eq. 8): stick deflection jx
+// (forward) and jy (left), each in [-1, 1], held for a duration; (0, 0) is the stick
+// released. After the last step the stick is released.
+struct JoystickStep {
+  double jx = 0.0;
+  double jy = 0.0;
+  double duration_s = 1.0;
+  bool operator==(const JoystickStep&) const = default;
 };
 
 struct World {
@@ -180,6 +198,10 @@ struct World {
   BaseSim base;
   Pose2 start;
   std::vector<PathSegment> path;  // empty: default_path()
+  // What drives the robot: a goal (the planner, autonomously), a joystick script (the
+  // planner, semi-autonomously) or, with neither, the scripted path.
+  std::optional<Goal> goal;
+  std::vector<JoystickStep> joystick;
   bool operator==(const World&) const = default;
 };
 

@@ -211,6 +211,7 @@ class Map {
     }
     return out;
   }
+  [[nodiscard]] bool has(std::string_view key) const { return find(key) != nullptr; }
   void require(std::string_view key, const std::string& rule) const { (void)get(key, true, rule); }
   [[noreturn]] void fail_key(std::string_view key, const std::string& msg) const {
     ctx_.fail(mark_of(key), full(key) + ": " + msg);
@@ -367,7 +368,7 @@ Obstacle read_obstacle(const Map& m, std::size_t index) {
 World read_world(const Ctx& ctx, const YAML::Node& root, const BaseModel& robot) {
   const Map top(ctx, root, "", root.Mark(),
                 {"world", "floor", "patches", "obstacles", "lighting", "camera", "sonar", "imu",
-                 "base", "robot_start", "path"});
+                 "base", "robot_start", "path", "goal", "joystick"});
   World w;
   {
     const Map m = top.sub(
@@ -473,6 +474,25 @@ World read_world(const Ctx& ctx, const YAML::Node& root, const BaseModel& robot)
     m.real("right_mm_s", s.right_mm_s, -5000, 5000, true);
     m.real("duration_s", s.duration_s, 0, 3600, true, true);
     w.path.push_back(s);
+  }
+  if (top.has("goal")) {
+    const Map m = top.sub("goal", {"x_mm", "y_mm"});
+    Goal g;
+    m.real("x_mm", g.x_mm, -kMaxCoord, kMaxCoord, true);
+    m.real("y_mm", g.y_mm, -kMaxCoord, kMaxCoord, true);
+    w.goal = g;
+  }
+  for (const Map& m : top.list("joystick", {"jx", "jy", "duration_s"}, kMaxItems)) {
+    JoystickStep s;
+    m.real("jx", s.jx, -1, 1);
+    m.real("jy", s.jy, -1, 1);
+    m.real("duration_s", s.duration_s, 0, 3600, true, true);
+    w.joystick.push_back(s);
+  }
+  if (w.goal && !w.joystick.empty()) {
+    top.fail_key("joystick",
+                 "a world drives either to a goal or by a joystick script, not both: remove "
+                 "'goal' or 'joystick'");
   }
 
   // An obstacle on the robot's start footprint would be a collision before the first frame.

@@ -78,6 +78,34 @@ TEST(SimWorldFile, AnUnknownKindIsNamedWithTheChoices) {
       AllOf(HasSubstr("obstacles[0].kind: 'boxx' is not allowed"), HasSubstr("one of: box")));
 }
 
+TEST(SimWorldFile, AGoalOrAJoystickScriptIsRead) {
+  const World a = load_world_string("world: { name: a }\ngoal: { x_mm: 4000, y_mm: -500 }\n",
+                                    "a.yaml", BaseModel{});
+  ASSERT_TRUE(a.goal.has_value());
+  EXPECT_EQ(a.goal->x_mm, 4000);
+  EXPECT_EQ(a.goal->y_mm, -500);
+  EXPECT_TRUE(a.joystick.empty());
+  const World b = load_world_string(
+      "world: { name: b }\njoystick:\n  - { jx: 1, jy: 0.5, duration_s: 2 }\n  - { duration_s: 1 "
+      "}\n",
+      "b.yaml", BaseModel{});
+  EXPECT_FALSE(b.goal.has_value());
+  ASSERT_EQ(b.joystick.size(), 2u);
+  EXPECT_EQ(b.joystick[0].jy, 0.5);
+  EXPECT_EQ(b.joystick[1].jx, 0.0);
+  const World c = load_world_string("world: { name: c }", "c.yaml", BaseModel{});
+  EXPECT_FALSE(c.goal.has_value());
+}
+
+TEST(SimWorldFile, AGoalNeedsBothCoordinatesAndExcludesAJoystick) {
+  EXPECT_THAT(error_of("world: { name: x }\ngoal: { x_mm: 1000 }\n"), HasSubstr("goal.y_mm"));
+  EXPECT_THAT(error_of("world: { name: x }\njoystick:\n  - { jx: 2, duration_s: 1 }\n"),
+              AllOf(HasSubstr("joystick[0].jx"), HasSubstr("not allowed")));
+  EXPECT_THAT(error_of("world: { name: x }\ngoal: { x_mm: 1, y_mm: 2 }\njoystick:\n  - { "
+                       "duration_s: 1 }\n"),
+              HasSubstr("either to a goal or by a joystick script"));
+}
+
 TEST(SimWorldFile, TheDefaultWorldLoads) {
   const World w = default_world(BaseModel{});
   EXPECT_EQ(w.name, "default");
