@@ -10,6 +10,7 @@ add_library(ge_hal_mock STATIC
   mock/mock_can_bus.cpp
   mock/mock_gpio_line.cpp
   mock/mock_imu.cpp
+  mock/mock_joystick.cpp
   mock/mock_motor_controller.cpp
   mock/mock_range_sensor_array.cpp
   mock/mock_serial_port.cpp

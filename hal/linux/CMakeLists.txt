@@ -17,6 +17,7 @@ add_library(ge_hal_linux STATIC
   v4l2_camera.cpp
   hcsr04_echo_timer.cpp
   hcsr04_array.cpp
+  linux_joystick.cpp
 )
 target_link_libraries(ge_hal_linux PUBLIC ge_hal Threads::Threads PRIVATE ge_warnings)
 
@@ -34,4 +35,14 @@ if(GE_GPIOD_INCLUDE_DIR AND GE_GPIOD_LIBRARY)
   add_library(ge_hal_gpiod STATIC gpiod_line.cpp hcsr04_gpiod_rangers.cpp)
   target_include_directories(ge_hal_gpiod SYSTEM PUBLIC ${GE_GPIOD_INCLUDE_DIR})
   target_link_libraries(ge_hal_gpiod PUBLIC ge_hal_linux ${GE_GPIOD_LIBRARY} PRIVATE ge_warnings)
+endif()
+
+# MJPEG decoding on libjpeg-turbo without per-frame allocation (libjpeg_mjpeg_decoder.*):
+# ge_hal_jpeg, only where libjpeg is found (V4l2Camera takes any MjpegDecoder).
+find_path(GE_JPEG_INCLUDE_DIR jpeglib.h)
+find_library(GE_JPEG_LIBRARY jpeg)
+if(GE_JPEG_INCLUDE_DIR AND GE_JPEG_LIBRARY)
+  add_library(ge_hal_jpeg STATIC libjpeg_mjpeg_decoder.cpp)
+  target_include_directories(ge_hal_jpeg SYSTEM PUBLIC ${GE_JPEG_INCLUDE_DIR})
+  target_link_libraries(ge_hal_jpeg PUBLIC ge_hal_linux ${GE_JPEG_LIBRARY} PRIVATE ge_warnings)
 endif()

@@ -232,8 +232,39 @@ void MappedBuffer::reset() noexcept {
   length_ = 0;
 }
 
-V4l2Camera::V4l2Camera(const core::Clock& clock, V4l2CameraConfig config)
-    : clock_(clock), config_(std::move(config)), backoff_(clock, config_.reopen) {
+core::Status unpack_frame(const V4l2FrameLayout& layout, std::span<const std::uint8_t> src,
+                          MjpegDecoder* decoder, std::span<std::uint8_t> dst) noexcept {
+  const std::size_t row_bytes = static_cast<std::size_t>(layout.width) * 2;
+  if (dst.size() < row_bytes * layout.height) {
+    return make_error(ErrorCode::kInvalidArgument, "frame buffer smaller than the frame");
+  }
+  if (layout.wire == PixelFormat::kMjpeg) {
+    if (decoder == nullptr) return make_error(ErrorCode::kNotSupported, "MJPEG without a decoder");
+    if (src.empty()) return make_error(ErrorCode::kBadData, "empty MJPEG buffer (skipped)");
+    return decoder->decode(src, dst);
+  }
+  const std::size_t stride = layout.bytes_per_line != 0 ? layout.bytes_per_line : row_bytes;
+  if (layout.height == 0) return {};
+  const std::size_t needed = stride * (layout.height - 1) + row_bytes;
+  if (stride < row_bytes || src.size() < needed) {
+    return make_error(ErrorCode::kBadData, "camera frame shorter than the format (skipped)");
+  }
+  if (stride == row_bytes) {
+    std::memcpy(dst.data(), src.data(), row_bytes * layout.height);
+  } else {
+    for (std::uint32_t y = 0; y < layout.height; ++y) {
+      std::memcpy(dst.data() + y * row_bytes, src.data() + y * stride, row_bytes);
+    }
+  }
+  return {};
+}
+
+V4l2Camera::V4l2Camera(const core::Clock& clock, V4l2CameraConfig config,
+                       std::unique_ptr<MjpegDecoder> mjpeg)
+    : clock_(clock),
+      config_(std::move(config)),
+      mjpeg_(std::move(mjpeg)),
+      backoff_(clock, config_.reopen) {
   format_ = {config_.width, config_.height, PixelFormat::kYuyv, config_.fps};
 }
 
@@ -304,10 +335,11 @@ core::Status V4l2Camera::start() {
 }
 
 core::Status V4l2Camera::open_and_stream() noexcept {
-  if (config_.format == PixelFormat::kMjpeg) {
+  if (config_.format == PixelFormat::kMjpeg && !mjpeg_) {
     format_into(message_,
-                "%s: MJPEG capture is not supported: libjpeg allocates per image, which the "
-                "frame path forbids; choose a YUYV mode (`groundeye devices` lists them)",
+                "%s: MJPEG capture needs an MJPEG decoder and this camera was built without "
+                "one (LibjpegMjpegDecoder, ge_hal_jpeg); choose a YUYV mode (`groundeye "
+                "devices` lists them)",
                 config_.device.c_str());
     return make_error(ErrorCode::kNotSupported, message_.data());
   }
@@ -327,35 +359,58 @@ core::Status V4l2Camera::open_and_stream() noexcept {
 }
 
 core::Status V4l2Camera::configure_format() noexcept {
+  // Wire formats in order of preference: the configured one first; MJPEG only with a decoder.
+  std::array<std::uint32_t, 2> order{V4L2_PIX_FMT_YUYV, V4L2_PIX_FMT_MJPEG};
+  if (config_.format == PixelFormat::kMjpeg) std::swap(order[0], order[1]);
   v4l2_format fmt{};
-  fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  fmt.fmt.pix.width = config_.width;
-  fmt.fmt.pix.height = config_.height;
-  fmt.fmt.pix.pixelformat = V4L2_PIX_FMT_YUYV;
-  fmt.fmt.pix.field = V4L2_FIELD_NONE;
-  if (xioctl(fd_.get(), VIDIOC_S_FMT, &fmt) != 0) {
-    const int err = errno;
-    if (is_disconnect(err)) return lost(err);
-    return fail(ErrorCode::kIo, "VIDIOC_S_FMT", err);
+  bool taken = false;
+  for (const std::uint32_t fourcc : order) {
+    if (fourcc == V4L2_PIX_FMT_MJPEG && !mjpeg_) continue;
+    fmt = {};
+    fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    fmt.fmt.pix.width = config_.width;
+    fmt.fmt.pix.height = config_.height;
+    fmt.fmt.pix.pixelformat = fourcc;
+    fmt.fmt.pix.field = V4L2_FIELD_NONE;
+    if (xioctl(fd_.get(), VIDIOC_S_FMT, &fmt) != 0) {
+      const int err = errno;
+      if (is_disconnect(err)) return lost(err);
+      return fail(ErrorCode::kIo, "VIDIOC_S_FMT", err);
+    }
+    const v4l2_pix_format& got = fmt.fmt.pix;
+    if (got.pixelformat == fourcc && got.width == config_.width && got.height == config_.height) {
+      taken = true;
+      break;
+    }
   }
   const v4l2_pix_format& pix = fmt.fmt.pix;
-  if (pix.pixelformat != V4L2_PIX_FMT_YUYV || pix.width != config_.width ||
-      pix.height != config_.height) {
+  if (!taken) {
     const std::string offered = fourcc_to_string(pix.pixelformat);
     format_into(message_,
-                "%s: the device does not capture %u x %u YUYV (it offers %u x %u %s); "
+                "%s: the device does not capture %u x %u %s (it offers %u x %u %s); "
                 "`groundeye devices` lists its modes",
-                config_.device.c_str(), config_.width, config_.height, pix.width, pix.height,
-                offered.c_str());
+                config_.device.c_str(), config_.width, config_.height,
+                mjpeg_ ? "YUYV or MJPEG" : "YUYV", pix.width, pix.height, offered.c_str());
     return make_error(ErrorCode::kNotSupported, message_.data());
   }
-  bytes_per_line_ = pix.bytesperline != 0 ? pix.bytesperline : pix.width * 2;
   size_image_ = pix.sizeimage;
-  if (bytes_per_line_ < pix.width * 2 ||
-      size_image_ < bytes_per_line_ * (pix.height - 1) + pix.width * 2) {
-    format_into(message_, "%s: driver reports an impossible layout (%u bytes per line, %u bytes)",
-                config_.device.c_str(), bytes_per_line_, size_image_);
-    return make_error(ErrorCode::kBadData, message_.data());
+  if (pix.pixelformat == V4L2_PIX_FMT_MJPEG) {
+    wire_ = PixelFormat::kMjpeg;
+    bytes_per_line_ = 0;
+    // Start-up: the decoder reserves its working memory for this size now.
+    if (const core::Status s = mjpeg_->prepare(pix.width, pix.height); !s.ok()) {
+      format_into(message_, "%s: %s", config_.device.c_str(), s.error().message);
+      return make_error(s.error().code, message_.data());
+    }
+  } else {
+    wire_ = PixelFormat::kYuyv;
+    bytes_per_line_ = pix.bytesperline != 0 ? pix.bytesperline : pix.width * 2;
+    if (bytes_per_line_ < pix.width * 2 ||
+        size_image_ < bytes_per_line_ * (pix.height - 1) + pix.width * 2) {
+      format_into(message_, "%s: driver reports an impossible layout (%u bytes per line, %u bytes)",
+                  config_.device.c_str(), bytes_per_line_, size_image_);
+      return make_error(ErrorCode::kBadData, message_.data());
+    }
   }
   format_ = {pix.width, pix.height, PixelFormat::kYuyv, 0};
 
@@ -558,21 +613,18 @@ core::Result<FrameInfo> V4l2Camera::capture(std::span<std::uint8_t> dst,
     return make_error(ErrorCode::kBadData, "camera frame flagged V4L2_BUF_FLAG_ERROR (skipped)");
   }
   const std::size_t row_bytes = static_cast<std::size_t>(format_.width) * 2;
-  const std::size_t needed =
-      static_cast<std::size_t>(bytes_per_line_) * (format_.height - 1) + row_bytes;
-  const std::span<const std::uint8_t> src = buffers_[buf.index].bytes();
-  if (buf.bytesused < needed || src.size() < needed) {
-    ++counters_.short_frames;
-    if (const core::Status s = requeue(); !s.ok()) return s.error();
-    return make_error(ErrorCode::kBadData, "camera frame shorter than the format (skipped)");
-  }
-  if (bytes_per_line_ == row_bytes) {
-    std::memcpy(dst.data(), src.data(), row_bytes * format_.height);
-  } else {
-    for (std::uint32_t y = 0; y < format_.height; ++y) {
-      std::memcpy(dst.data() + y * row_bytes, src.data() + y * std::size_t{bytes_per_line_},
-                  row_bytes);
+  const std::span<const std::uint8_t> mapped = buffers_[buf.index].bytes();
+  const std::span<const std::uint8_t> src =
+      mapped.first(std::min<std::size_t>(buf.bytesused, mapped.size()));
+  const V4l2FrameLayout layout{wire_, format_.width, format_.height, bytes_per_line_};
+  if (const core::Status s = unpack_frame(layout, src, mjpeg_.get(), dst); !s.ok()) {
+    if (wire_ == PixelFormat::kMjpeg && !src.empty()) {
+      ++counters_.jpeg_errors;
+    } else {
+      ++counters_.short_frames;
     }
+    if (const core::Status q = requeue(); !q.ok()) return q.error();
+    return s.error();
   }
   FrameInfo info;
   if ((buf.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC) {

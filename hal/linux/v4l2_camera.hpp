@@ -13,19 +13,27 @@
 //
 // ENODEV/EIO/ENXIO (unplugged) close everything and give kDisconnected; start() reopens, at
 // most as often as the back-off allows (ReconnectBackoff on the injected clock), and applies
-// the last set_controls() again. MJPEG is refused with kNotSupported: libjpeg allocates its
-// working memory per image (JPOOL_IMAGE), which breaks the hot path's no-allocation rule.
-// Not thread-safe: one capture thread.
+// the last set_controls() again.
+//
+// MJPEG: given an MjpegDecoder (LibjpegMjpegDecoder, target ge_hal_jpeg), start() negotiates
+// MJPEG when config.format asks for it or when the camera has no YUYV at the wanted size,
+// prepares the decoder for that size (start-up: its arenas are allocated then) and capture()
+// decodes each frame into the caller's slot as YUYV, without allocating; format().format
+// stays kYuyv (what capture() delivers), wire_format() says what the camera sends. A frame
+// the decoder rejects is kBadData (skipped, counted in jpeg_errors). Without a decoder MJPEG
+// is refused with kNotSupported. Not thread-safe: one capture thread.
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "hal/camera.hpp"
+#include "hal/linux/mjpeg_decoder.hpp"
 #include "hal/linux/reconnect_backoff.hpp"
 #include "hal/linux/unique_fd.hpp"
 #include "host/core/clock.hpp"
@@ -56,7 +64,7 @@ struct V4l2FormatInfo {
   std::string fourcc_text;  // "YUYV", "MJPG"
   std::string description;  // the driver's text
   bool compressed = false;
-  bool supported = false;  // V4l2Camera can capture it (YUYV)
+  bool supported = false;  // V4l2Camera captures it without a decoder (YUYV; MJPEG needs one)
   // Discrete sizes; for a stepwise/continuous range, two entries (min and max) and
   // size_range set.
   std::vector<V4l2FrameSize> sizes;
@@ -118,20 +126,36 @@ class MappedBuffer {
   std::size_t length_ = 0;
 };
 
+// What capture() does with the bytes of one dequeued buffer (src: its bytesused bytes):
+// YUYV rows are copied into dst dropping the driver's line padding (bytes_per_line), MJPEG
+// is decoded into dst by decoder. dst holds width * height * 2 bytes. Errors: kBadData
+// (fewer bytes than a YUYV frame, or a frame the decoder rejects, with its message),
+// kNotSupported (MJPEG without a decoder), and the decoder's kExhausted. No allocation.
+struct V4l2FrameLayout {
+  PixelFormat wire = PixelFormat::kYuyv;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  std::uint32_t bytes_per_line = 0;  // YUYV only; 0 means width * 2
+};
+[[nodiscard]] core::Status unpack_frame(const V4l2FrameLayout& layout,
+                                        std::span<const std::uint8_t> src, MjpegDecoder* decoder,
+                                        std::span<std::uint8_t> dst) noexcept;
+
 struct V4l2CameraConfig {
   std::string device = "/dev/video0";
   std::uint32_t width = 640;
   std::uint32_t height = 480;
-  std::uint32_t fps = 30;  // 0 leaves the device's rate
-  PixelFormat format = PixelFormat::kYuyv;
-  std::uint32_t buffer_count = 4;  // kernel buffers asked for (the driver may give more)
+  std::uint32_t fps = 30;                   // 0 leaves the device's rate
+  PixelFormat format = PixelFormat::kYuyv;  // preferred wire format (MJPEG needs a decoder)
+  std::uint32_t buffer_count = 4;           // kernel buffers asked for (the driver may give more)
   BackoffConfig reopen;
 };
 
 struct V4l2Counters {
   std::uint64_t frames = 0;            // delivered
   std::uint64_t error_frames = 0;      // V4L2_BUF_FLAG_ERROR
-  std::uint64_t short_frames = 0;      // fewer bytes than a frame
+  std::uint64_t short_frames = 0;      // fewer bytes than a frame (YUYV) or empty (MJPEG)
+  std::uint64_t jpeg_errors = 0;       // MJPEG frames the decoder rejected (corrupt)
   std::uint64_t unstamped_frames = 0;  // driver timestamp not CLOCK_MONOTONIC
   std::uint64_t sequence_gaps = 0;     // frames the device dropped (from sequence numbers)
   std::uint64_t disconnects = 0;
@@ -150,14 +174,16 @@ enum V4l2MissingControl : std::uint32_t {
 
 class V4l2Camera final : public Camera {
  public:
-  V4l2Camera(const core::Clock& clock, V4l2CameraConfig config);
+  // mjpeg: the decoder for MJPEG cameras, or null (YUYV only).
+  V4l2Camera(const core::Clock& clock, V4l2CameraConfig config,
+             std::unique_ptr<MjpegDecoder> mjpeg = nullptr);
   ~V4l2Camera() override;
   V4l2Camera(const V4l2Camera&) = delete;
   V4l2Camera& operator=(const V4l2Camera&) = delete;
 
   // Errors: kDisconnected (no such node, permission, unplugged, or waiting out the back-off:
   // the message says which and names the path), kNotSupported (not a capture device, no
-  // streaming, format or size not offered, MJPEG), kIo.
+  // streaming, format or size not offered, MJPEG without a decoder), kIo.
   [[nodiscard]] core::Status start() override;
   void stop() noexcept override;
   [[nodiscard]] CameraFormat format() const noexcept override { return format_; }
@@ -167,6 +193,8 @@ class V4l2Camera final : public Camera {
   [[nodiscard]] core::Result<FrameInfo> capture(std::span<std::uint8_t> dst,
                                                 core::Nanos timeout_ns) noexcept override;
 
+  // What the camera sends (kMjpeg: decoded to YUYV by capture()); valid after start().
+  [[nodiscard]] PixelFormat wire_format() const noexcept { return wire_; }
   [[nodiscard]] bool streaming() const noexcept { return streaming_; }
   [[nodiscard]] const V4l2Counters& counters() const noexcept { return counters_; }
   [[nodiscard]] std::uint32_t missing_controls() const noexcept { return missing_controls_; }
@@ -187,7 +215,9 @@ class V4l2Camera final : public Camera {
   V4l2CameraConfig config_;
   UniqueFd fd_;
   std::vector<MappedBuffer> buffers_;  // filled at start(); emptied (unmapped) by release()
+  std::unique_ptr<MjpegDecoder> mjpeg_;
   CameraFormat format_{};
+  PixelFormat wire_ = PixelFormat::kYuyv;
   std::uint32_t bytes_per_line_ = 0;
   std::uint32_t size_image_ = 0;
   bool streaming_ = false;

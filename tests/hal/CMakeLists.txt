@@ -6,6 +6,7 @@ add_executable(ge_hal_mock_tests
   mock_fault_script_test.cpp
   mock_gpio_line_test.cpp
   mock_imu_test.cpp
+  mock_joystick_test.cpp
   mock_motor_controller_test.cpp
   mock_range_sensor_array_test.cpp
   mock_serial_port_test.cpp

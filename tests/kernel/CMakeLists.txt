@@ -1,7 +1,10 @@
 # Kernel tier (label "kernel"): the Linux drivers against a real kernel. scripts/kernel-vm
-# boots Debian's kernel in qemu (TCG) from an initramfs with vcan and vivid loaded and runs
-# ge_kernel_tests in it: the SocketCAN and ODrive tests over a real vcan0, the V4L2 tests
-# against vivid (tests/linux/*). The binary is linked -static because the initramfs holds no
+# boots Debian's kernel in qemu (TCG) from an initramfs with vcan, vivid, uinput, joydev and
+# gpio-mockup (built out of tree by scripts/gpio-mockup-module) loaded and runs
+# ge_kernel_tests in it: the SocketCAN and ODrive tests over a real vcan0, controller state
+# (error-passive, bus-off) from slcan on a pty, the V4L2 tests
+# against vivid (with and without the MJPEG decoder), the joystick driver against a uinput
+# gamepad through joydev, HC-SR04 timing through libgpiod on gpio-mockup (tests/linux/*). The binary is linked -static because the initramfs holds no
 # libraries. It skips (77) only where qemu-system-x86_64 or a kernel image is missing.
 #
 # Only in native, unsanitized Debug builds: a sanitizer runtime does not link -static, and a
@@ -21,9 +24,29 @@ add_executable(ge_kernel_tests
   ${GE_LINUX_TESTS_DIR}/socketcan_bus_test.cpp
   ${GE_LINUX_TESTS_DIR}/odrive_motor_controller_test.cpp
   ${GE_LINUX_TESTS_DIR}/v4l2_camera_test.cpp
+  ${GE_LINUX_TESTS_DIR}/linux_joystick_uinput_test.cpp
+  ${GE_LINUX_TESTS_DIR}/socketcan_slcan_test.cpp
 )
 target_include_directories(ge_kernel_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(ge_kernel_tests PRIVATE ge_hal_linux ge_hal_mock gmock gtest_main ge_warnings)
+# V4l2Camera with the MJPEG decoder against vivid: the decoder's source is compiled in here
+# because ge_hal_jpeg links the shared libjpeg and this binary is -static (libjpeg.a).
+find_library(GE_JPEG_STATIC_LIBRARY NAMES libjpeg.a)
+if(TARGET ge_hal_jpeg AND GE_JPEG_STATIC_LIBRARY)
+  target_sources(ge_kernel_tests PRIVATE ${CMAKE_SOURCE_DIR}/hal/linux/libjpeg_mjpeg_decoder.cpp
+                                         ${GE_LINUX_TESTS_DIR}/v4l2_mjpeg_vivid_test.cpp)
+  target_include_directories(ge_kernel_tests SYSTEM PRIVATE ${GE_JPEG_INCLUDE_DIR})
+  target_link_libraries(ge_kernel_tests PRIVATE ${GE_JPEG_STATIC_LIBRARY})
+endif()
+# HC-SR04 through libgpiod on gpio-mockup (scripts/gpio-mockup-module builds it, the VM loads
+# it): gpiod_line.cpp compiled in, against libgpiod.a, for the same reason.
+find_library(GE_GPIOD_STATIC_LIBRARY NAMES libgpiod.a)
+if(TARGET ge_hal_gpiod AND GE_GPIOD_STATIC_LIBRARY)
+  target_sources(ge_kernel_tests PRIVATE ${CMAKE_SOURCE_DIR}/hal/linux/gpiod_line.cpp
+                                         ${GE_LINUX_TESTS_DIR}/hcsr04_gpio_mockup_test.cpp)
+  target_include_directories(ge_kernel_tests SYSTEM PRIVATE ${GE_GPIOD_INCLUDE_DIR})
+  target_link_libraries(ge_kernel_tests PRIVATE ${GE_GPIOD_STATIC_LIBRARY})
+endif()
 target_compile_definitions(ge_kernel_tests PRIVATE GE_TESTS_UNDER_QEMU_USER=0)
 target_link_options(ge_kernel_tests PRIVATE -static)
 

@@ -11,9 +11,11 @@ add_executable(ge_linux_tests
   termios_serial_port_test.cpp
   hcsr04_test.cpp
   v4l2_camera_test.cpp
+  linux_joystick_test.cpp
 )
 target_include_directories(ge_linux_tests PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(ge_linux_tests PRIVATE ge_hal_linux ge_hal_mock gmock gtest_main ge_warnings util)
+target_link_libraries(ge_linux_tests PRIVATE ge_hal_linux ge_hal_mock ge_alloc_guard gmock gtest_main
+                                             ge_warnings util)
 # Under qemu-user (cross builds) some socket control messages are not translated.
 target_compile_definitions(ge_linux_tests
                            PRIVATE GE_TESTS_UNDER_QEMU_USER=$<BOOL:${CMAKE_CROSSCOMPILING}>)
@@ -51,4 +53,20 @@ if(TARGET ge_hal_gpiod)
   add_executable(ge_linux_gpiod_tests gpiod_line_test.cpp)
   target_link_libraries(ge_linux_gpiod_tests PRIVATE ge_hal_gpiod gtest_main ge_warnings)
   gtest_discover_tests(ge_linux_gpiod_tests PROPERTIES LABELS "hal" DISCOVERY_MODE PRE_TEST)
+endif()
+
+# MJPEG decoding (libjpeg-turbo with an arena memory manager): needs ge_hal_jpeg.
+if(TARGET ge_hal_jpeg)
+  add_executable(ge_linux_jpeg_tests mjpeg_decoder_test.cpp)
+  target_include_directories(ge_linux_jpeg_tests PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(ge_linux_jpeg_tests PRIVATE ge_hal_jpeg ge_alloc_guard gmock gtest_main
+                                                    ge_warnings)
+  gtest_discover_tests(ge_linux_jpeg_tests PROPERTIES LABELS "hal" DISCOVERY_MODE PRE_TEST)
+  # A decode costs far more than the other decoders' inputs: fewer random inputs.
+  add_executable(ge_fuzz_linux_mjpeg ${GE_LINUX_FUZZ_DIR}/linux_fuzz_driver.cpp
+                                     ${GE_LINUX_FUZZ_DIR}/linux_mjpeg_fuzz.cpp)
+  target_include_directories(ge_fuzz_linux_mjpeg PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(ge_fuzz_linux_mjpeg PRIVATE ge_hal_jpeg ge_warnings)
+  add_test(NAME Fuzz.ge_fuzz_linux_mjpeg COMMAND ge_fuzz_linux_mjpeg --random 100000)
+  set_tests_properties(Fuzz.ge_fuzz_linux_mjpeg PROPERTIES LABELS "fuzz" TIMEOUT 300)
 endif()

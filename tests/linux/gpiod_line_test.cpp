@@ -1,6 +1,7 @@
 // GpiodLine on a real GPIO chip. A build machine has none; the kernel's gpio-sim module
 // makes one (configfs, root). Set GE_GPIO_TEST_CHIP to such a chip (offset 0 is requested
 // as an output, offset 1 for edge events) to run the second test; without it, it skips.
+// The kernel tier's VM has a gpio-mockup chip: hcsr04_gpio_mockup_test.cpp runs there.
 
 #include "hal/linux/gpiod_line.hpp"
 

@@ -139,7 +139,7 @@ TEST(V4l2Camera, CaptureBeforeStartIsStopped) {
   EXPECT_EQ(r.error().code, ErrorCode::kStopped);
 }
 
-TEST(V4l2Camera, MjpegIsRefusedWithTheReason) {
+TEST(V4l2Camera, MjpegWithoutADecoderIsRefusedWithTheReason) {
   core::ManualClock clock;
   V4l2CameraConfig c = config("/dev/null");
   c.format = PixelFormat::kMjpeg;
@@ -147,8 +147,42 @@ TEST(V4l2Camera, MjpegIsRefusedWithTheReason) {
   const core::Status s = cam.start();
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error().code, ErrorCode::kNotSupported);
-  EXPECT_THAT(s.error().message, HasSubstr("MJPEG"));
+  EXPECT_THAT(s.error().message, HasSubstr("MJPEG capture needs an MJPEG decoder"));
   EXPECT_THAT(s.error().message, HasSubstr("YUYV"));
+}
+
+// --- unpack_frame: what capture() does with one dequeued buffer ------------------------------
+
+TEST(V4l2UnpackFrame, CopiesYuyvRowsDroppingTheDriversLinePadding) {
+  const std::uint32_t w = 4, h = 3, stride = 12;  // 8 bytes a row + 4 of padding
+  std::vector<std::uint8_t> src(stride * h, 0xEE);
+  for (std::uint32_t y = 0; y < h; ++y) {
+    for (std::uint32_t i = 0; i < w * 2; ++i)
+      src[y * stride + i] = static_cast<std::uint8_t>(y * 16 + i);
+  }
+  std::vector<std::uint8_t> out(w * h * 2);
+  ASSERT_TRUE(unpack_frame({PixelFormat::kYuyv, w, h, stride}, src, nullptr, out).ok());
+  for (std::uint32_t y = 0; y < h; ++y) {
+    for (std::uint32_t i = 0; i < w * 2; ++i) {
+      EXPECT_EQ(out[y * w * 2 + i], y * 16 + i);
+    }
+  }
+}
+
+TEST(V4l2UnpackFrame, AShortYuyvBufferIsBadData) {
+  std::vector<std::uint8_t> src(4 * 3 * 2 - 1);
+  std::vector<std::uint8_t> out(4 * 3 * 2);
+  const core::Status s = unpack_frame({PixelFormat::kYuyv, 4, 3, 0}, src, nullptr, out);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, ErrorCode::kBadData);
+  EXPECT_THAT(s.error().message, HasSubstr("shorter than the format"));
+}
+
+TEST(V4l2UnpackFrame, MjpegWithoutADecoderIsNotSupported) {
+  std::vector<std::uint8_t> src{0xFF, 0xD8, 0xFF, 0xD9};
+  std::vector<std::uint8_t> out(4 * 3 * 2);
+  const core::Status s = unpack_frame({PixelFormat::kMjpeg, 4, 3, 0}, src, nullptr, out);
+  EXPECT_EQ(s.error().code, ErrorCode::kNotSupported);
 }
 
 TEST(V4l2Discovery, ListsVideoNodesInNumericOrderAndNothingElse) {
