@@ -71,7 +71,7 @@ function(ge_find_opencv)
   endforeach()
   set(GE_OPENCV_FOUND ${found} PARENT_SCOPE)
 endfunction()
-ge_find_opencv(core imgproc imgcodecs videoio)
+ge_find_opencv(core imgproc imgcodecs videoio calib3d)
 
 add_subdirectory(host/core)
 if(EXISTS ${CMAKE_SOURCE_DIR}/proto/CMakeLists.txt)

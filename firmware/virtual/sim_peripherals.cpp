@@ -58,14 +58,16 @@ void SimMpu6050::set_raw_accel(std::int16_t x, std::int16_t y, std::int16_t z) n
   put_be(mpu6050::kRegAccelXoutH + 4, z);
 }
 
-void SimMpu6050::set_state(double roll, double pitch, double gx, double gy, double gz) noexcept {
+void SimMpu6050::set_state(double roll, double pitch, double gx, double gy, double gz,
+                           double ax_mm_s2, double ay_mm_s2) noexcept {
   const int afs = (regs_[mpu6050::kRegAccelConfig] >> 3) & 3;
   const int fs = (regs_[mpu6050::kRegGyroConfig] >> 3) & 3;
   const double lsb_per_g = 16384.0 / (1 << afs);
   const double lsb_per_rad_s = 131.0 * 180.0 / 3.14159265358979323846 / (1 << fs);
   // Gravity in the body frame for roll about x, then pitch about y (the filter's convention).
-  const double ax = -std::sin(pitch);
-  const double ay = std::sin(roll) * std::cos(pitch);
+  constexpr double kGravityMmS2 = 9806.65;
+  const double ax = -std::sin(pitch) + ax_mm_s2 / kGravityMmS2;
+  const double ay = std::sin(roll) * std::cos(pitch) + ay_mm_s2 / kGravityMmS2;
   const double az = std::cos(roll) * std::cos(pitch);
   const auto q = [](double v) {
     const double r = std::round(v);

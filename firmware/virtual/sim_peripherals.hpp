@@ -74,8 +74,10 @@ class SimMpu6050 final : public I2cBus {
                                 std::span<std::uint8_t> rx) noexcept override;
 
   // The true attitude and rates the sensor sees (gravity 1 g); noise added by the owner.
+  // ax, ay: the body's own acceleration (mm/s^2, x forward, y left), which the
+  // accelerometer adds to gravity's specific force.
   void set_state(double roll_rad, double pitch_rad, double gx_rad_s, double gy_rad_s,
-                 double gz_rad_s) noexcept;
+                 double gz_rad_s, double ax_mm_s2 = 0.0, double ay_mm_s2 = 0.0) noexcept;
   void set_raw_accel(std::int16_t x, std::int16_t y, std::int16_t z) noexcept;
   void set_present(bool p) noexcept { present_ = p; }
   void fail_next_reads(int n) noexcept { fail_reads_ = n; }

@@ -123,9 +123,10 @@ void SimWorld::step(core::Nanos dt_ns) noexcept {
     sim_ns_ += d;
     scene_.set_time(time_s());
     substep(static_cast<double>(d) / core::kNanosPerSecond);
+    clock_.advance(d);
+    if (observer_ != nullptr) observer_->after_substep(*this);
     left -= d;
   }
-  clock_.advance(dt_ns);
 }
 
 void path_command(std::span<const PathSegment> path, double t_s, double& left_mm_s,

@@ -1,8 +1,9 @@
 #pragma once
 // SimWorld: the simulated world in motion. Owns the scene and the robot base, and steps
 // physics in lockstep with an injected ManualClock: step(dt) integrates the base in 1 ms
-// substeps, moves the ball, detects collisions and only then advances the clock, so every
-// sensor read after step() sees the world at the clock's time. Nothing here reads real
+// substeps, moves the ball, detects collisions and only then advances the clock (by each
+// substep after its physics), so every sensor read after step() sees the world at the
+// clock's time. Nothing here reads real
 // time, so a run is a pure function of the world, the robot and the commands.
 //
 // The base follows HMMR eq. 11: the ground speed of each side is its track speed times
@@ -15,6 +16,11 @@
 //
 // Not thread-safe: one thread steps the world and reads the sensors (groundeye sim does both
 // on its main thread, with the pipeline stepped in between).
+//
+// Devices that run on their own clock inside a step (the virtual MCU, firmware/virtual/
+// world_mcu.hpp: its 1 kHz loop reads encoders and writes track commands every 1 ms) attach
+// a SubstepObserver: it runs after every substep, with the clock already advanced to the
+// substep's end, and may call command_tracks() for the next substep.
 
 #include <array>
 #include <cstddef>
@@ -69,6 +75,15 @@ struct OdometryPose {
   double yaw_rad = 0.0;
 };
 
+class SimWorld;
+
+class SubstepObserver {
+ public:
+  virtual ~SubstepObserver() = default;
+  // Real-time path: no allocation, no I/O.
+  virtual void after_substep(SimWorld& world) noexcept = 0;
+};
+
 class SimWorld {
  public:
   static constexpr core::Nanos kPhysicsStepNs = core::kNanosPerMilli;
@@ -79,8 +94,13 @@ class SimWorld {
   SimWorld(const SimWorld&) = delete;
   SimWorld& operator=(const SimWorld&) = delete;
 
-  // Advances physics by dt_ns (in kPhysicsStepNs substeps) and then the clock. No allocation.
+  // Advances physics by dt_ns in kPhysicsStepNs substeps, the clock with each substep (so
+  // after step() the clock has advanced by dt_ns). No allocation.
   void step(core::Nanos dt_ns) noexcept;
+
+  // At most one observer (nullptr detaches); it must detach before it is destroyed.
+  void set_substep_observer(SubstepObserver* observer) noexcept { observer_ = observer; }
+  [[nodiscard]] SubstepObserver* substep_observer() const noexcept { return observer_; }
 
   // Track speed commands (the motor controller's targets), clamped to max_speed.
   void command_tracks(double left_mm_s, double right_mm_s) noexcept;
@@ -123,6 +143,7 @@ class SimWorld {
   std::uint64_t collisions_ = 0;
   std::vector<CollisionEvent> events_;  // capacity kMaxCollisionEvents, reserved
   core::Nanos sim_ns_ = 0;              // physics time since construction
+  SubstepObserver* observer_ = nullptr;
 };
 
 // The scripted path's track commands at time t_s (0, 0 after its end).

@@ -57,5 +57,23 @@ target_link_libraries(groundeye PRIVATE ge_hal_sim_yaml ge::opencv_core ge::open
 target_compile_definitions(groundeye PRIVATE GE_VERSION="${PROJECT_VERSION}")
 
 # --- mapping: map export files and pictures ---
+target_sources(ge_app PRIVATE map_files.cpp distance_trials.cpp)
 
 # --- calibration: camera files and groundeye calibrate ---
+# Camera files (ROS camera_info YAML) are read by the robot file loader (camera.calibration).
+target_sources(ge_config PRIVATE camera_file.cpp)
+target_sources(groundeye PRIVATE cmd_calibrate.cpp)
+target_link_libraries(groundeye PRIVATE ge::opencv_calib3d)
+
+# --- navigation: the planner in groundeye sim (host/nav) ---
+target_sources(ge_app PRIVATE sim_navigation.cpp)
+target_link_libraries(ge_app PUBLIC ge_nav)
+
+# --- the MCU node: motors.driver mcu_serial (hal/mcu), in groundeye sim on the virtual MCU ---
+target_link_libraries(ge_app PUBLIC ge_virtual_mcu_world ge_hal_mcu)
+
+# --- MJPEG cameras: the libjpeg-turbo decoder (hal/linux/libjpeg_mjpeg_decoder.hpp) ---
+if(NOT TARGET ge_hal_jpeg)
+  message(FATAL_ERROR "libjpeg-turbo not found (MJPEG cameras): run ./scripts/setup (installs libjpeg62-turbo-dev)")
+endif()
+target_link_libraries(ge_app PUBLIC ge_hal_jpeg)

@@ -36,7 +36,9 @@ void print_device(const v4l2::V4l2DeviceInfo& info) {
   if (info.formats.empty()) std::printf("  no capture formats listed\n");
   for (const v4l2::V4l2FormatInfo& f : info.formats) {
     std::printf("  %s  %s%s\n", f.fourcc_text.c_str(), f.description.c_str(),
-                f.supported ? "" : "  (groundeye cannot use it: YUYV only)");
+                f.supported || f.fourcc_text == "MJPG"
+                    ? ""
+                    : "  (groundeye cannot use it: YUYV or MJPEG only)");
     if (f.size_range && f.sizes.size() == 2) {
       std::printf("    %u x %u to %u x %u: %s\n", f.sizes[0].width, f.sizes[0].height,
                   f.sizes[1].width, f.sizes[1].height, rates_text(f.sizes[1]).c_str());

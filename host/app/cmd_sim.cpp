@@ -1,6 +1,6 @@
 // `groundeye sim`: the perception pipeline in the simulated world (hal/sim), in lockstep:
-// each frame the scripted path commands the motors, the world steps one camera period
-// (physics, then the clock), the sensors are read and the pipeline is stepped once on this
+// each frame the planner (or the scripted path) commands the motors, the world steps one camera
+// period (physics, then the clock), the sensors are read and the pipeline is stepped once on this
 // thread (PerceptionPipeline::step_once), so a run is reproducible to the byte from its
 // seed. Writes a report folder: overlay PNGs, a trajectory plot, metrics.json.
 
@@ -28,9 +28,13 @@
 #include "hal/sim/world_file.hpp"
 #include "host/app/commands.hpp"
 #include "host/app/drivers.hpp"
+#include "host/app/map_files.hpp"
 #include "host/app/perception_pipeline.hpp"
 #include "host/app/robot_config.hpp"
+#include "host/app/sim_navigation.hpp"
 #include "host/core/clock.hpp"
+#include "host/nav/planner.hpp"
+#include "host/pipeline/grid_stage.hpp"
 #include "host/pipeline/seed_lane.hpp"
 
 #ifndef GE_VERSION
@@ -46,8 +50,14 @@ namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979;
 constexpr const char* kScriptedPathNote =
-    "the robot follows the world's scripted path (or the default straight-turn-straight path): "
-    "no planner exists yet";
+    "the robot follows the world's scripted path (or the default straight-turn-straight "
+    "path), open loop";
+constexpr const char* kGoalNote =
+    "the planner drives the robot to the world's goal (A* on the occupancy grid, reactive "
+    "avoidance, speed governor), on a pose from the encoders and the IMU's yaw";
+constexpr const char* kJoystickNote =
+    "a scripted joystick drives the robot semi-autonomously (HMMR eq. 8: each stick input "
+    "moves the goal; the planner avoids obstacles on the way)";
 
 struct SimArgs {
   std::string config;
@@ -59,6 +69,8 @@ struct SimArgs {
   std::uint32_t overlays = 6;
   std::uint32_t ground_points = 16;
   bool quiet = false;
+  bool no_navigation = false;
+  double trial_seconds = 60.0;
 };
 
 // Lets one pipeline (its pool, stages and statistics) run over many trials, each with its
@@ -167,6 +179,25 @@ struct TrajectoryPoint {
   double x_mm, y_mm, odo_x_mm, odo_y_mm;
 };
 
+// A planner-driven run (issue 8's figures): outcome, the robot's path against the shortest
+// collision-free path in the true map, why the planner stopped when it did.
+struct NavigationResult {
+  bool enabled = false;
+  bool joystick = false;              // semi-autonomous (scripted stick) rather than to a goal
+  sim::Goal goal;                     // the goal (joystick: the last one the stick set)
+  bool reached = false;               // the planner stopped at the goal and truly is there
+  double time_s = 0.0;                // when it was reached (or the run ended)
+  double path_mm = 0.0;               // true distance driven until then
+  std::optional<double> shortest_mm;  // shortest collision-free path (goal mode)
+  double goal_error_mm = 0.0;         // true distance to the goal at the end
+  double pose_error_mm = 0.0;         // the planner's pose (dead reckoning) against the truth
+  std::string outcome;                // reached, collision, timeout, no path, ...
+  std::vector<std::pair<std::string, std::uint64_t>> stops;  // cycles per stop reason
+  std::vector<nav::Pose> planned;                // the last planned path, for the picture
+  std::vector<std::pair<double, double>> goals;  // joystick goals as they moved
+  double slip_left = 0.0, slip_right = 0.0;      // estimated at the end
+};
+
 struct TrialResult {
   std::string world;
   std::uint64_t seed = 0;
@@ -179,6 +210,7 @@ struct TrialResult {
   double final_x_mm = 0.0, final_y_mm = 0.0, final_yaw_deg = 0.0;
   std::uint64_t sonar_valid = 0, sonar_no_echo = 0, imu_samples = 0;
   SegmentationScore segmentation;
+  NavigationResult navigation;
   std::string digest;
   std::vector<std::string> images;
 };
@@ -258,7 +290,7 @@ void write_overlay(const pipeline::FrameRecord& f, const sim::GroundTruth& t, in
 
 // Top view: obstacles, the true path (green) and the odometry path (red), collisions.
 void write_trajectory(const sim::SimWorld& world, const std::vector<TrajectoryPoint>& path,
-                      const std::string& file) {
+                      const NavigationResult& nav_result, const std::string& file) {
   double x0 = 1e18, x1 = -1e18, y0 = 1e18, y1 = -1e18;
   auto grow = [&](double x, double y) {
     x0 = std::min(x0, x);
@@ -280,6 +312,7 @@ void write_trajectory(const sim::SimWorld& world, const std::vector<TrajectoryPo
     grow(p.x_mm, p.y_mm);
     grow(p.odo_x_mm, p.odo_y_mm);
   }
+  if (nav_result.enabled) grow(nav_result.goal.x_mm, nav_result.goal.y_mm);
   grow(x0 - 300, y0 - 300);
   grow(x1 + 300, y1 + 300);
   constexpr int kSize = 800;
@@ -342,13 +375,29 @@ void write_trajectory(const sim::SimWorld& world, const std::vector<TrajectoryPo
     const std::vector<cv::Point> pts = corners(r);
     cv::polylines(img, pts, true, cv::Scalar(30, 160, 30), 2, cv::LINE_AA);
   }
+  if (nav_result.enabled) {
+    for (std::size_t i = 1; i < nav_result.planned.size(); ++i) {
+      cv::line(img, px(nav_result.planned[i - 1].x_mm, nav_result.planned[i - 1].y_mm),
+               px(nav_result.planned[i].x_mm, nav_result.planned[i].y_mm), cv::Scalar(200, 120, 0),
+               1, cv::LINE_AA);
+    }
+    for (const auto& [gx, gy] : nav_result.goals) {
+      cv::drawMarker(img, px(gx, gy), cv::Scalar(200, 120, 0), cv::MARKER_DIAMOND, 8, 1);
+    }
+    cv::drawMarker(img, px(nav_result.goal.x_mm, nav_result.goal.y_mm), cv::Scalar(200, 0, 200),
+                   cv::MARKER_STAR, 18, 2);
+  }
   for (const sim::CollisionEvent& e : world.collision_events()) {
     const cv::Point c = px(e.x_mm, e.y_mm);
     cv::drawMarker(img, c, cv::Scalar(0, 0, 255), cv::MARKER_TILTED_CROSS, 14, 2);
   }
   cv::rectangle(img, cv::Point(0, 0), cv::Point(w, 58), cv::Scalar(255, 255, 255), cv::FILLED);
-  cv::putText(img, world.world().name + ": true path (green), odometry from encoders (red)",
-              cv::Point(6, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  std::string title = world.world().name + ": true path (green), ";
+  title += nav_result.enabled ? "planner's pose (red), goal (star), last plan (blue)"
+                              : "odometry from encoders (red)";
+  if (nav_result.enabled && !nav_result.outcome.empty()) title += ": " + nav_result.outcome;
+  cv::putText(img, title, cv::Point(6, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
   cv::putText(img, "grey: obstacles, blue: floor-coloured, brown: ditch, x: collision; bar 1 m",
               cv::Point(6, 42), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1,
               cv::LINE_AA);
@@ -368,7 +417,63 @@ struct Session {
   std::uint32_t ground_points = 16;
   bool quiet = false;
   bool tty = false;
+  nav::PlannerConfig planner;                 // from the robot file (sim_navigation.hpp)
+  std::vector<nav::RangerPlacement> rangers;  // the planner's view of the rangers
 };
+
+// The grid at the end of a run, as users take it away: ROS map_server PGM + YAML, the
+// OccupancyGrid-style int8 array (-1 unknown, 0..100) as a raw file, and a PNG with the
+// robot, its camera's field of view and the sonar cones (host/app/map_files.hpp).
+void write_map_report(const Session& s, const pipeline::GridSnapshot& snap,
+                      const std::vector<hal::RangeReading>& ranges, TrialResult& r) {
+  const std::span<const std::int8_t> cells(
+      snap.cells.data(),
+      static_cast<std::size_t>(snap.info.width) * static_cast<std::size_t>(snap.info.height));
+  const int occupied_percent =
+      static_cast<int>(std::lround(s.config.grid.occupied_probability * 100.0));
+  for (const fs::path& p : write_ros_map(fs::path(s.out) / "map", cells, snap.info,
+                                         MapFileOptions{.occupied_percent = occupied_percent})) {
+    r.images.push_back(p.filename().string());
+  }
+  {
+    const std::string raw = (fs::path(s.out) / "map_occupancy.int8").string();
+    std::ofstream f(raw, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(cells.data()),
+            static_cast<std::streamsize>(cells.size()));
+    if (!f) throw std::runtime_error("cannot write " + raw + ": check that the folder is writable");
+    r.images.push_back("map_occupancy.int8");
+  }
+  MapPicture pic;
+  pic.robot = snap.pose;
+  pic.robot_length_mm = s.config.base.length_mm;
+  pic.robot_width_mm = s.config.base.width_mm;
+  const sim::CameraModel cam = sim_camera_model(s.config);
+  pic.has_camera = true;
+  pic.camera_x_mm = cam.x_mm;
+  pic.camera_y_mm = cam.y_mm;
+  pic.camera_yaw_rad = cam.yaw_deg * kPi / 180.0;
+  pic.camera_hfov_rad = 2.0 * std::atan2(cam.width / 2.0, cam.fx);
+  pic.camera_range_mm = s.config.grid.trusted_range_mm;
+  for (const RangerConfig& rc : s.config.rangers.sensors) {
+    mapping::RangerGeometry g;
+    g.x_mm = rc.x_mm;
+    g.y_mm = rc.y_mm;
+    g.yaw_rad = rc.yaw_deg * kPi / 180.0;
+    g.beam_width_rad = rc.beam_width_deg * kPi / 180.0;
+    g.min_mm = rc.min_mm;
+    g.max_mm = rc.max_mm;
+    pic.rangers.push_back(g);
+  }
+  pic.ranges = ranges;
+  char caption[160];
+  std::snprintf(caption, sizeof caption,
+                "occupancy grid at the end (%d x %d cells of %d mm), frame %u; robot, camera view, "
+                "sonar cones",
+                snap.info.width, snap.info.height, snap.info.cell_mm, snap.frame_sequence);
+  pic.caption = caption;
+  write_grid_png(fs::path(s.out) / "map.png", cells, snap.info, pic);
+  r.images.push_back("map.png");
+}
 
 // The seed lane's view of the robot: the camera at working resolution and the rangers.
 pipeline::SeedLaneConfig seed_lane_config(const RobotConfig& c) {
@@ -416,7 +521,63 @@ void sample_ground_points(const sim::GroundTruth& t, int width, int height, int 
   }
 }
 
-// One world: frames camera periods (or views view_interval_ns apart), lockstep.
+// The pose the planner and the grid stage get: dead reckoning from the encoders' travel
+// (SimWorld's odometry, which carries the encoders' scale error and the tracks' slip),
+// corrected by the planner's slip estimate, with the heading from the IMU's yaw (offset to
+// the start). What a robot without external localisation has.
+class DeadReckoning {
+ public:
+  explicit DeadReckoning(const sim::SimWorld& w)
+      : pose_{w.base().x_mm, w.base().y_mm, w.base().yaw_rad},
+        last_odo_(w.odometry()),
+        start_yaw_(w.base().yaw_rad) {}
+  void update(const sim::OdometryPose& odo, const std::optional<hal::ImuSample>& imu,
+              double slip_left, double slip_right) noexcept {
+    const double dx = odo.x_mm - last_odo_.x_mm, dy = odo.y_mm - last_odo_.y_mm;
+    // Signed travel along the odometry's own heading.
+    const double ds = dx * std::cos(odo.yaw_rad) + dy * std::sin(odo.yaw_rad);
+    const double dth_odo = std::remainder(odo.yaw_rad - last_odo_.yaw_rad, 2 * kPi);
+    last_odo_ = odo;
+    double yaw = std::remainder(pose_.yaw_rad + dth_odo, 2 * kPi);
+    if (imu && imu->attitude_valid) {
+      const double imu_yaw = imu->yaw_mrad / 1000.0;
+      if (!imu_yaw0_) imu_yaw0_ = imu_yaw;
+      yaw = std::remainder(start_yaw_ + imu_yaw - *imu_yaw0_, 2 * kPi);
+    }
+    const double ground = ds * (1.0 - 0.5 * (slip_left + slip_right));
+    const double mid = pose_.yaw_rad + std::remainder(yaw - pose_.yaw_rad, 2 * kPi) / 2;
+    pose_.x_mm += ground * std::cos(mid);
+    pose_.y_mm += ground * std::sin(mid);
+    pose_.yaw_rad = yaw;
+  }
+  [[nodiscard]] const nav::Pose& pose() const noexcept { return pose_; }
+
+ private:
+  nav::Pose pose_;
+  sim::OdometryPose last_odo_;
+  double start_yaw_;
+  std::optional<double> imu_yaw0_;
+};
+
+// The scripted stick at time t_s: (0, 0) after the script's end.
+std::array<double, 2> joystick_at(const std::vector<sim::JoystickStep>& script, double t_s) {
+  double t = 0;
+  for (const sim::JoystickStep& j : script) {
+    if (t_s < t + j.duration_s) return {j.jx, j.jy};
+    t += j.duration_s;
+  }
+  return {0.0, 0.0};
+}
+
+double joystick_duration_s(const std::vector<sim::JoystickStep>& script) {
+  double t = 0;
+  for (const sim::JoystickStep& j : script) t += j.duration_s;
+  return t;
+}
+
+// One world: frames camera periods (or views view_interval_ns apart), lockstep. A world
+// with a goal or a joystick script is driven by the planner, which reads the grid stage's
+// newest map each frame; the run then ends early, once the robot has stopped at the goal.
 TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
                       core::Nanos step_ns, std::uint32_t overlays, const std::string& image_prefix,
                       bool trajectory, const char* progress_label) {
@@ -450,16 +611,49 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   const int width = static_cast<int>(s.config.camera.width),
             height = static_cast<int>(s.config.camera.height);
   const int factor = static_cast<int>(s.config.decimation());
+
+  // Navigation: the planner (start-up allocation here), the pose it drives on, the map.
+  const bool planned =
+      (world.goal.has_value() || !world.joystick.empty()) && s.pipeline->has_grid();
+  NavigationResult& nr = r.navigation;
+  std::optional<nav::Planner> planner;
+  std::optional<TrueMap> truth_map;
+  if (planned) {
+    planner.emplace(s.planner);
+    nr.enabled = true;
+    nr.joystick = !world.joystick.empty();
+    if (world.goal) {
+      nr.goal = *world.goal;
+      truth_map = true_map(sim_world, s.planner.cell_mm);
+      nr.shortest_mm = shortest_path_mm(
+          *truth_map, s.planner, {sim_world.base().x_mm, sim_world.base().y_mm, 0.0}, nr.goal);
+    }
+  }
+  DeadReckoning dead_reckoning(sim_world);
+  auto grid_read = std::make_unique<core::LatestValue<pipeline::GridSnapshot>::Read>();
+  std::uint64_t grid_cursor = 0;
+  bool have_map = false;
+  hal::MotorCommand command{};
+  std::array<std::uint64_t, 16> stop_cycles{};
+  std::uint64_t stopped_at_goal = 0;
+  const double joystick_end_s = joystick_duration_s(world.joystick);
+  bool ended = false;
+
   auto t_print = std::chrono::steady_clock::now();
-  for (std::uint64_t i = 0; i < frames; ++i) {
-    double left = 0, right = 0;
-    sim::path_command(path, sim_world.time_s(), left, right);
-    (void)d.motors->set_velocity({static_cast<std::int32_t>(std::lround(left)),
-                                  static_cast<std::int32_t>(std::lround(right))});
+  for (std::uint64_t i = 0; i < frames && !ended; ++i) {
+    if (planner) {
+      (void)d.motors->set_velocity(command);
+    } else {
+      double left = 0, right = 0;
+      sim::path_command(path, sim_world.time_s(), left, right);
+      (void)d.motors->set_velocity({static_cast<std::int32_t>(std::lround(left)),
+                                    static_cast<std::int32_t>(std::lround(right))});
+    }
     const double x_before = sim_world.base().x_mm, y_before = sim_world.base().y_mm;
     sim_world.step(step_ns);
     r.distance_mm += std::hypot(sim_world.base().x_mm - x_before, sim_world.base().y_mm - y_before);
-    if (d.rangers && d.rangers->read(ranges).ok()) {
+    const bool ranges_ok = d.rangers && d.rangers->read(ranges).ok();
+    if (ranges_ok) {
       for (const hal::RangeReading& rr : ranges) {
         digest.add_value(rr.range_mm);
         digest.add_value(rr.status);
@@ -477,10 +671,24 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
         imu_sample = imu.value();
       }
     }
+    const double slip_l = planner ? planner->slip().slip_left() : 0.0;
+    const double slip_r = planner ? planner->slip().slip_right() : 0.0;
+    dead_reckoning.update(sim_world.odometry(), imu_sample, slip_l, slip_r);
+    const nav::Pose pose = dead_reckoning.pose();
     // The sensor lane, in lockstep: sonar base line (HMMR eq. 1-2), safe-region switch,
-    // ground points, published for the segment stage of the frame captured next.
+    // ground points, published for the segment stage of the frame captured next; the pose
+    // and the ranges for the grid stage.
     s.pipeline->seed_channel().publish(seed_lane.compute(
         ranges, imu_sample ? &*imu_sample : nullptr, ground_points, s.clock.now_ns()));
+    s.pipeline->pose_channel().publish(
+        {mapping::Pose2D{pose.x_mm, pose.y_mm, pose.yaw_rad}, s.clock.now_ns()});
+    if (ranges_ok) {
+      pipeline::RangeState rs;
+      rs.count = static_cast<std::uint32_t>(std::min(ranges.size(), rs.readings.size()));
+      std::copy_n(ranges.begin(), rs.count, rs.readings.begin());
+      rs.stamp_ns = s.clock.now_ns();
+      s.pipeline->range_channel().publish(rs);
+    }
     if (s.pipeline->step_once()) {
       const pipeline::FrameRecord* f = s.pipeline->last_frame();
       const sim::GroundTruth* t = camera->truth(f->info.sequence);
@@ -511,11 +719,66 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
         }
       }
     }
-    trail.push_back({sim_world.base().x_mm, sim_world.base().y_mm, sim_world.odometry().x_mm,
-                     sim_world.odometry().y_mm});
+    if (planner) {
+      if (s.pipeline->grid_channel().read(*grid_read, grid_cursor)) have_map = true;
+      const pipeline::GridSnapshot& snap = grid_read->value;
+      const nav::LocalMap map{
+          std::span<const std::int8_t>(snap.cells.data(),
+                                       static_cast<std::size_t>(snap.info.width) *
+                                           static_cast<std::size_t>(snap.info.height)),
+          snap.info.width,
+          snap.info.height,
+          static_cast<double>(snap.info.cell_mm),
+          snap.info.origin_x_mm,
+          snap.info.origin_y_mm};
+      nav::PlannerInput in;
+      in.map = have_map ? &map : nullptr;
+      in.map_stamp_ns = snap.frame_stamp_ns;
+      in.pose = pose;
+      if (ranges_ok) in.ranges = ranges;
+      in.rangers = s.rangers;
+      if (nr.joystick) {
+        in.mode = nav::ControlMode::kJoystick;
+        in.joystick = joystick_at(world.joystick, sim_world.time_s());
+      } else {
+        in.goal = nav::Pose{nr.goal.x_mm, nr.goal.y_mm, 0.0};
+      }
+      if (imu_sample) in.imu_yaw_rate_rad_s = imu_sample->gyro_mrad_s[2] / 1000.0;
+      if (const core::Result<hal::MotorState> ms = d.motors->state(); ms.ok()) {
+        in.measured_tracks = nav::TrackSpeeds{static_cast<double>(ms.value().velocity_mm_s[0]),
+                                              static_cast<double>(ms.value().velocity_mm_s[1])};
+      }
+      in.now_ns = s.clock.now_ns();
+      const nav::PlannerOutput out = planner->step(in);
+      command = out.command;
+      digest.add_value(command);
+      ++stop_cycles[std::min<std::size_t>(static_cast<std::size_t>(out.stop),
+                                          stop_cycles.size() - 1)];
+      nr.planned.assign(out.path.begin(), out.path.end());
+      if (nr.joystick && out.goal &&
+          (nr.goals.empty() || std::hypot(nr.goals.back().first - out.goal->x_mm,
+                                          nr.goals.back().second - out.goal->y_mm) > 1.0)) {
+        nr.goals.emplace_back(out.goal->x_mm, out.goal->y_mm);
+        nr.goal = {out.goal->x_mm, out.goal->y_mm};
+      }
+      // The run ends once the robot has stood at the goal for half a second (goal mode),
+      // or half a second after the stick script ends (joystick mode).
+      const bool at_rest = std::fabs(sim_world.base().track_mm_s[0]) < 1.0 &&
+                           std::fabs(sim_world.base().track_mm_s[1]) < 1.0;
+      if (!nr.joystick && out.goal_reached && at_rest) {
+        if (++stopped_at_goal * static_cast<std::uint64_t>(step_ns) >= core::kNanosPerSecond / 2) {
+          ended = true;
+        }
+      } else {
+        stopped_at_goal = 0;
+      }
+      if (nr.joystick && sim_world.time_s() > joystick_end_s + 0.5 && at_rest) ended = true;
+    }
+    trail.push_back({sim_world.base().x_mm, sim_world.base().y_mm, pose.x_mm, pose.y_mm});
     if (!s.quiet && progress_label != nullptr) {
       const auto now = std::chrono::steady_clock::now();
-      if (now - t_print > std::chrono::milliseconds(s.tty ? 200 : 2000) || i + 1 == frames) {
+      if (now - t_print > std::chrono::milliseconds(s.tty ? 200 : 2000) || i + 1 == frames ||
+          ended) {
         t_print = now;
         std::fprintf(stderr, "%sgroundeye sim: %s frame %llu/%llu, t %.1f s, %llu collisions%s",
                      s.tty ? "\r" : "", progress_label, static_cast<unsigned long long>(i + 1),
@@ -541,10 +804,50 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   r.final_yaw_deg = b.yaw_rad * 180.0 / kPi;
   r.odometry_error_mm =
       std::hypot(sim_world.odometry().x_mm - b.x_mm, sim_world.odometry().y_mm - b.y_mm);
+  if (nr.enabled) {
+    nr.time_s = sim_world.time_s();
+    nr.path_mm = r.distance_mm;
+    nr.goal_error_mm = std::hypot(nr.goal.x_mm - b.x_mm, nr.goal.y_mm - b.y_mm);
+    nr.pose_error_mm =
+        std::hypot(dead_reckoning.pose().x_mm - b.x_mm, dead_reckoning.pose().y_mm - b.y_mm);
+    nr.slip_left = planner->slip().slip_left();
+    nr.slip_right = planner->slip().slip_right();
+    for (std::size_t k = 0; k < stop_cycles.size(); ++k) {
+      if (stop_cycles[k] > 0) {
+        nr.stops.emplace_back(nav::to_string(static_cast<nav::StopReason>(k)), stop_cycles[k]);
+      }
+    }
+    // Reached: the planner stopped at the goal, and the robot truly stands within the goal
+    // tolerance plus the dead reckoning's drift allowance (kGoalSlackMm: the planner drives
+    // on its own pose estimate, not on the simulator's truth).
+    constexpr double kGoalSlackMm = 150.0;
+    if (r.collisions > 0) {
+      nr.outcome = "collision";
+    } else if (nr.joystick) {
+      nr.outcome = "joystick script done";
+    } else if (ended && nr.goal_error_mm <= s.planner.goal_tolerance_mm + kGoalSlackMm) {
+      nr.outcome = "reached";
+      nr.reached = true;
+    } else if (ended) {
+      nr.outcome = "stopped short of the goal (pose drift)";
+    } else if (!nr.shortest_mm) {
+      nr.outcome = "no path exists";
+    } else {
+      const nav::StopReason last =
+          stop_cycles[static_cast<std::size_t>(nav::StopReason::kNoPath)] > 0
+              ? nav::StopReason::kNoPath
+              : nav::StopReason::kNone;
+      nr.outcome = last == nav::StopReason::kNoPath ? "timeout (the planner found no path at times)"
+                                                    : "timeout";
+    }
+  }
   r.digest = digest.hex();
   if (trajectory) {
-    write_trajectory(sim_world, trail, (fs::path(s.out) / "trajectory.png").string());
+    write_trajectory(sim_world, trail, nr, (fs::path(s.out) / "trajectory.png").string());
     r.images.push_back("trajectory.png");
+    if (s.pipeline->has_grid() && have_map) {
+      write_map_report(s, grid_read->value, ranges, r);
+    }
   }
   return r;
 }
@@ -582,6 +885,28 @@ std::string json_segmentation(const SegmentationScore& s) {
   return j.str();
 }
 
+std::string json_navigation(const NavigationResult& n) {
+  std::ostringstream j;
+  j.precision(7);
+  j << "{\"mode\": " << (n.joystick ? "\"joystick\"" : "\"goal\"")
+    << ", \"goal\": {\"x_mm\": " << n.goal.x_mm << ", \"y_mm\": " << n.goal.y_mm
+    << "}, \"outcome\": " << json_string(n.outcome)
+    << ", \"reached\": " << (n.reached ? "true" : "false") << ", \"time_s\": " << n.time_s
+    << ", \"path_mm\": " << n.path_mm;
+  if (n.shortest_mm) {
+    j << ", \"shortest_mm\": " << *n.shortest_mm
+      << ", \"path_ratio\": " << (*n.shortest_mm > 0 ? n.path_mm / *n.shortest_mm : 0.0);
+  }
+  j << ", \"goal_error_mm\": " << n.goal_error_mm << ", \"pose_error_mm\": " << n.pose_error_mm
+    << ", \"slip_estimate\": {\"left\": " << n.slip_left << ", \"right\": " << n.slip_right
+    << "}, \"planner_cycles_by_stop_reason\": {";
+  for (std::size_t i = 0; i < n.stops.size(); ++i) {
+    j << (i ? ", " : "") << json_string(n.stops[i].first) << ": " << n.stops[i].second;
+  }
+  j << "}}";
+  return j.str();
+}
+
 std::string json_trial(const TrialResult& r, const std::string& indent) {
   std::ostringstream j;
   j.precision(8);
@@ -597,6 +922,8 @@ std::string json_trial(const TrialResult& r, const std::string& indent) {
   }
   if (r.segmentation.frames > 0)
     j << indent << "  \"segmentation\": " << json_segmentation(r.segmentation) << ",\n";
+  if (r.navigation.enabled)
+    j << indent << "  \"navigation\": " << json_navigation(r.navigation) << ",\n";
   j << indent << "  \"collisions\": " << r.collisions << ",\n"
     << indent << "  \"collision_events\": [";
   for (std::size_t i = 0; i < r.events.size(); ++i) {
@@ -617,6 +944,23 @@ std::string json_trial(const TrialResult& r, const std::string& indent) {
   return j.str();
 }
 
+const char* driving_note(const std::vector<TrialResult>& trials) {
+  bool goal = false, joystick = false, path = false;
+  for (const TrialResult& r : trials) {
+    if (!r.navigation.enabled)
+      path = true;
+    else if (r.navigation.joystick)
+      joystick = true;
+    else
+      goal = true;
+  }
+  if (goal && !path && !joystick) return kGoalNote;
+  if (joystick && !path && !goal) return kJoystickNote;
+  if (path && !goal && !joystick) return kScriptedPathNote;
+  return "trials: 10 views on a scripted path for the segmentation figures, then a drive to a "
+         "goal by the planner for the navigation figures";
+}
+
 void write_metrics(const Session& s, const std::string& world_name, std::uint64_t seed,
                    const std::vector<TrialResult>& trials, bool trial_mode, double wall_s,
                    const std::string& path) {
@@ -634,8 +978,34 @@ void write_metrics(const Session& s, const std::string& world_name, std::uint64_
   j << "{\n  \"world\": " << json_string(world_name) << ",\n  \"seed\": " << seed
     << ",\n  \"version\": " << json_string(GE_VERSION)
     << ",\n  \"robot\": " << json_string(summary(s.config))
-    << ",\n  \"driving\": " << json_string(kScriptedPathNote) << ",\n  \"frames\": " << frames
+    << ",\n  \"driving\": " << json_string(driving_note(trials)) << ",\n  \"frames\": " << frames
     << ",\n";
+  // Navigation summary (issue 8): over the runs the planner drove to a goal.
+  std::uint64_t nav_runs = 0, nav_reached = 0, nav_collisions = 0;
+  std::vector<double> ratios;
+  for (const TrialResult& r : trials) {
+    if (!r.navigation.enabled || r.navigation.joystick) continue;
+    ++nav_runs;
+    if (r.navigation.reached) ++nav_reached;
+    nav_collisions += r.collisions;
+    if (r.navigation.reached && r.navigation.shortest_mm && *r.navigation.shortest_mm > 0) {
+      ratios.push_back(r.navigation.path_mm / *r.navigation.shortest_mm);
+    }
+  }
+  if (nav_runs > 0) {
+    std::sort(ratios.begin(), ratios.end());
+    const double median =
+        ratios.empty()
+            ? 0.0
+            : (ratios.size() % 2 ? ratios[ratios.size() / 2]
+                                 : (ratios[ratios.size() / 2 - 1] + ratios[ratios.size() / 2]) / 2);
+    j << "  \"navigation\": {\"runs\": " << nav_runs << ", \"goals_reached\": " << nav_reached
+      << ", \"goals_reached_rate\": "
+      << static_cast<double>(nav_reached) / static_cast<double>(nav_runs)
+      << ", \"collisions\": " << nav_collisions << ", \"median_path_ratio\": " << median
+      << ", \"path_ratio_over\": \"runs that reached their goal: distance driven / shortest "
+         "collision-free path in the true map\"},\n";
+  }
   // A concern the pipeline does not have yet is absent (distance, navigation); segmentation
   // only when the segment stage produced floor models.
   if (all.frames > 0) j << "  \"segmentation\": " << json_segmentation(all) << ",\n";
@@ -693,7 +1063,9 @@ int run_sim(const SimArgs& a) {
   // The simulator replaces every driver; say so when the robot file named others.
   std::string replaced;
   auto use_sim = [&](std::string& driver, const char* what) {
-    if (driver == "none" || driver == "sim") return;
+    // The MCU node's drivers stay: in the simulator they talk to the virtual MCU, which runs
+    // the firmware on the simulated world (firmware/virtual/world_mcu.hpp).
+    if (driver == "none" || driver == "sim" || driver == "mcu" || driver == "mcu_serial") return;
     replaced += (replaced.empty() ? "" : ", ") + std::string(what) + " " + driver;
     driver = "sim";
   };
@@ -706,6 +1078,8 @@ int run_sim(const SimArgs& a) {
   s.quiet = a.quiet;
   s.ground_points = a.ground_points;
   s.tty = isatty(STDERR_FILENO) != 0;
+  s.planner = planner_config(s.config);
+  s.rangers = ranger_placements(s.config);
   fs::create_directories(a.out);
   if (!a.quiet) {
     if (a.config.empty()) std::fprintf(stderr, "groundeye sim: robot: the built-in demo robot\n");
@@ -718,7 +1092,6 @@ int run_sim(const SimArgs& a) {
                    "groundeye sim: the robot file has no camera intrinsics: simulating a 60 "
                    "degree pinhole\n");
     }
-    std::fprintf(stderr, "groundeye sim: %s\n", kScriptedPathNote);
   }
   s.pipeline = std::make_unique<PerceptionPipeline>(s.config, s.camera, s.clock, s.timing,
                                                     PipelineOptions{});
@@ -740,6 +1113,30 @@ int run_sim(const SimArgs& a) {
       std::snprintf(prefix, sizeof prefix, "trial%03u_view", k);
       results.push_back(run_world(s, w, opt.views, interval, 1, prefix, false, nullptr));
       results.back().scenarios = scenario_tags(w);
+      if (!a.no_navigation) {
+        // The same room, driven by the planner from the start to a goal 3-5 m ahead
+        // (issue 8's trials), at the camera's rate; the segmentation figures stay those of
+        // the 10 views above.
+        sim::World drive = w;
+        drive.path.clear();
+        {
+          core::ManualClock probe_clock;
+          const sim::SimWorld probe(drive, s.base, probe_clock);
+          drive.goal = choose_goal(drive, true_map(probe, s.planner.cell_mm), s.planner);
+        }
+        if (drive.goal) {
+          const auto nav_frames = static_cast<std::uint64_t>(
+              std::ceil(a.trial_seconds * core::kNanosPerSecond / static_cast<double>(period)));
+          TrialResult nav_run = run_world(s, drive, nav_frames, period, 0, prefix, false, nullptr);
+          results.back().navigation = std::move(nav_run.navigation);
+          results.back().collisions += nav_run.collisions;
+          results.back().events.insert(results.back().events.end(), nav_run.events.begin(),
+                                       nav_run.events.end());
+          results.back().digest += nav_run.digest;
+        } else {
+          results.back().scenarios.emplace_back("no reachable goal");  // not driven
+        }
+      }
       if (!a.quiet) {
         std::fprintf(stderr, "%sgroundeye sim: trial %u/%u%s", s.tty ? "\r" : "", k + 1, a.trials,
                      s.tty ? (k + 1 == a.trials ? "\n" : "   ") : "\n");
@@ -754,6 +1151,12 @@ int run_sim(const SimArgs& a) {
     }
     if (a.seed) w.seed = *a.seed;
     world_name = w.name;
+    if (!a.quiet) {
+      std::fprintf(stderr, "groundeye sim: %s\n",
+                   w.goal               ? kGoalNote
+                   : w.joystick.empty() ? kScriptedPathNote
+                                        : kJoystickNote);
+    }
     seed = w.seed;
     const std::uint64_t frames =
         a.frames > 0 ? a.frames
@@ -767,12 +1170,16 @@ int run_sim(const SimArgs& a) {
   const std::string metrics = (fs::path(a.out) / "metrics.json").string();
   write_metrics(s, world_name, seed, results, a.trials > 0, wall_s, metrics);
 
-  std::uint64_t frames = 0, collisions = 0;
+  std::uint64_t frames = 0, collisions = 0, nav_runs = 0, nav_reached = 0;
   SegmentationScore seg;
   for (const TrialResult& r : results) {
     frames += r.frames;
     collisions += r.collisions;
     seg.add(r.segmentation);
+    if (r.navigation.enabled && !r.navigation.joystick) {
+      ++nav_runs;
+      if (r.navigation.reached) ++nav_reached;
+    }
   }
   char seg_text[96] = "segmentation: no floor model";
   if (seg.frames > 0) {
@@ -780,13 +1187,19 @@ int run_sim(const SimArgs& a) {
                   static_cast<double>(seg.correct) / static_cast<double>(seg.pixels),
                   seg.tanimoto_sum / static_cast<double>(seg.frames));
   }
+  char nav_text[64] = "";
+  if (nav_runs > 0) {
+    std::snprintf(nav_text, sizeof nav_text, ", goals reached %llu/%llu",
+                  static_cast<unsigned long long>(nav_reached),
+                  static_cast<unsigned long long>(nav_runs));
+  }
   std::printf(
-      "groundeye sim: %s%s, seed %llu: %llu frames in %.1f s (%.0f frames/s), %llu collisions, %s "
-      "-> %s\n",
+      "groundeye sim: %s%s, seed %llu: %llu frames in %.1f s (%.0f frames/s), %llu collisions%s, "
+      "%s -> %s\n",
       world_name.c_str(), a.trials > 0 ? (" x" + std::to_string(a.trials) + " trials").c_str() : "",
       static_cast<unsigned long long>(seed), static_cast<unsigned long long>(frames), wall_s,
       wall_s > 0 ? static_cast<double>(frames) / wall_s : 0.0,
-      static_cast<unsigned long long>(collisions), seg_text, a.out.c_str());
+      static_cast<unsigned long long>(collisions), nav_text, seg_text, a.out.c_str());
   if (frames == 0) {
     std::fprintf(stderr, "groundeye sim: no frame reached the end of the pipeline\n");
     return 4;
@@ -802,10 +1215,12 @@ Command add_sim_command(CLI::App& app) {
       "sim",
       "Run the perception pipeline in the simulated world (hal/sim), in lockstep: reproducible\n"
       "to the byte from the seed. Writes to --out: overlay PNGs (camera frame, true floor\n"
-      "outline, predicted floor when the segmentation has a model), trajectory.png and\n"
-      "metrics.json. Until a planner exists the robot follows the world's scripted path\n"
-      "(default: straight, turn left on the spot, straight). Scenario worlds are in\n"
-      "hal/sim/worlds/.");
+      "outline, predicted floor when the segmentation has a model), trajectory.png, the\n"
+      "occupancy grid (map.png, map.pgm + map.yaml for ROS map_server, map_occupancy.int8)\n"
+      "and metrics.json. A world with a goal is driven there by the planner; one with a\n"
+      "joystick script semi-autonomously; others follow their scripted path. --trials runs\n"
+      "random rooms: 10 views for the segmentation figures, then a drive to a goal 3-5 m\n"
+      "ahead for the navigation figures. Scenario worlds are in hal/sim/worlds/.");
   cmd->add_option(
          "-c,--config", args->config,
          "Robot file (YAML): geometry, camera and sensors; its drivers are replaced by the "
@@ -830,6 +1245,12 @@ Command add_sim_command(CLI::App& app) {
                   "Ground feature points per frame handed to the segmentation (sampled from the\n"
                   "previous frame's true floor, standing in for the motion lane); 0: none.")
       ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  cmd->add_flag("--no-navigation", args->no_navigation,
+                "Trials: score the segmentation views only, without the drive to a goal.");
+  cmd->add_option("--trial-seconds", args->trial_seconds,
+                  "Trials: simulated time the planner gets to reach each goal.")
+      ->check(CLI::Range(1.0, 3600.0))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print only the summary line.");
   return {cmd, [args] { return run_sim(*args); }};

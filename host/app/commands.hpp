@@ -24,6 +24,7 @@ struct Command {
 [[nodiscard]] Command add_label_command(CLI::App& app);
 [[nodiscard]] Command add_eval_command(CLI::App& app);
 [[nodiscard]] Command add_devices_command(CLI::App& app);
+[[nodiscard]] Command add_calibrate_command(CLI::App& app);
 
 // Shared by the commands: the robot file at path, or the built-in demo robot when empty.
 [[nodiscard]] RobotConfig load_config(const std::string& path);

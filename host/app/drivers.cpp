@@ -1,16 +1,21 @@
 #include "host/app/drivers.hpp"
 
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "firmware/virtual/world_mcu.hpp"
 #include "hal/linux/hcsr04_gpiod_rangers.hpp"
+#include "hal/linux/libjpeg_mjpeg_decoder.hpp"
 #include "hal/linux/odrive_can_motors.hpp"
+#include "hal/linux/termios_serial_port.hpp"
 #include "hal/linux/v4l2_camera.hpp"
 #include "hal/linux/witmotion_serial_imu.hpp"
 #include "hal/linux/zlac_modbus_motors.hpp"
 
+#include "hal/mcu/mcu_link.hpp"
 #include "hal/mock/mock_camera.hpp"
 #include "hal/mock/mock_imu.hpp"
 #include "hal/mock/mock_motor_controller.hpp"
@@ -111,6 +116,102 @@ std::unique_ptr<hal::RangeSensorArray> make_hcsr04(const RobotConfig& c, const c
   return std::move(rangers).value();
 }
 
+// ---- the groundeye MCU node (firmware/): one link, up to three faces ----
+//
+// motors.driver mcu_serial opens the link (motors.serial_port, motors.baud); rangers.driver
+// and imu.driver mcu read the node's rangers and IMU through the same link. With a
+// simulated world (`groundeye sim`) the node is the virtual MCU in lockstep with the world
+// (firmware/virtual/world_mcu.hpp) instead of a serial port: the same firmware/core, codec
+// and McuLink as on the robot.
+
+// The faces hold the link (and what it runs on) alive together.
+class SharedMcuRanges final : public hal::RangeSensorArray {
+ public:
+  explicit SharedMcuRanges(std::shared_ptr<hal::mcu::McuLink> l) noexcept : l_(std::move(l)) {}
+  [[nodiscard]] std::size_t count() const noexcept override { return l_->ranges().count(); }
+  [[nodiscard]] core::Status read(std::span<hal::RangeReading> out) noexcept override {
+    return l_->ranges().read(out);
+  }
+
+ private:
+  std::shared_ptr<hal::mcu::McuLink> l_;
+};
+
+class SharedMcuImu final : public hal::Imu {
+ public:
+  explicit SharedMcuImu(std::shared_ptr<hal::mcu::McuLink> l) noexcept : l_(std::move(l)) {}
+  [[nodiscard]] core::Result<hal::ImuSample> read() noexcept override { return l_->imu().read(); }
+
+ private:
+  std::shared_ptr<hal::mcu::McuLink> l_;
+};
+
+class SharedMcuMotors final : public hal::MotorController {
+ public:
+  explicit SharedMcuMotors(std::shared_ptr<hal::mcu::McuLink> l) noexcept : l_(std::move(l)) {}
+  [[nodiscard]] core::Status enable() override { return l_->motors().enable(); }
+  [[nodiscard]] core::Status disable() noexcept override { return l_->motors().disable(); }
+  [[nodiscard]] core::Status set_velocity(const hal::MotorCommand& cmd) noexcept override {
+    return l_->motors().set_velocity(cmd);
+  }
+  [[nodiscard]] core::Status estop() noexcept override { return l_->motors().estop(); }
+  [[nodiscard]] core::Status clear_faults() override { return l_->motors().clear_faults(); }
+  [[nodiscard]] core::Result<hal::MotorState> state() noexcept override {
+    return l_->motors().state();
+  }
+
+ private:
+  std::shared_ptr<hal::mcu::McuLink> l_;
+};
+
+struct SerialMcu {
+  SerialMcu(const core::Clock& clock, const hal::linux_hal::SerialConfig& port_config,
+            const hal::mcu::McuLinkConfig& link_config)
+      : port(clock, port_config), link(port, clock, link_config) {}
+  hal::linux_hal::TermiosSerialPort port;
+  hal::mcu::McuLink link;
+};
+
+std::shared_ptr<hal::mcu::McuLink> make_mcu_link(const RobotConfig& c, const core::Clock& clock,
+                                                 const DriverOptions& o) {
+  if (c.motors.driver != "mcu_serial") {
+    throw ConfigError(c.source + ": driver 'mcu' reads the rangers and IMU through the MCU " +
+                      "link, which motors.driver: mcu_serial opens; set motors.driver to " +
+                      "mcu_serial (with motors.serial_port) or pick another ranger/IMU driver");
+  }
+  hal::mcu::McuLinkConfig lc;
+  lc.max_speed_mm_s = static_cast<std::int32_t>(c.motors.limits.max_speed_mm_s);
+  if (o.sim_world != nullptr) {
+    firmware::sim::WorldMcuConfig wc;
+    wc.link = lc;
+    if (c.rangers.driver == "mcu") {
+      for (const RangerConfig& r : c.rangers.sensors) {
+        // At the camera's height, as the sim's own rangers (HMMR: sonars in the camera plane).
+        wc.rangers.push_back({r.x_mm, r.y_mm, c.camera.mount.height_mm, r.yaw_deg, r.beam_width_deg,
+                              r.min_mm, r.max_mm});
+      }
+    }
+    std::shared_ptr<firmware::sim::WorldMcu> mcu;
+    try {
+      mcu = std::make_shared<firmware::sim::WorldMcu>(*o.sim_world, std::move(wc));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(c.source + ": motors.driver: mcu_serial in the simulator: " + e.what());
+    }
+    return {mcu, &mcu->link()};
+  }
+  hal::linux_hal::SerialConfig pc;
+  pc.device = c.motors.serial_port;
+  pc.baud = c.motors.baud;
+  auto mcu = std::make_shared<SerialMcu>(clock, pc, lc);
+  const std::string key = "motors.serial_port: " + c.motors.serial_port;
+  if (const core::Status s = mcu->port.open(); !s.ok()) device_failed(c, key, s.error());
+  // The MCU may be booting (it answers within ~100 ms of reset): wait up to 2 s.
+  if (const core::Status s = mcu->link.connect(2 * core::kNanosPerSecond); !s.ok()) {
+    device_failed(c, key, s.error());
+  }
+  return {mcu, &mcu->link};
+}
+
 }  // namespace
 
 hal::sim::BaseModel sim_base_model(const RobotConfig& c) {
@@ -146,6 +247,10 @@ hal::sim::CameraModel sim_camera_model(const RobotConfig& c) {
 
 Drivers make_drivers(const RobotConfig& c, const core::Clock& clock, const DriverOptions& options) {
   Drivers d;
+  std::shared_ptr<hal::mcu::McuLink> mcu;
+  const bool wants_mcu = c.rangers.driver == "mcu" || c.imu.driver == "mcu" ||
+                         (options.motors && c.motors.driver == "mcu_serial");
+  if (wants_mcu) mcu = make_mcu_link(c, clock, options);
   if (c.camera.driver == "mock") {
     const hal::CameraFormat format{c.camera.width, c.camera.height, hal::PixelFormat::kYuyv,
                                    c.camera.fps};
@@ -163,7 +268,10 @@ Drivers make_drivers(const RobotConfig& c, const core::Clock& clock, const Drive
     v.width = c.camera.width;
     v.height = c.camera.height;
     v.fps = c.camera.fps;
-    d.camera = std::make_unique<hal::linux_hal::V4l2Camera>(clock, v);  // start() opens it
+    // start() opens it; MJPEG is decoded (libjpeg-turbo, fixed arenas) when the camera has
+    // no YUYV at the wanted size.
+    d.camera = std::make_unique<hal::linux_hal::V4l2Camera>(
+        clock, v, std::make_unique<hal::linux_hal::LibjpegMjpegDecoder>());
   } else {
     no_driver(c, "camera.driver", c.camera.driver);
   }
@@ -181,6 +289,8 @@ Drivers make_drivers(const RobotConfig& c, const core::Clock& clock, const Drive
         sim_world(c, options, "rangers.driver"), std::move(sensors));
   } else if (c.rangers.driver == "hcsr04") {
     d.rangers = make_hcsr04(c, clock);
+  } else if (c.rangers.driver == "mcu") {
+    d.rangers = std::make_unique<SharedMcuRanges>(mcu);
   } else if (c.rangers.driver != "none") {
     no_driver(c, "rangers.driver", c.rangers.driver);
   }
@@ -191,6 +301,8 @@ Drivers make_drivers(const RobotConfig& c, const core::Clock& clock, const Drive
     d.imu = std::make_unique<hal::sim::SimImu>(sim_world(c, options, "imu.driver"));
   } else if (c.imu.driver == "witmotion") {
     d.imu = make_witmotion(c, clock);
+  } else if (c.imu.driver == "mcu") {
+    d.imu = std::make_unique<SharedMcuImu>(mcu);
   } else if (c.imu.driver != "none") {
     no_driver(c, "imu.driver", c.imu.driver);
   }
@@ -206,6 +318,8 @@ Drivers make_drivers(const RobotConfig& c, const core::Clock& clock, const Drive
     d.motors = make_odrive(c, clock);
   } else if (c.motors.driver == "zlac_modbus") {
     d.motors = make_zlac(c, clock);
+  } else if (c.motors.driver == "mcu_serial") {
+    d.motors = std::make_unique<SharedMcuMotors>(mcu);
   } else {
     no_driver(c, "motors.driver", c.motors.driver);
   }

@@ -1,6 +1,8 @@
 #pragma once
 // Builds the HAL implementations a robot file names. The composition root's only switch on
 // driver names: adding a driver means a name in robot_config.hpp and a case here.
+// The MCU node (motors.driver mcu_serial; rangers.driver / imu.driver mcu) is one link
+// (hal/mcu McuLink) shared by up to three faces, which keep it alive together.
 
 #include <memory>
 
@@ -33,7 +35,9 @@ struct DriverOptions {
   // false builds no motor controller (Drivers::motors stays null): perception only.
   bool motors = true;
   // The simulated world the "sim" drivers live in; required when any driver is "sim"
-  // (`groundeye sim` builds it from a world file).
+  // (`groundeye sim` builds it from a world file). With it, motors.driver "mcu_serial"
+  // (and rangers/imu "mcu") run the virtual MCU in lockstep with this world instead of
+  // opening motors.serial_port (firmware/virtual/world_mcu.hpp); it steps the node.
   hal::sim::SimWorld* sim_world = nullptr;
 };
 

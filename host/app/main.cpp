@@ -40,9 +40,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   const std::vector<ge::app::Command> commands = {
-      ge::app::add_run_command(app),  ge::app::add_config_command(app),
-      ge::app::add_sim_command(app),  ge::app::add_label_command(app),
-      ge::app::add_eval_command(app), ge::app::add_devices_command(app),
+      ge::app::add_run_command(app),       ge::app::add_config_command(app),
+      ge::app::add_sim_command(app),       ge::app::add_label_command(app),
+      ge::app::add_eval_command(app),      ge::app::add_devices_command(app),
+      ge::app::add_calibrate_command(app),
   };
 
   try {

@@ -4,16 +4,22 @@
 // the stages run without allocation.
 //
 //   camera -> [capture] -> mailbox (freshest wins) -> [preprocess] -> ring -> [segment]
-//          -> ring -> [sink]
+//          -> ring -> [grid] -> ring -> [sink]
 //
 // The segmentation seeds from seed_channel(), which the sensor lane publishes into; with
-// nothing published it seeds from the safe region in front of the robot.
+// nothing published it seeds from the safe region in front of the robot. The grid stage
+// (pipeline/grid_stage.hpp) reads the odometry pose from pose_channel() and the rangers'
+// readings from range_channel(), both published by the app, and publishes the occupancy
+// grid and visual sonar into grid_channel() for the planner. It needs the camera's geometry:
+// the robot file's intrinsics, or with the sim camera the simulator's 60 degree pinhole;
+// an uncalibrated real camera has no grid stage (has_grid() false, nothing is published).
 //
 // Thread groups come from the robot file: pipeline.capture for the capture stage,
 // pipeline.process for the rest.
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "hal/camera.hpp"
 #include "host/app/robot_config.hpp"
@@ -24,11 +30,20 @@
 #include "host/core/stage_runner.hpp"
 #include "host/pipeline/capture_stage.hpp"
 #include "host/pipeline/frame_record.hpp"
+#include "host/pipeline/grid_stage.hpp"
 #include "host/pipeline/preprocess_stage.hpp"
 #include "host/pipeline/segment_stage.hpp"
 #include "host/pipeline/sink_stage.hpp"
 
 namespace ge::app {
+
+// The camera at the working resolution (intrinsics scaled by the decimation, pixel centres
+// kept: c' = (c + 0.5) / factor - 0.5), at its mount; nothing for an uncalibrated camera
+// that is not the simulator's (whose 60 degree pinhole is known).
+[[nodiscard]] std::optional<vision::CameraGeometry> working_camera_geometry(const RobotConfig& c);
+// The grid stage's configuration from the robot file (grid section, rangers, camera).
+[[nodiscard]] pipeline::GridStageConfig grid_stage_config(const RobotConfig& c,
+                                                          const vision::CameraGeometry& camera);
 
 struct PipelineOptions {
   std::uint64_t max_frames = 0;  // capture this many frames, then drain; 0: until stopped
@@ -61,6 +76,15 @@ class PerceptionPipeline {
   [[nodiscard]] const pipeline::SegmentStage& segment() const noexcept { return segment_; }
   [[nodiscard]] const pipeline::SinkStage& sink() const noexcept { return sink_; }
   [[nodiscard]] core::LatestValue<pipeline::SeedState>& seed_channel() noexcept { return seeds_; }
+  [[nodiscard]] core::LatestValue<pipeline::PoseState>& pose_channel() noexcept { return poses_; }
+  [[nodiscard]] core::LatestValue<pipeline::RangeState>& range_channel() noexcept {
+    return ranges_;
+  }
+  [[nodiscard]] const core::LatestValue<pipeline::GridSnapshot>& grid_channel() const noexcept {
+    return grid_channel_;
+  }
+  [[nodiscard]] bool has_grid() const noexcept { return grid_ != nullptr; }
+  [[nodiscard]] const pipeline::GridStage* grid() const noexcept { return grid_.get(); }
   [[nodiscard]] const core::StageRunner& runner() const noexcept { return runner_; }
   [[nodiscard]] const core::FramePool<pipeline::FrameRecord>& pool() const noexcept {
     return pool_;
@@ -69,15 +93,23 @@ class PerceptionPipeline {
   [[nodiscard]] const pipeline::FrameRecord* last_frame() const noexcept;
 
  private:
+  std::unique_ptr<pipeline::GridStage> make_grid_stage(const RobotConfig& c);
+
   pipeline::FrameGeometry geometry_;
   core::FramePool<pipeline::FrameRecord> pool_;
   core::FrameMailbox captured_;
   core::SpscRing<core::FrameHandle> preprocessed_;
   core::SpscRing<core::FrameHandle> segmented_;
+  core::SpscRing<core::FrameHandle> mapped_;
   core::LatestValue<pipeline::SeedState> seeds_;
+  core::LatestValue<pipeline::PoseState> poses_;
+  core::LatestValue<pipeline::RangeState> ranges_;
+  core::LatestValue<pipeline::GridSnapshot> grid_channel_;
+  std::optional<vision::CameraGeometry> camera_geometry_;
   pipeline::CaptureStage capture_;
   pipeline::PreprocessStage preprocess_;
   pipeline::SegmentStage segment_;
+  std::unique_ptr<pipeline::GridStage> grid_;  // null without a camera geometry
   pipeline::SinkStage sink_;
   core::StageRunner runner_;
   const core::Clock& timing_clock_;

@@ -1,5 +1,6 @@
 #include "host/app/robot_config.hpp"
 
+#include "host/app/camera_file.hpp"
 #include "host/core/did_you_mean.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -750,6 +751,11 @@ constexpr auto visit_camera = [](auto& v, CameraConfig& c) {
           "Capture width in pixels (even: YUYV packs two pixels in four bytes).");
   v.field("height", c.height, Whole{16, 4096}, Presence::kRequired, "Capture height in pixels.");
   v.field("fps", c.fps, Whole{1, 240}, Presence::kOptional, "Frame rate asked of the camera.");
+  v.field("calibration", c.calibration, Text{}, Presence::kOptional,
+          "A camera file (ROS camera_info YAML, as `groundeye calibrate intrinsics` or ROS "
+          "camera_calibration writes it), relative to the robot file's folder; it gives "
+          "camera.intrinsics. Its image size must be camera.width x camera.height. Give "
+          "either this or intrinsics.");
   v.optional_section("intrinsics", c.intrinsics, visit_intrinsics,
                      "Calibration at the capture resolution. Absent: the image is used "
                      "uncorrected and the projection assumes an ideal pinhole.");
@@ -856,6 +862,52 @@ constexpr auto visit_pipeline = [](auto& v, PipelineConfig& p) {
   v.section("threads", p, visit_threads, "CPU pinning and scheduling of the pipeline threads.");
 };
 
+constexpr auto visit_grid = [](auto& v, GridSettings& g) {
+  v.field("size_mm", g.size_mm, Whole{500, 50000}, Presence::kOptional,
+          "Side of the square, robot-centred occupancy grid. A whole number of cells.");
+  v.field("cell_mm", g.cell_mm, Whole{10, 1000}, Presence::kOptional,
+          "Side of one grid cell; must divide size_mm, at most 1024 cells per side.");
+  v.field("occupied_probability", g.occupied_probability, Real{0.5, 0.999, true},
+          Presence::kOptional,
+          "The planner reads a cell as occupied above this probability (Gittoes & Green "
+          "III.E: 0.9).");
+  v.field("obstacle_fraction", g.obstacle_fraction, Real{0.0, 0.99, true}, Presence::kOptional,
+          "A seen cell counts as an obstacle when more than this fraction of its pixels are "
+          "not floor (Gittoes & Green III.E: 0.25).");
+  v.field("trusted_range_mm", g.trusted_range_mm, Whole{100, 50000}, Presence::kOptional,
+          "Cells farther from the camera than this stay unknown (the projection blurs with "
+          "distance; Lin et al. report 3% error within 5 m).");
+};
+
+constexpr auto visit_joystick = [](auto& v, JoystickConfig& j) {
+  v.field("driver", j.driver, OneOf{kJoystickDrivers}, Presence::kOptional,
+          "Which joystick implementation; none drives without an operator stick.");
+  v.field("device", j.device, Text{}, Presence::kOptional,
+          "linux: the joystick device node (/dev/input/jsN).");
+};
+
+constexpr auto visit_navigation = [](auto& v, NavigationSettings& n) {
+  v.field("goal_tolerance_mm", n.goal_tolerance_mm, Whole{10, 5000}, Presence::kOptional,
+          "A goal this close to the robot counts as reached.");
+  v.field("replan_hz", n.replan_hz, Whole{1, 100}, Presence::kOptional,
+          "How often the planner replans, per second.");
+  v.field("stale_perception_ms", n.stale_perception_ms, Whole{10, 10000}, Presence::kOptional,
+          "Perception older than this stops the robot.");
+  v.field("joystick_scale_mm", n.joystick_scale_mm, Whole{100, 20000}, Presence::kOptional,
+          "HMMR eq. 8 scale s: a full stick deflection puts the goal this far from the robot.");
+  v.field("inflation_margin_mm", n.inflation_margin_mm, Whole{0, 2000}, Presence::kOptional,
+          "Clearance added around the base footprint when obstacles are inflated.");
+  v.field("slip_left", n.slip_left, Real{-0.5, 0.9}, Presence::kOptional,
+          "HMMR eq. 11: initial slip coefficient i_l of the left track (0: no slip); updated "
+          "at run time from the IMU.");
+  v.field("slip_right", n.slip_right, Real{-0.5, 0.9}, Presence::kOptional,
+          "HMMR eq. 11: initial slip coefficient i_r of the right track.");
+  v.field("latency_ms", n.latency_ms, Whole{1, 2000}, Presence::kOptional,
+          "Pipeline latency budget from capture to motor command; the speed governor slows "
+          "down so the robot can stop within what it saw that long ago.");
+  v.section("joystick", n.joystick, visit_joystick, "The operator's control stick (HMMR eq. 8).");
+};
+
 constexpr auto visit_robot = [](auto& v, RobotConfig& c) {
   v.section("robot", c, visit_identity, "Who this robot is.");
   v.section("base", c.base, visit_base, "The chassis.");
@@ -864,6 +916,9 @@ constexpr auto visit_robot = [](auto& v, RobotConfig& c) {
   v.section("imu", c.imu, visit_imu, "The inertial measurement unit.");
   v.section("motors", c.motors, visit_motors, "The motor controller and motion limits.");
   v.section("pipeline", c.pipeline, visit_pipeline, "Sizes and threads of the frame pipeline.");
+  v.section("grid", c.grid, visit_grid, "The robot-centred occupancy grid.");
+  v.section("navigation", c.navigation, visit_navigation,
+            "Goal following, replanning and the operator's joystick.");
 };
 
 // --- Cross-field checks ----------------------------------------------------------------------
@@ -944,6 +999,33 @@ void check_working_resolution(const Context& ctx, RobotConfig& c) {
                   ") divided by 1, 2 or 4, the same factor in both axes, because the "
                   "preprocess stage decimates by one integer factor; use one of: " +
                   choices);
+}
+
+// camera.calibration: loads the camera file into camera.intrinsics.
+void load_calibration(const Context& ctx, std::string_view source, CameraConfig& camera) {
+  if (camera.calibration.empty()) return;
+  if (camera.intrinsics) {
+    ctx.fail_at("camera.calibration",
+                "camera.calibration: '" + camera.calibration +
+                    "' and camera.intrinsics are both given; keep one (the camera file holds "
+                    "the intrinsics)");
+  }
+  std::filesystem::path path(camera.calibration);
+  if (path.is_relative() && source != kBuiltInSource) {
+    path = std::filesystem::path(source).parent_path() / path;
+  }
+  camera.calibration = path.lexically_normal().string();
+  CameraFile file;
+  try {
+    file = read_camera_file(camera.calibration);
+  } catch (const ConfigError& e) {
+    ctx.fail_at("camera.calibration", std::string("camera.calibration: ") + e.what());
+  }
+  if (const auto mismatch = resolution_mismatch(file, camera.calibration, camera.width,
+                                                camera.height, "camera.width x camera.height")) {
+    ctx.fail_at("camera.calibration", "camera.calibration: " + *mismatch);
+  }
+  camera.intrinsics = file.intrinsics;
 }
 
 void check_intrinsics(const Context& ctx, const CameraConfig& camera) {
@@ -1055,6 +1137,36 @@ void check_base(const Context& ctx, const BaseConfig& base) {
                                    ")");
 }
 
+constexpr std::uint32_t kMaxGridCellsPerSide = 1024;
+
+void check_grid(const Context& ctx, const GridSettings& grid) {
+  if (grid.cells_per_side() < 4) {
+    ctx.fail_at(ctx.given("grid.cell_mm") ? "grid.cell_mm" : "grid.size_mm",
+                "grid: size_mm " + value_note(ctx, "grid.size_mm", grid.size_mm) + " / cell_mm " +
+                    value_note(ctx, "grid.cell_mm", grid.cell_mm) +
+                    " gives fewer than 4 cells per side, which is not allowed: at least 4; use "
+                    "smaller cells");
+  }
+  if (grid.size_mm % grid.cell_mm != 0) {
+    const std::uint32_t lower = grid.size_mm / grid.cell_mm * grid.cell_mm;
+    const std::string key = ctx.given("grid.cell_mm") ? "grid.cell_mm" : "grid.size_mm";
+    ctx.fail_at(key, "grid.cell_mm: " + value_note(ctx, "grid.cell_mm", grid.cell_mm) +
+                         " does not divide grid.size_mm (" +
+                         value_note(ctx, "grid.size_mm", grid.size_mm) +
+                         "); the grid holds a whole number of cells: use a size_mm of " +
+                         std::to_string(lower) + " or " + std::to_string(lower + grid.cell_mm) +
+                         ", or a cell_mm that divides it");
+  }
+  if (grid.cells_per_side() > kMaxGridCellsPerSide) {
+    const std::string key = ctx.given("grid.cell_mm") ? "grid.cell_mm" : "grid.size_mm";
+    ctx.fail_at(key, "grid: " + std::to_string(grid.cells_per_side()) +
+                         " cells per side (size_mm " + std::to_string(grid.size_mm) +
+                         " / cell_mm " + std::to_string(grid.cell_mm) +
+                         ") is not allowed: at most " + std::to_string(kMaxGridCellsPerSide) +
+                         "; use larger cells or a smaller grid");
+  }
+}
+
 // Adds to a YAML syntax error what a newcomer most likely got wrong.
 std::string syntax_hint(std::string_view yaml, const YAML::Mark& mark) {
   if (!mark.is_null()) {
@@ -1105,10 +1217,12 @@ RobotConfig load_robot_config_string(std::string_view yaml, std::string_view sou
   Loader top(ctx, documents[0], "", documents[0].Mark(), keys_of(visit_robot, config));
   visit_robot(top, config);
   check_base(ctx, config.base);
+  load_calibration(ctx, source_name, config.camera);
   check_intrinsics(ctx, config.camera);
   check_rangers(ctx, config.rangers);
   check_device_keys(ctx, config);
   check_working_resolution(ctx, config);
+  check_grid(ctx, config.grid);
   config.source = source_name;
   return config;
 }

@@ -24,13 +24,17 @@ namespace ge::app {
 // The implementations the composition root can build, by the name a robot file uses. This is
 // the one place to add a name when a driver lands (and its case in host/app/drivers.cpp);
 // the loader rejects any name not listed here and prints the list.
-// Planned: camera replay; motors mcu_serial.
+// Planned: camera replay. The MCU node (motors mcu_serial) also serves the rangers and the
+// IMU ("mcu"), over one link.
 inline constexpr std::string_view kCameraDrivers[] = {"mock", "sim", "v4l2"};
-inline constexpr std::string_view kRangerDrivers[] = {"none", "mock", "sim",
-                                                      "hcsr04"};  // none: no rangers
-inline constexpr std::string_view kImuDrivers[] = {"none", "mock", "sim",
-                                                   "witmotion"};  // none: no IMU
-inline constexpr std::string_view kMotorDrivers[] = {"mock", "sim", "odrive_can", "zlac_modbus"};
+inline constexpr std::string_view kRangerDrivers[] = {"none", "mock", "sim", "hcsr04",
+                                                      "mcu"};  // none: no rangers
+inline constexpr std::string_view kImuDrivers[] = {"none", "mock", "sim", "witmotion",
+                                                   "mcu"};  // none: no IMU
+inline constexpr std::string_view kMotorDrivers[] = {"mock", "sim", "odrive_can", "zlac_modbus",
+                                                     "mcu_serial"};
+inline constexpr std::string_view kJoystickDrivers[] = {"none", "mock",
+                                                        "linux"};  // none: no joystick
 
 // The source name of the built-in default robot (RobotConfig::source, error messages).
 inline constexpr std::string_view kBuiltInSource = "<built-in default>";
@@ -96,6 +100,9 @@ struct CameraConfig {
   std::uint32_t height = 0;
   std::uint32_t fps = 30;
   std::optional<CameraIntrinsics> intrinsics;  // absent: uncalibrated (no undistortion)
+  // camera.calibration: a camera file (ROS camera_info YAML, host/app/camera_file.hpp) that
+  // filled in intrinsics, resolved against the robot file's folder; empty when none.
+  std::string calibration;
   CameraMount mount;
   CameraExposure exposure;
   bool operator==(const CameraConfig&) const = default;
@@ -174,6 +181,40 @@ struct PipelineConfig {
   bool operator==(const PipelineConfig&) const = default;
 };
 
+// The robot-centred occupancy grid (issue 5; Gittoes & Green III.E, Maier et al. VI.C).
+// The loader guarantees cell_mm divides size_mm.
+struct GridSettings {
+  std::uint32_t size_mm = 4000;           // side of the square grid, robot at its centre
+  std::uint32_t cell_mm = 50;             // side of one cell
+  double occupied_probability = 0.9;      // the planner reads a cell as occupied above this
+  double obstacle_fraction = 0.25;        // a seen cell is an obstacle above this pixel fraction
+  std::uint32_t trusted_range_mm = 3000;  // camera cells farther than this stay unknown
+  [[nodiscard]] std::uint32_t cells_per_side() const noexcept {
+    return cell_mm == 0 ? 0 : size_mm / cell_mm;
+  }
+  bool operator==(const GridSettings&) const = default;
+};
+
+struct JoystickConfig {
+  std::string driver = "none";            // one of kJoystickDrivers
+  std::string device = "/dev/input/js0";  // linux: the joystick device node
+  bool operator==(const JoystickConfig&) const = default;
+};
+
+// Semi-autonomous navigation (HMMR section 4: eqs. 8 and 11).
+struct NavigationSettings {
+  std::uint32_t goal_tolerance_mm = 150;    // a goal this close counts as reached
+  std::uint32_t replan_hz = 5;              // planner rate
+  std::uint32_t stale_perception_ms = 500;  // older perception stops the robot
+  std::uint32_t joystick_scale_mm = 1500;   // HMMR eq. 8 scale s: full stick -> goal distance
+  std::uint32_t inflation_margin_mm = 50;   // clearance added around the footprint
+  double slip_left = 0.0;                   // HMMR eq. 11 initial slip i_l of the left track
+  double slip_right = 0.0;                  // HMMR eq. 11 initial slip i_r of the right track
+  std::uint32_t latency_ms = 100;           // pipeline latency budget for the speed governor
+  JoystickConfig joystick;
+  bool operator==(const NavigationSettings&) const = default;
+};
+
 struct RobotConfig {
   std::string name;         // robot.name: letters, digits, '_' and '-'
   std::string description;  // robot.description, free text
@@ -183,6 +224,8 @@ struct RobotConfig {
   ImuConfig imu;
   MotorsConfig motors;
   PipelineConfig pipeline;
+  GridSettings grid;
+  NavigationSettings navigation;
   std::string source;  // the file it was loaded from, or kBuiltInSource
 
   // camera resolution / working resolution: 1, 2 or 4 after a successful load.

@@ -93,3 +93,113 @@ ge_cli_test(RunNamesAMissingV4l2Camera 3 "camera \\(v4l2 /nonexistent/video9\\) 
             run --motors off --config ${CMAKE_CURRENT_SOURCE_DIR}/data/v4l2_missing_camera.yaml)
 
 # --- calibration (groundeye calibrate) ---
+# Pictures rendered through the simulator's camera model (chessboard_views.hpp) with known
+# intrinsics and mount; the CLI calibrates from them and ge_calibration_check_tests compares
+# what it wrote with the truth. ge_calibration_tests: camera files, the floor geometry against
+# OpenCV, and camera.calibration in robot files.
+add_library(ge_chessboard_views STATIC chessboard_views.cpp)
+target_include_directories(ge_chessboard_views PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(ge_chessboard_views PUBLIC ge_hal_sim
+                      PRIVATE ge::opencv_core ge::opencv_imgcodecs ge_warnings)
+add_executable(ge_make_calibration_views make_calibration_views.cpp)
+target_link_libraries(ge_make_calibration_views PRIVATE ge_chessboard_views ge_warnings)
+
+add_executable(ge_calibration_tests calibration_test.cpp)
+target_link_libraries(ge_calibration_tests PRIVATE ge_config ge_chessboard_views gmock gtest_main
+                      ge::opencv_core ge::opencv_imgproc ge::opencv_calib3d ge_warnings)
+target_compile_definitions(ge_calibration_tests PRIVATE
+                           GE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(ge_calibration_tests PROPERTIES LABELS "unit" DISCOVERY_MODE PRE_TEST)
+
+set(GE_CALIB_DIR ${CMAKE_CURRENT_BINARY_DIR}/calibration-data)
+add_test(NAME Cli.MakeCalibrationViews COMMAND ge_make_calibration_views ${GE_CALIB_DIR})
+set_tests_properties(Cli.MakeCalibrationViews PROPERTIES FIXTURES_SETUP calib_views LABELS "app")
+ge_cli_test(CalibrateHelpNamesItsSubcommands 0 "intrinsics.*ground" calibrate --help)
+ge_cli_test(CalibrateIntrinsicsReportsTheReprojectionError 0
+            "\\[8/8\\].*view 8 .*reprojection error 0\\.[0-9]+ px.*RMS reprojection error 0\\.[0-2][0-9]* px.*wrote .*camera\\.yaml"
+            calibrate intrinsics ${GE_CALIB_DIR}/views --board 9x6 --square 25
+            --out ${GE_CALIB_DIR}/camera.yaml)
+ge_cli_test(CalibrateIntrinsicsRefusesTooFewViews 2
+            "too few views: the 9x6 board was found in 2 of 2 images, at least 3"
+            calibrate intrinsics ${GE_CALIB_DIR}/views/view1.png ${GE_CALIB_DIR}/views/view2.png
+            --board 9x6 --square 25 --out ${GE_CALIB_DIR}/too-few.yaml)
+ge_cli_test(CalibrateIntrinsicsNamesTheImagesWithoutABoard 2
+            "found in 0 of 3 images.*board not found in: .*blank1\\.png, .*blank2\\.png"
+            calibrate intrinsics ${GE_CALIB_DIR}/blank --board 9x6 --square 25
+            --out ${GE_CALIB_DIR}/blank.yaml)
+ge_cli_test(CalibrateIntrinsicsRefusesADegenerateSet 2
+            "the calibration is degenerate: the board faces the same way in every view.*nothing written"
+            calibrate intrinsics ${GE_CALIB_DIR}/degenerate --board 9x6 --square 25
+            --out ${GE_CALIB_DIR}/degenerate.yaml)
+ge_cli_test(CalibrateIntrinsicsRefusesASquareBoard 2 "--board 7x7: a square pattern"
+            calibrate intrinsics ${GE_CALIB_DIR}/views --board 7x7 --square 25
+            --out ${GE_CALIB_DIR}/square.yaml)
+ge_cli_test(CalibrateGroundFromTheFloorBoardUpdatesTheRobotFile 0
+            "board found: 9 x 6 corners.*height 3[12][0-9]\\.[0-9] mm, pitch 2[34]\\.[0-9]+ deg.*updated camera\\.mount in .*robot\\.yaml"
+            calibrate ground ${GE_CALIB_DIR}/floor.png --camera ${GE_CALIB_DIR}/camera.yaml
+            --board 9x6 --square 40 --board-x 450 --board-y 160 --robot ${GE_CALIB_DIR}/robot.yaml)
+ge_cli_test(CalibrateGroundHandlesABoardTurnedAQuarterTurn 0
+            "board found: 6 x 9 corners.*height 3[12][0-9]\\.[0-9] mm, pitch 2[34]\\.[0-9]+ deg.*yaw [12]\\.[0-9]+ deg"
+            calibrate ground ${GE_CALIB_DIR}/floor_turned.png --camera ${GE_CALIB_DIR}/camera.yaml
+            --board 9x6 --square 40 --board-x 450 --board-y 160)
+ge_cli_test(CalibrateGroundPrintsASnippetWithoutARobotFile 0
+            "robot file snippet:.camera:.  mount:.    height_mm: 3[12][0-9]\\.[0-9]"
+            calibrate ground ${GE_CALIB_DIR}/floor.png --camera ${GE_CALIB_DIR}/camera.yaml
+            --board 9x6 --square 40 --board-x 450 --board-y 160)
+ge_cli_test(CalibrateGroundNamesAResolutionMismatch 2
+            "camera\\.yaml: the camera file is for 640 x 480 images, but .*floor_small\\.png is 320 x 240"
+            calibrate ground ${GE_CALIB_DIR}/floor_small.png --camera ${GE_CALIB_DIR}/camera.yaml
+            --board 9x6 --square 40 --board-x 450)
+ge_cli_test(CalibrateGroundNamesTheImageWithoutABoard 2
+            "blank1\\.png: the 9x6 board was not found"
+            calibrate ground ${GE_CALIB_DIR}/blank/blank1.png --camera ${GE_CALIB_DIR}/camera.yaml
+            --board 9x6 --square 40 --board-x 450)
+ge_cli_test(CalibrateGroundNamesAMalformedCameraFile 2
+            "fisheye_camera_info\\.yaml:10:19: distortion_model: 'equidistant' is not supported"
+            calibrate ground ${GE_CALIB_DIR}/floor.png
+            --camera ${CMAKE_CURRENT_SOURCE_DIR}/data/fisheye_camera_info.yaml
+            --board 9x6 --square 40 --board-x 450)
+ge_cli_test(CalibrateGroundRefusesCollinearPoints 2 "three of the four points lie on one line"
+            calibrate ground ${GE_CALIB_DIR}/floor.png --camera ${GE_CALIB_DIR}/camera.yaml
+            "--points=100,400,500,0 200,400,600,0 300,400,700,0 400,300,800,100")
+# Four floor points of the test camera (chessboard_views.hpp test_camera(): 320 mm high,
+# pitched 24 degrees): the pixels are where hal/sim/camera_model.hpp projects (600, +-300) and
+# (1500, +-500) mm, rounded to 0.01 px.
+ge_cli_test(CalibrateGroundFromFourFloorPoints 0
+            "four floor points \\(Lin et al\\. V\\.A\\):.  height 3(1[5-9]|2[0-4])\\.[0-9] mm, pitch 2(3\\.[5-9]|4\\.[0-4])[0-9] deg"
+            calibrate ground ${GE_CALIB_DIR}/floor.png --camera ${GE_CALIB_DIR}/camera.yaml
+            "--points=113.93,292.08,600,300 582.55,298.75,600,-300 172.69,134.62,1500,500 516.86,139.13,1500,-500")
+# The same points with another camera's intrinsics (a ROS file for a 630 px lens) do not fit.
+ge_cli_test(CalibrateGroundRefusesPointsThatDisagreeWithTheCamera 2
+            "the points do not fit a camera with .*ros_camera_info\\.yaml's intrinsics"
+            calibrate ground ${GE_CALIB_DIR}/floor.png
+            --camera ${CMAKE_CURRENT_SOURCE_DIR}/data/ros_camera_info.yaml
+            "--points=113.93,292.08,600,300 582.55,298.75,600,-300 172.69,134.62,1500,500 516.86,139.13,1500,-500")
+set_tests_properties(
+  Cli.CalibrateIntrinsicsReportsTheReprojectionError Cli.CalibrateIntrinsicsRefusesTooFewViews
+  Cli.CalibrateIntrinsicsNamesTheImagesWithoutABoard Cli.CalibrateIntrinsicsRefusesADegenerateSet
+  Cli.CalibrateGroundNamesAResolutionMismatch Cli.CalibrateGroundNamesTheImageWithoutABoard
+  Cli.CalibrateGroundNamesAMalformedCameraFile
+  PROPERTIES FIXTURES_REQUIRED calib_views)
+set_tests_properties(Cli.CalibrateIntrinsicsReportsTheReprojectionError
+                     PROPERTIES FIXTURES_SETUP calib_camera)
+set_tests_properties(Cli.CalibrateGroundFromTheFloorBoardUpdatesTheRobotFile
+                     Cli.CalibrateGroundPrintsASnippetWithoutARobotFile
+                     Cli.CalibrateGroundHandlesABoardTurnedAQuarterTurn
+                     Cli.CalibrateGroundNamesAResolutionMismatch
+                     Cli.CalibrateGroundNamesTheImageWithoutABoard
+                     Cli.CalibrateGroundRefusesCollinearPoints
+                     Cli.CalibrateGroundFromFourFloorPoints
+                     Cli.CalibrateGroundRefusesPointsThatDisagreeWithTheCamera
+                     PROPERTIES FIXTURES_REQUIRED "calib_views;calib_camera")
+set_tests_properties(Cli.CalibrateGroundFromTheFloorBoardUpdatesTheRobotFile
+                     PROPERTIES FIXTURES_SETUP calib_mount)
+
+# What the CLI wrote, against the renderer's truth (needs the runs above).
+add_executable(ge_calibration_check_tests calibration_check_test.cpp)
+target_link_libraries(ge_calibration_check_tests PRIVATE ge_config ge_chessboard_views gmock
+                      gtest_main ge_warnings)
+target_compile_definitions(ge_calibration_check_tests PRIVATE GE_CALIB_DIR="${GE_CALIB_DIR}")
+add_test(NAME Cli.CalibrationRecoversTheSimulatorsCamera COMMAND ge_calibration_check_tests)
+set_tests_properties(Cli.CalibrationRecoversTheSimulatorsCamera PROPERTIES LABELS "app"
+                     FIXTURES_REQUIRED "calib_views;calib_camera;calib_mount")

@@ -225,7 +225,7 @@ TEST(RobotConfigErrors, UnknownTopLevelKeyListsTheSectionsAndSuggestsTheClosest)
   const std::string message = error_of(with_extra("camra:\n  fps: 30\n"));
   EXPECT_THAT(message, HasSubstr("robots/x.yaml:9:1: unknown key 'camra' at top level "
                                  "(allowed: robot, base, camera, rangers, imu, motors, "
-                                 "pipeline); did you mean 'camera'?"));
+                                 "pipeline, grid, navigation); did you mean 'camera'?"));
 }
 
 TEST(RobotConfigErrors, UnknownNestedKeyNamesItsSection) {
@@ -547,7 +547,8 @@ TEST(RobotConfigErrors, EmptyFileSaysWhatItNeeds) {
 TEST(RobotConfigErrors, TopLevelListIsNotARobot) {
   EXPECT_THAT(error_of("- camera\n- motors\n"),
               HasSubstr("robots/x.yaml:1:1: a robot file is a mapping of sections (robot, base, "
-                        "camera, rangers, imu, motors, pipeline), but this one holds a list"));
+                        "camera, rangers, imu, motors, pipeline, grid, navigation), but this one "
+                        "holds a list"));
 }
 
 TEST(RobotConfigErrors, TwoDocumentsAreTwoRobots) {
@@ -656,6 +657,108 @@ TEST(RobotConfigDeviceKeys, Hcsr04SensorsNeedTheirTriggerAndEchoLines) {
   EXPECT_THAT(error_of(with_extra("rangers:\n  driver: hcsr04\n  sensors:\n"
                                   "    - { trigger_line: 5, echo_line: 5 }\n")),
               HasSubstr("echo_line: 5 is not allowed: it is also the trigger_line"));
+}
+
+// --- Grid and navigation (issue 5) -----------------------------------------------------------
+
+TEST(RobotConfigGrid, DefaultsAreTheIssuesValues) {
+  const RobotConfig c = load(RobotText{}.str());
+  EXPECT_EQ(c.grid.size_mm, 4000u);
+  EXPECT_EQ(c.grid.cell_mm, 50u);
+  EXPECT_EQ(c.grid.cells_per_side(), 80u);
+  EXPECT_DOUBLE_EQ(c.grid.occupied_probability, 0.9);
+  EXPECT_DOUBLE_EQ(c.grid.obstacle_fraction, 0.25);
+  EXPECT_EQ(c.grid.trusted_range_mm, 3000u);
+  EXPECT_EQ(c.grid, default_robot_config().grid) << "demo.yaml writes the defaults out";
+}
+
+TEST(RobotConfigGrid, GivenValuesAreRead) {
+  const RobotConfig c =
+      load(with_extra("grid:\n  size_mm: 6000\n  cell_mm: 100\n  occupied_probability: 0.8\n"
+                      "  obstacle_fraction: 0.4\n  trusted_range_mm: 2500\n"));
+  EXPECT_EQ(c.grid.cells_per_side(), 60u);
+  EXPECT_DOUBLE_EQ(c.grid.occupied_probability, 0.8);
+  EXPECT_DOUBLE_EQ(c.grid.obstacle_fraction, 0.4);
+  EXPECT_EQ(c.grid.trusted_range_mm, 2500u);
+}
+
+TEST(RobotConfigGrid, CellMustDivideTheSizeAndTheFixIsOffered) {
+  EXPECT_THAT(error_of(with_extra("grid:\n  size_mm: 4000\n  cell_mm: 30\n")),
+              HasSubstr("robots/x.yaml:11:12: grid.cell_mm: 30 does not divide grid.size_mm "
+                        "(4000); the grid holds a whole number of cells: use a size_mm of 3990 "
+                        "or 4020"));
+  EXPECT_THAT(error_of(with_extra("grid:\n  size_mm: 4010\n")),
+              HasSubstr("robots/x.yaml:10:12: grid.cell_mm: 50, the default does not divide "
+                        "grid.size_mm (4010)"));
+}
+
+TEST(RobotConfigGrid, TooManyOrTooFewCellsAreRejected) {
+  EXPECT_THAT(error_of(with_extra("grid:\n  size_mm: 50000\n  cell_mm: 10\n")),
+              HasSubstr("grid: 5000 cells per side (size_mm 50000 / cell_mm 10) is not allowed: "
+                        "at most 1024"));
+  EXPECT_THAT(error_of(with_extra("grid:\n  size_mm: 1000\n  cell_mm: 500\n")),
+              HasSubstr("gives fewer than 4 cells per side"));
+}
+
+TEST(RobotConfigGrid, ProbabilitiesOutOfRangeAreNamed) {
+  EXPECT_THAT(error_of(with_extra("grid:\n  occupied_probability: 1.0\n")),
+              HasSubstr("grid.occupied_probability: 1.0 is not allowed: must be a number "
+                        "greater than 0.5 and at most 0.999"));
+  EXPECT_THAT(error_of(with_extra("grid:\n  obstacle_fraction: 25\n")),
+              HasSubstr("grid.obstacle_fraction: 25 is not allowed"));
+}
+
+TEST(RobotConfigNavigation, DefaultsAreTheIssuesValues) {
+  const NavigationSettings n = load(RobotText{}.str()).navigation;
+  EXPECT_EQ(n.goal_tolerance_mm, 150u);
+  EXPECT_EQ(n.replan_hz, 5u);
+  EXPECT_EQ(n.stale_perception_ms, 500u);
+  EXPECT_EQ(n.joystick_scale_mm, 1500u);
+  EXPECT_EQ(n.inflation_margin_mm, 50u);
+  EXPECT_EQ(n.slip_left, 0.0);
+  EXPECT_EQ(n.slip_right, 0.0);
+  EXPECT_EQ(n.latency_ms, 100u);
+  EXPECT_EQ(n.joystick.driver, "none");
+  EXPECT_EQ(n.joystick.device, "/dev/input/js0");
+  EXPECT_EQ(n, default_robot_config().navigation) << "demo.yaml writes the defaults out";
+}
+
+TEST(RobotConfigNavigation, GivenValuesAreRead) {
+  const NavigationSettings n =
+      load(with_extra("navigation:\n  goal_tolerance_mm: 200\n  replan_hz: 10\n"
+                      "  stale_perception_ms: 300\n  joystick_scale_mm: 2000\n"
+                      "  inflation_margin_mm: 80\n  slip_left: 0.05\n  slip_right: 0.07\n"
+                      "  latency_ms: 120\n  joystick: { driver: linux, device: /dev/input/js1 }\n"))
+          .navigation;
+  EXPECT_EQ(n.goal_tolerance_mm, 200u);
+  EXPECT_EQ(n.replan_hz, 10u);
+  EXPECT_EQ(n.stale_perception_ms, 300u);
+  EXPECT_EQ(n.joystick_scale_mm, 2000u);
+  EXPECT_EQ(n.inflation_margin_mm, 80u);
+  EXPECT_DOUBLE_EQ(n.slip_left, 0.05);
+  EXPECT_DOUBLE_EQ(n.slip_right, 0.07);
+  EXPECT_EQ(n.latency_ms, 120u);
+  EXPECT_EQ(n.joystick.driver, "linux");
+  EXPECT_EQ(n.joystick.device, "/dev/input/js1");
+}
+
+TEST(RobotConfigNavigation, BadValuesAreNamed) {
+  EXPECT_THAT(error_of(with_extra("navigation:\n  joystick:\n    driver: gamepad\n")),
+              HasSubstr("navigation.joystick.driver: 'gamepad' is not allowed: must be one of: " +
+                        names(kJoystickDrivers)));
+  EXPECT_THAT(error_of(with_extra("navigation:\n  replan_hz: 0\n")),
+              HasSubstr("navigation.replan_hz: 0 is not allowed: must be a whole number from 1"));
+  EXPECT_THAT(error_of(with_extra("navigation:\n  slip_left: 1.5\n")),
+              HasSubstr("navigation.slip_left: 1.5 is not allowed"));
+  EXPECT_THAT(error_of(with_extra("navigation:\n  goal_tolrance_mm: 100\n")),
+              HasSubstr("did you mean 'goal_tolerance_mm'?"));
+}
+
+TEST(RobotConfigSchema, DescribesTheGridAndNavigationKeys) {
+  EXPECT_THAT(describe_schema(), AllOf(HasSubstr("grid.cell_mm  (default 50)"),
+                                       HasSubstr("grid.occupied_probability  (default 0.9)"),
+                                       HasSubstr("navigation.joystick_scale_mm  (default 1500)"),
+                                       HasSubstr("navigation.joystick.driver  (default none)")));
 }
 
 }  // namespace

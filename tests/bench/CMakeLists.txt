@@ -17,6 +17,11 @@ add_executable(ge_bench_segmentation segmentation_bench.cpp)
 target_link_libraries(ge_bench_segmentation PRIVATE ge_vision benchmark::benchmark ge::opencv_core
                       ge::opencv_imgproc ge_warnings)
 
+# Projection + grid update vs warpPerspective + INTER_AREA + float log-odds (issue 5).
+add_executable(ge_bench_grid grid_bench.cpp)
+target_link_libraries(ge_bench_grid PRIVATE ge_mapping benchmark::benchmark ge::opencv_core
+                      ge::opencv_imgproc ge_warnings)
+
 # The simulator's renderer (issue 3: >= 200 frames/s at 320x240 on one core).
 if(TARGET ge_hal_sim_yaml)
   add_executable(ge_bench_sim_render sim_render_bench.cpp)

@@ -40,6 +40,23 @@ add_dependencies(ge_mcu_link_tests ge_virtual_mcu)
 # must not share the two cores with the rest of the suite.
 gtest_discover_tests(ge_mcu_link_tests PROPERTIES LABELS "firmware" RUN_SERIAL TRUE DISCOVERY_MODE PRE_TEST)
 
+# The virtual MCU driven by the simulated world, in lockstep (firmware/virtual/world_mcu.hpp).
+add_executable(ge_world_mcu_tests world_mcu_test.cpp)
+target_link_libraries(ge_world_mcu_tests PRIVATE ge_virtual_mcu_world ge_alloc_guard gtest_main
+                      ge_warnings)
+gtest_discover_tests(ge_world_mcu_tests PROPERTIES LABELS "firmware" DISCOVERY_MODE PRE_TEST)
+
+# The composition root's MCU drivers (host/app/drivers.cpp) with a simulated world, on the
+# shipped robot file host/app/robots/mcu-sim.yaml. Only where the program builds.
+if(TARGET ge_app)
+  set(GE_MCU_SIM_ROBOT_FILE ${CMAKE_SOURCE_DIR}/host/app/robots/mcu-sim.yaml)
+  add_executable(ge_mcu_drivers_tests mcu_drivers_test.cpp)
+  target_link_libraries(ge_mcu_drivers_tests PRIVATE ge_app gtest_main ge_warnings)
+  target_compile_definitions(ge_mcu_drivers_tests PRIVATE
+                             GE_MCU_SIM_ROBOT="${GE_MCU_SIM_ROBOT_FILE}")
+  gtest_discover_tests(ge_mcu_drivers_tests PROPERTIES LABELS "firmware" DISCOVERY_MODE PRE_TEST)
+endif()
+
 # McuLink over CAN against the node behind firmware/core's CanByteLink: MockCanBus pairs
 # and SocketCanBus over a socketpair (tests/linux/can_socketpair.hpp).
 add_executable(ge_mcu_link_can_tests mcu_link_can_test.cpp)

@@ -1,5 +1,6 @@
 // The host's MCU link driver (hal/mcu) against the real node logic: in lockstep over a
-// MockSerialPort, and against the virtual MCU program over a pseudo-terminal.
+// MockSerialPort and over a real pseudo-terminal, and against the virtual MCU program over a
+// pseudo-terminal in real time (only checks that hold under any scheduling).
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
@@ -180,25 +181,201 @@ TEST_F(McuLinkLockstepTest, ABlockedWheelUnderHardDriveReportsAnEncoderFaultAndS
   EXPECT_EQ(drive_.duty_q15(Side::kRight), 0);
 }
 
-// ---- the virtual MCU over a pseudo-terminal ----
+// ---- the node over a real pseudo-terminal, in lockstep ----
+//
+// The kernel's pty moves the bytes (termios raw mode, as the robot's USB-serial link), but
+// time is stepped: each side knows how many bytes the other has written, and a reader
+// waits (up to 2 s of wall time, a bound never reached) until all of them have crossed the
+// pty, so the kernel's deferred tty flush cannot make a run depend on scheduling.
+
+struct PtyPair {
+  int master = -1;  // the host's end
+  int slave = -1;   // the node's end
+  std::uint64_t to_node = 0, node_read = 0;
+  std::uint64_t to_host = 0, host_read = 0;
+};
+
+bool write_all(int fd, std::span<const std::uint8_t> data) {
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+    } else if (n < 0 && errno == EAGAIN) {
+      pollfd p{fd, POLLOUT, 0};
+      if (::poll(&p, 1, 2000) <= 0) return false;
+    } else {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Reads what is in flight toward this end (in_flight bytes), waiting for all of it.
+std::size_t read_in_flight(int fd, std::span<std::uint8_t> buf, std::uint64_t in_flight) {
+  const std::size_t want =
+      in_flight < buf.size() ? static_cast<std::size_t>(in_flight) : buf.size();
+  std::size_t got = 0;
+  while (got < want) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 2000) <= 0) break;  // lost bytes: the test's counts will show it
+    const ssize_t n = ::read(fd, buf.data() + got, want - got);
+    if (n <= 0 && errno != EAGAIN) break;
+    if (n > 0) got += static_cast<std::size_t>(n);
+  }
+  return got;
+}
+
+// The host's SerialPort on the pty master, in lockstep with the node's pump.
+class LockstepPtyPort final : public SerialPort {
+ public:
+  explicit LockstepPtyPort(PtyPair& pty) noexcept : pty_(pty) {}
+  [[nodiscard]] core::Status write(std::span<const std::uint8_t> data) noexcept override {
+    if (!write_all(pty_.master, data))
+      return core::make_error(core::ErrorCode::kIo, "pty write failed", errno);
+    pty_.to_node += data.size();
+    return {};
+  }
+  [[nodiscard]] core::Result<std::size_t> read(std::span<std::uint8_t> buf,
+                                               core::Nanos) noexcept override {
+    // In lockstep nothing arrives while the host waits: only what the node already wrote.
+    if (pty_.host_read == pty_.to_host)
+      return core::make_error(core::ErrorCode::kWouldBlock, "nothing in flight");
+    const std::size_t n = read_in_flight(pty_.master, buf, pty_.to_host - pty_.host_read);
+    if (n == 0) return core::make_error(core::ErrorCode::kIo, "pty bytes lost", errno);
+    pty_.host_read += n;
+    return n;
+  }
+  void flush_input() noexcept override {}  // nothing is ever left unread in lockstep
+
+ private:
+  PtyPair& pty_;
+};
+
+class PtyLockstepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char name[128] = {};
+    ASSERT_EQ(openpty(&pty_.master, &pty_.slave, name, nullptr, nullptr), 0);
+    for (const int fd : {pty_.master, pty_.slave}) {
+      termios t{};
+      tcgetattr(fd, &t);
+      cfmakeraw(&t);
+      tcsetattr(fd, TCSANOW, &t);
+      fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+    }
+    rangers_.set_distance_mm(0, 500);
+    rangers_.set_distance_mm(2, 0);
+    node_.start();
+  }
+  void TearDown() override {
+    if (pty_.master >= 0) ::close(pty_.master);
+    if (pty_.slave >= 0) ::close(pty_.slave);
+  }
+  // 250 us steps of both clocks for ms milliseconds; the node's main loop, pumping its
+  // UART from the pty slave.
+  void run_ms(int ms, bool host_services = true) {
+    for (int i = 0; i < ms * 4; ++i) {
+      clock_.advance(250 * core::kNanosPerMicro);
+      mcu_clock_.advance_us(250);
+      drive_.step(250e-6);
+      imu_.set_state(0.0, 0.05, 0.0, 0.0, 0.0);
+      std::array<std::uint8_t, 512> buf{};
+      while (pty_.node_read < pty_.to_node) {
+        const std::size_t n = read_in_flight(pty_.slave, buf, pty_.to_node - pty_.node_read);
+        ASSERT_GT(n, 0u) << "bytes to the node lost in the pty";
+        pty_.node_read += n;
+        ASSERT_TRUE(mcu_link_.push_rx(std::span<const std::uint8_t>(buf.data(), n)));
+      }
+      node_.poll();
+      const std::size_t m = mcu_link_.take_tx(buf);
+      ASSERT_TRUE(write_all(pty_.slave, std::span<const std::uint8_t>(buf.data(), m)));
+      pty_.to_host += m;
+      if (host_services) link_.service();
+    }
+  }
+
+  PtyPair pty_;
+  core::ManualClock clock_;
+  LockstepPtyPort port_{pty_};
+  McuLink link_{port_, clock_};
+  firmware::sim::SimClock mcu_clock_;
+  firmware::sim::SimByteLink mcu_link_;
+  firmware::sim::SimRangers rangers_{mcu_clock_};
+  firmware::sim::SimMpu6050 imu_;
+  firmware::sim::SimDrive drive_;
+  firmware::sim::SimInput estop_;
+  firmware::Node node_{firmware::NodePeripherals{mcu_clock_, mcu_link_, rangers_, rangers_, imu_,
+                                                 drive_, drive_, estop_},
+                       firmware::BoardInfo{}};
+};
+
+TEST_F(PtyLockstepTest, HostDriverAgreesVersionDrivesSeesFailsafeAndSurvivesCorruption) {
+  ASSERT_TRUE(link_.begin_connect().ok());
+  run_ms(5);
+  ASSERT_TRUE(link_.connected());
+  ASSERT_TRUE(link_.motors().enable().ok());
+  for (int i = 0; i < 60; ++i) {
+    ASSERT_TRUE(link_.motors().set_velocity({300, 300}).ok()) << "at " << i * 10 << " ms";
+    run_ms(10);
+  }
+  auto st = link_.motors().state();
+  ASSERT_TRUE(st.ok());
+  EXPECT_NEAR(st->velocity_mm_s[0], 300, 25);
+  EXPECT_NEAR(drive_.speed_mm_s(Side::kLeft), 300.0, 25.0);
+  std::array<RangeReading, 4> r{};
+  ASSERT_TRUE(link_.ranges().read(r).ok());
+  EXPECT_EQ(r[0].status, RangeStatus::kValid);
+  EXPECT_NEAR(r[0].range_mm, 500, 2);
+  EXPECT_EQ(r[2].status, RangeStatus::kNoEcho);
+  auto imu = link_.imu().read();
+  ASSERT_TRUE(imu.ok());
+  EXPECT_NEAR(imu->pitch_mrad, 50, 5);
+
+  // Corrupted frames from the host: counted by the MCU, the session goes on.
+  const std::array<std::uint8_t, 12> junk{0x00, 0x05, 0x01, 0x10, 0xAA, 0x00,
+                                          0x03, 0x77, 0x66, 0x55, 0x44, 0x00};
+  ASSERT_TRUE(port_.write(junk).ok());
+  for (int i = 0; i < 60; ++i) {
+    ASSERT_TRUE(link_.motors().set_velocity({300, 300}).ok()) << "at " << i * 10 << " ms";
+    run_ms(10);
+  }
+  ASSERT_TRUE(link_.mcu_status().has_value());
+  EXPECT_GE(link_.mcu_status()->cobs_errors + link_.mcu_status()->crc_errors +
+                link_.mcu_status()->bad_length,
+            2);
+  EXPECT_EQ(link_.mcu_status()->heartbeat_timeouts, 0);  // lockstep: no spurious trip
+  EXPECT_EQ(link_.mcu_status()->failsafe, static_cast<std::uint8_t>(proto::FailsafeState::kActive));
+
+  // Heartbeats stop for 200 ms: the failsafe engages and the robot stops; when heartbeats
+  // return it stays disarmed until the host enables it again.
+  // The last heartbeat went out at most 20 ms (the heartbeat period) before the silence.
+  run_ms(79, false);
+  EXPECT_EQ(node_.failsafe_state(), proto::FailsafeState::kActive);
+  run_ms(21, false);
+  EXPECT_EQ(node_.failsafe_state(), proto::FailsafeState::kCommLost);
+  run_ms(600);
+  st = link_.motors().state();
+  ASSERT_TRUE(st.ok());
+  EXPECT_LT(std::abs(st->velocity_mm_s[0]), 5);
+  EXPECT_FALSE(st->enabled);
+  EXPECT_EQ(link_.mcu_status()->heartbeat_timeouts, 1);
+  EXPECT_EQ(link_.mcu_status()->failsafe,
+            static_cast<std::uint8_t>(proto::FailsafeState::kDisarmed));
+  EXPECT_EQ(link_.motors().set_velocity({300, 300}).error().code, core::ErrorCode::kStopped);
+  EXPECT_EQ(pty_.host_read, pty_.to_host);  // every byte crossed the pty
+  EXPECT_EQ(pty_.node_read, pty_.to_node);
+}
+
+// ---- the virtual MCU program over a pseudo-terminal, in real time ----
 
 // A SerialPort on a tty file descriptor (the pty master): just enough for this test.
 class PtySerialPort final : public SerialPort {
  public:
   explicit PtySerialPort(int fd) noexcept : fd_(fd) {}
   [[nodiscard]] core::Status write(std::span<const std::uint8_t> data) noexcept override {
-    std::size_t done = 0;
-    while (done < data.size()) {
-      const ssize_t n = ::write(fd_, data.data() + done, data.size() - done);
-      if (n > 0) {
-        done += static_cast<std::size_t>(n);
-      } else if (errno == EAGAIN) {
-        pollfd p{fd_, POLLOUT, 0};
-        ::poll(&p, 1, 10);
-      } else {
-        return core::make_error(core::ErrorCode::kIo, "pty write failed", errno);
-      }
-    }
+    if (!write_all(fd_, data))
+      return core::make_error(core::ErrorCode::kIo, "pty write failed", errno);
     return {};
   }
   [[nodiscard]] core::Result<std::size_t> read(std::span<std::uint8_t> buf,
@@ -217,6 +394,12 @@ class PtySerialPort final : public SerialPort {
   int fd_;
 };
 
+// The ge_virtual_mcu program (the node on its own models, in real time) as a separate
+// process. Everything that needs time to be exact (speeds, the 100 ms time-out, no
+// spurious trip) is checked in lockstep above; here only what holds however the two
+// processes are scheduled: the handshake, reports arriving, corrupted frames counted, and
+// a failsafe trip once heartbeats stop. Waits are deadlines (5 s, far beyond the 0.1-0.5 s
+// they take on an idle machine), never fixed sleeps that a loaded machine could outrun.
 class VirtualMcuTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -250,86 +433,60 @@ class VirtualMcuTest : public ::testing::Test {
     }
     if (master_ >= 0) ::close(master_);
   }
-  // The bench runs in real time: the host services the link every 5 ms for ms.
-  void service_for_ms(McuLink& link, int ms, bool heartbeats = true) {
-    for (int t = 0; t < ms; t += 5) {
+  // Services the link every 5 ms until done() or 5 s; true when done() held.
+  template <typename Done>
+  bool service_until(McuLink& link, Done&& done, bool heartbeats = true) {
+    const core::Nanos deadline = clock_.now_ns() + 5 * core::kNanosPerSecond;
+    while (clock_.now_ns() < deadline) {
       if (heartbeats) link.service();
+      if (done()) return true;
       timespec nap{0, 5'000'000};
       nanosleep(&nap, nullptr);
     }
+    return false;
   }
   int master_ = -1;
   pid_t pid_ = -1;
   core::MonotonicClock clock_;
 };
 
-TEST_F(VirtualMcuTest, HostDriverAgreesVersionDrivesSeesFailsafeAndSurvivesCorruption) {
+TEST_F(VirtualMcuTest, TheProgramAgreesVersionReportsCountsCorruptionAndTripsItsFailsafe) {
   PtySerialPort port(master_);
   McuLink link(port, clock_);
-  ASSERT_TRUE(link.connect(3 * core::kNanosPerSecond).ok());
-  ASSERT_TRUE(link.motors().enable().ok());
-  // Real time on a shared machine: the virtual MCU may get less CPU than it asks for, so
-  // wait for the speed with a deadline (3 s) rather than for a fixed time.
-  // The bench runs in real time on shared cores: a 100 ms stall of either process trips
-  // the node's failsafe, which then needs a new enable (McuLink refuses commands until
-  // then). Re-enable and say so; the deliberate time-out below is checked separately.
-  int spurious_trips = 0;
-  const auto drive = [&](std::int32_t v) {
-    auto s = link.motors().set_velocity({v, v});
-    if (!s && s.error().code == core::ErrorCode::kStopped) {
-      ++spurious_trips;
-      if (!link.motors().enable().ok()) return false;
-      s = link.motors().set_velocity({v, v});
-    }
-    return s.ok();
-  };
-  auto st = link.motors().state();
-  for (int i = 0; i < 300; ++i) {
-    ASSERT_TRUE(drive(300));
-    service_for_ms(link, 10);
-    st = link.motors().state();
-    if (i >= 60 && st.ok() && std::abs(st->velocity_mm_s[0] - 300) < 40) break;
-  }
-  ASSERT_TRUE(st.ok());
-  EXPECT_NEAR(st->velocity_mm_s[0], 300, 40);
+  ASSERT_TRUE(link.connect(5 * core::kNanosPerSecond).ok());
   std::array<RangeReading, 4> r{};
-  ASSERT_TRUE(link.ranges().read(r).ok());
-  EXPECT_EQ(r[0].status, RangeStatus::kValid);
+  ASSERT_TRUE(service_until(link, [&] {
+    return link.ranges().read(r).ok() && r[0].status == RangeStatus::kValid &&
+           r[2].status == RangeStatus::kNoEcho;
+  }));
   EXPECT_NEAR(r[0].range_mm, 500, 3);
-  EXPECT_EQ(r[2].status, RangeStatus::kNoEcho);
-  auto imu = link.imu().read();
-  ASSERT_TRUE(imu.ok());
-  EXPECT_NEAR(imu->pitch_mrad, 50, 5);
+  ASSERT_TRUE(service_until(link, [&] { return link.imu().read().ok(); }));
+  EXPECT_NEAR(link.imu().read()->pitch_mrad, 50, 5);
 
-  // Corrupted frames from the host: counted by the MCU, the session goes on.
+  const int errors_before = link.mcu_status()->cobs_errors + link.mcu_status()->crc_errors +
+                            link.mcu_status()->bad_length;
   const std::array<std::uint8_t, 12> junk{0x00, 0x05, 0x01, 0x10, 0xAA, 0x00,
                                           0x03, 0x77, 0x66, 0x55, 0x44, 0x00};
   ASSERT_TRUE(port.write(junk).ok());
-  for (int i = 0; i < 70; ++i) {
-    ASSERT_TRUE(drive(300));
-    service_for_ms(link, 10);
-  }
-  if (spurious_trips > 0)
-    std::printf("[virtual mcu] %d failsafe trip(s) from scheduling stalls, re-enabled\n",
-                spurious_trips);
-  const std::uint16_t timeouts_before = link.mcu_status()->heartbeat_timeouts;
-  ASSERT_TRUE(link.mcu_status().has_value());
-  EXPECT_GE(link.mcu_status()->cobs_errors + link.mcu_status()->crc_errors +
-                link.mcu_status()->bad_length,
-            2);
-  EXPECT_EQ(link.mcu_status()->failsafe, static_cast<std::uint8_t>(proto::FailsafeState::kActive));
+  EXPECT_TRUE(service_until(link, [&] {
+    const auto& s = *link.mcu_status();
+    return s.cobs_errors + s.crc_errors + s.bad_length >= errors_before + 2;
+  }));
 
-  // Heartbeats stop for 200 ms: the MCU's failsafe engages and the robot stops; when
-  // heartbeats return it stays disarmed until the host enables it again.
-  service_for_ms(link, 200, false);
-  service_for_ms(link, 600);
-  st = link.motors().state();
-  ASSERT_TRUE(st.ok());
-  EXPECT_LT(std::abs(st->velocity_mm_s[0]), 30);
-  EXPECT_FALSE(st->enabled);
-  EXPECT_GE(link.mcu_status()->heartbeat_timeouts, timeouts_before + 1);
-  EXPECT_EQ(link.mcu_status()->failsafe,
-            static_cast<std::uint8_t>(proto::FailsafeState::kDisarmed));
+  // Enabled, then heartbeats stop: however slowly either process runs, the node's own
+  // clock passes 100 ms without one and its failsafe counts a time-out (reported in Status
+  // at 2 Hz) and disarms. A trip from a scheduling stall after the snapshot counts the same.
+  const std::uint16_t timeouts_before = link.mcu_status()->heartbeat_timeouts;
+  ASSERT_TRUE(link.motors().enable().ok());
+  (void)link.motors().set_velocity({100, 100});
+  const core::Nanos silent_until = clock_.now_ns() + 200 * core::kNanosPerMilli;
+  ASSERT_TRUE(service_until(
+      link, [&] { return clock_.now_ns() >= silent_until; }, false));
+  EXPECT_TRUE(service_until(link, [&] {
+    return link.mcu_status()->heartbeat_timeouts >= timeouts_before + 1 &&
+           link.mcu_status()->failsafe ==
+               static_cast<std::uint8_t>(proto::FailsafeState::kDisarmed);
+  }));
 }
 
 }  // namespace

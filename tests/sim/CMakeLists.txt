@@ -23,3 +23,12 @@ if(TARGET groundeye)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/digest-out -P ${CMAKE_CURRENT_SOURCE_DIR}/same_digest.cmake)
   set_tests_properties(Sim.TwoRunsWithOneSeedWriteTheSameDigest PROPERTIES LABELS "sim")
 endif()
+
+# Issue 5: the grid stage against the simulated world, and the distance figures (Lin et al.
+# Table I setup) that `groundeye sim` reports in metrics.json "distance".
+if(TARGET ge_app)
+  add_executable(ge_sim_mapping_tests sim_grid_test.cpp sim_distance_test.cpp)
+  target_link_libraries(ge_sim_mapping_tests PRIVATE ge_app ge_alloc_guard gtest_main ge_warnings)
+  gtest_discover_tests(ge_sim_mapping_tests PROPERTIES LABELS "sim" DISCOVERY_MODE PRE_TEST
+                       DISCOVERY_TIMEOUT 60)
+endif()

@@ -24,6 +24,8 @@ camera:
   width: 640                       # required: capture resolution (even width)
   height: 480                      # required
   fps: 30
+  # calibration: camera.yaml      # a camera file from `groundeye calibrate intrinsics` (or ROS
+  #                                # camera_calibration), relative to this file; or inline:
   # intrinsics:                    # leave out until the camera is calibrated
   #   fx: 520.0                    # pixels, at the capture resolution
   #   fy: 520.0
@@ -81,3 +83,25 @@ pipeline:
   threads:
     capture: { cpu: -1, priority: 0 }   # cpu -1: not pinned; priority 0: normal scheduling
     process: { cpu: -1, priority: 0 }   # priority 1..99: SCHED_FIFO (needs CAP_SYS_NICE)
+
+# The robot-centred occupancy grid the camera and the sonars fill in (issue 5).
+grid:
+  size_mm: 4000                    # 4 m x 4 m around the robot
+  cell_mm: 50                      # must divide size_mm
+  occupied_probability: 0.9        # the planner treats a cell as occupied above this
+  obstacle_fraction: 0.25          # > 25% obstacle pixels make a seen cell occupied
+  trusted_range_mm: 3000           # camera cells farther than this stay unknown
+
+# Semi-autonomous navigation: the operator's stick sets a goal, the planner drives to it.
+navigation:
+  goal_tolerance_mm: 150           # goal reached within this distance
+  replan_hz: 5
+  stale_perception_ms: 500         # older perception stops the robot
+  joystick_scale_mm: 1500          # HMMR eq. 8 scale s: full stick = goal 1.5 m away
+  inflation_margin_mm: 50          # clearance around the footprint
+  slip_left: 0.0                   # HMMR eq. 11 initial track slip (0: none)
+  slip_right: 0.0
+  latency_ms: 100                  # capture-to-command budget for the speed governor
+  joystick:
+    driver: none                   # none | mock | linux
+    device: /dev/input/js0         # linux: the joystick device

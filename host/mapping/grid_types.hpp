@@ -1,0 +1,52 @@
+#pragma once
+// Plain values shared by the mapping kernels, the grid stage and the planner: poses, the
+// grid's configuration and export geometry, ranger placement. Frames as host/vision/
+// ground_projection.hpp: robot x forward, y left; world x, y on the floor, yaw counter-
+// clockwise seen from above. Lengths in mm.
+
+#include <cstdint>
+
+namespace ge::mapping {
+
+// The robot in the world (odometry).
+struct Pose2D {
+  double x_mm = 0, y_mm = 0, yaw_rad = 0;
+};
+
+struct GridConfig {
+  std::int32_t size_cells = 80;  // square, robot-centred: 80 x 50 mm = 4 m (issue default)
+  std::int32_t cell_mm = 50;
+  double occupied_probability = 0.9;     // planner threshold (Gittoes & Green III.E: 90%)
+  double obstacle_fraction = 0.25;       // camera cell occupied when > 25% obstacle pixels (III.E)
+  std::int32_t trusted_range_mm = 3000;  // camera cells whose centre is farther: unknown
+  // A camera cell is judged only from at least this many pixel centres; with fewer it stays
+  // unknown (at 320 x 240, 300 mm high, 20 degrees down, a 50 mm cell at 3 m holds about two
+  // pixels, so 2 keeps cells out to the trusted range while one stray pixel never decides).
+  std::int32_t min_cell_pixels = 2;
+  // Log-odds increments (Maier et al. VI.C, the standard occupancy update) as probabilities
+  // of the inverse sensor models: camera cell seen occupied / free, sonar echo arc / cone.
+  double camera_hit_probability = 0.7;
+  double camera_miss_probability = 0.4;
+  double sonar_hit_probability = 0.7;
+  double sonar_miss_probability = 0.4;
+  // Sonar evidence on a cell the camera judged in the same update is scaled by this: the
+  // camera resolves a cell, a 15 degree cone does not (issue 5: "weighted below the camera").
+  double sonar_weight_where_camera_sees = 0.25;
+  double clamp_probability = 0.99;  // saturation of the log-odds, both ways
+};
+
+// Where the exported array sits in the world (ROS nav_msgs/MapMetaData, in mm).
+struct GridInfo {
+  std::int32_t width = 0, height = 0;       // cells
+  std::int32_t cell_mm = 0;                 // resolution
+  double origin_x_mm = 0, origin_y_mm = 0;  // world position of cell (0,0)'s lower-left corner
+};
+
+// One ranger on the robot (as pipeline::RangerPlacement, plus the minimum range).
+struct RangerGeometry {
+  double x_mm = 0, y_mm = 0, yaw_rad = 0;  // robot frame
+  double beam_width_rad = 0.26;            // full cone angle
+  std::uint32_t min_mm = 20, max_mm = 4500;
+};
+
+}  // namespace ge::mapping

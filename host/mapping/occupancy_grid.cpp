@@ -1,0 +1,330 @@
+#include "host/mapping/occupancy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ge::mapping {
+
+namespace {
+
+// Beyond this (1000 km) a pose is not odometry but garbage: ignored, so the float-to-int
+// conversions below stay defined.
+constexpr double kMaxCoordinateMm = 1e9;
+
+bool usable(const Pose2D& p) noexcept {
+  return std::isfinite(p.x_mm) && std::isfinite(p.y_mm) && std::isfinite(p.yaw_rad) &&
+         std::fabs(p.x_mm) < kMaxCoordinateMm && std::fabs(p.y_mm) < kMaxCoordinateMm;
+}
+
+double logit(double p) {
+  return std::log(p / (1.0 - p));
+}
+
+std::int16_t q8_of_probability(double p, const char* what) {
+  if (!(p > 0.0 && p < 1.0)) {
+    throw std::invalid_argument(std::string("occupancy grid: ") + what + " = " + std::to_string(p) +
+                                " must lie strictly between 0 and 1");
+  }
+  return static_cast<std::int16_t>(std::lround(logit(p) * 256.0));
+}
+
+std::int32_t q16(double v) {
+  return static_cast<std::int32_t>(std::lround(v * 65536.0));
+}
+std::int32_t q14(double v) {
+  return static_cast<std::int32_t>(std::lround(v * 16384.0));
+}
+
+}  // namespace
+
+OccupancyGrid::OccupancyGrid(const GridConfig& config)
+    : config_(config),
+      n_(config.size_cells),
+      max_q8_(q8_of_probability(config.clamp_probability, "clamp_probability")),
+      // At or above the probability: rounded up so the threshold never reads below it.
+      occupied_q8_(static_cast<std::int16_t>(
+          std::ceil(logit(std::clamp(config.occupied_probability, 1e-6, 1 - 1e-6)) * 256.0))),
+      camera_hit_q8_(q8_of_probability(config.camera_hit_probability, "camera_hit_probability")),
+      camera_miss_q8_(q8_of_probability(config.camera_miss_probability, "camera_miss_probability")),
+      sonar_hit_q8_(q8_of_probability(config.sonar_hit_probability, "sonar_hit_probability")),
+      sonar_miss_q8_(q8_of_probability(config.sonar_miss_probability, "sonar_miss_probability")),
+      sonar_seen_weight_q8_(static_cast<std::int32_t>(
+          std::lround(std::clamp(config.sonar_weight_where_camera_sees, 0.0, 1.0) * 256.0))),
+      obstacle_fraction_q8_(static_cast<std::int32_t>(
+          std::lround(std::clamp(config.obstacle_fraction, 0.0, 1.0) * 256.0))) {
+  if (config.size_cells < 4 || config.size_cells > 1024) {
+    throw std::invalid_argument(
+        "occupancy grid: size_cells = " + std::to_string(config.size_cells) +
+        " must be 4 to 1024 (grid.size_mm / grid.cell_mm)");
+  }
+  if (config.cell_mm < 1) {
+    throw std::invalid_argument("occupancy grid: cell_mm = " + std::to_string(config.cell_mm) +
+                                " must be at least 1");
+  }
+  if (!(config.occupied_probability > 0.5 && config.occupied_probability < 1.0)) {
+    throw std::invalid_argument(
+        "occupancy grid: occupied_probability = " + std::to_string(config.occupied_probability) +
+        " must lie between 0.5 and 1");
+  }
+  if (occupied_q8_ > max_q8_) {
+    throw std::invalid_argument(
+        "occupancy grid: occupied_probability is above clamp_probability, so no cell could "
+        "ever read as occupied: raise clamp_probability");
+  }
+  cells_.assign(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), kUnknown);
+  percent_table_.resize(static_cast<std::size_t>(2 * max_q8_ + 1));
+  for (std::int32_t l = -max_q8_; l <= max_q8_; ++l) {
+    const double p = 1.0 / (1.0 + std::exp(-l / 256.0));
+    percent_table_[static_cast<std::size_t>(l + max_q8_)] =
+        static_cast<std::int8_t>(std::lround(p * 100.0));
+  }
+}
+
+void OccupancyGrid::clear() noexcept {
+  std::fill(cells_.begin(), cells_.end(), kUnknown);
+}
+
+void OccupancyGrid::clear_storage_column(std::int32_t sc) noexcept {
+  for (std::int32_t r = 0; r < n_; ++r) cells_[static_cast<std::size_t>(r * n_ + sc)] = kUnknown;
+}
+
+void OccupancyGrid::clear_storage_row(std::int32_t sr) noexcept {
+  std::fill_n(cells_.begin() + static_cast<std::ptrdiff_t>(sr) * n_, n_, kUnknown);
+}
+
+void OccupancyGrid::recentre(const Pose2D& robot) noexcept {
+  if (!usable(robot)) return;
+  const double cell = config_.cell_mm;
+  const auto col = static_cast<std::int32_t>(std::floor(robot.x_mm / cell)) - n_ / 2;
+  const auto row = static_cast<std::int32_t>(std::floor(robot.y_mm / cell)) - n_ / 2;
+  const std::int64_t dc = static_cast<std::int64_t>(col) - origin_col_;
+  const std::int64_t dr = static_cast<std::int64_t>(row) - origin_row_;
+  if (dc == 0 && dr == 0) return;
+  if (dc >= n_ || dc <= -n_ || dr >= n_ || dr <= -n_) {
+    clear();
+  } else {
+    // The columns (then rows) that enter the window take the storage of those that left.
+    if (dc > 0) {
+      for (std::int32_t wc = origin_col_ + n_; wc < col + n_; ++wc) clear_storage_column(wrap(wc));
+    } else {
+      for (std::int32_t wc = col; wc < origin_col_; ++wc) clear_storage_column(wrap(wc));
+    }
+    if (dr > 0) {
+      for (std::int32_t wr = origin_row_ + n_; wr < row + n_; ++wr) clear_storage_row(wrap(wr));
+    } else {
+      for (std::int32_t wr = row; wr < origin_row_; ++wr) clear_storage_row(wrap(wr));
+    }
+  }
+  origin_col_ = col;
+  origin_row_ = row;
+}
+
+void OccupancyGrid::integrate_camera(const CameraObservation& cam, const Pose2D& robot) noexcept {
+  if (cam.cols <= 0 || cam.rows <= 0 || cam.cell_mm != config_.cell_mm) return;
+  if (!usable(robot)) return;
+  const double cell = config_.cell_mm;
+  const double c = std::cos(robot.yaw_rad), s = std::sin(robot.yaw_rad);
+  // World bounding box of the camera cells' robot-frame rectangle.
+  const double rx[2] = {static_cast<double>(cam.x0_mm),
+                        cam.x0_mm + static_cast<double>(cam.cols) * cell};
+  const double ry[2] = {static_cast<double>(cam.y0_mm),
+                        cam.y0_mm + static_cast<double>(cam.rows) * cell};
+  double wx_min = 1e300, wx_max = -1e300, wy_min = 1e300, wy_max = -1e300;
+  for (double x : rx) {
+    for (double y : ry) {
+      const double wx = robot.x_mm + c * x - s * y, wy = robot.y_mm + s * x + c * y;
+      wx_min = std::min(wx_min, wx);
+      wx_max = std::max(wx_max, wx);
+      wy_min = std::min(wy_min, wy);
+      wy_max = std::max(wy_max, wy);
+    }
+  }
+  const std::int32_t c0 =
+      std::max(origin_col_, static_cast<std::int32_t>(std::floor(wx_min / cell)));
+  const std::int32_t c1 =
+      std::min(origin_col_ + n_ - 1, static_cast<std::int32_t>(std::floor(wx_max / cell)));
+  const std::int32_t r0 =
+      std::max(origin_row_, static_cast<std::int32_t>(std::floor(wy_min / cell)));
+  const std::int32_t r1 =
+      std::min(origin_row_ + n_ - 1, static_cast<std::int32_t>(std::floor(wy_max / cell)));
+  if (c0 > c1 || r0 > r1) return;
+  // Continuous camera-cell index (0 at the centre of camera cell 0) of world cell (c0, r0)'s
+  // centre, and its steps per world column and row, in Q16 cell units.
+  const double px = (c0 + 0.5) * cell - robot.x_mm, py = (r0 + 0.5) * cell - robot.y_mm;
+  const double u0 = (c * px + s * py - cam.x0_mm) / cell - 0.5;
+  const double v0 = (-s * px + c * py - cam.y0_mm) / cell - 0.5;
+  const std::int32_t u00 = q16(u0), v00 = q16(v0), cq = q16(c), sq = q16(s);
+  const std::uint16_t* const frac = cam.fraction_q8.data();
+  const std::int32_t cols = cam.cols, rows = cam.rows;
+  constexpr std::uint16_t kU = CameraObservation::kUnknown;
+  for (std::int32_t wr = r0; wr <= r1; ++wr) {
+    std::int32_t u = u00 + (wr - r0) * sq;
+    std::int32_t v = v00 + (wr - r0) * cq;
+    std::int16_t* const row = cells_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
+    std::int32_t sc = wrap(c0);
+    for (std::int32_t wc = c0; wc <= c1; ++wc, u += cq, v -= sq) {
+      std::int16_t& cell_value = row[sc];
+      if (++sc == n_) sc = 0;
+      const std::int32_t iu = u >> 16, iv = v >> 16;  // floor
+      if (iu < -1 || iv < -1 || iu >= cols || iv >= rows) continue;
+      const std::int32_t fu = (u >> 8) & 0xFF, fv = (v >> 8) & 0xFF;
+      const std::int32_t w[4] = {(256 - fu) * (256 - fv), fu * (256 - fv), (256 - fu) * fv,
+                                 fu * fv};
+      const std::int32_t nu[4] = {iu, iu + 1, iu, iu + 1}, nv[4] = {iv, iv, iv + 1, iv + 1};
+      std::int32_t known = 0, weighted = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (nu[k] < 0 || nv[k] < 0 || nu[k] >= cols || nv[k] >= rows || w[k] == 0) continue;
+        const std::uint16_t f = frac[nv[k] * cols + nu[k]];
+        if (f == kU) continue;
+        known += w[k];
+        weighted += w[k] * f;
+      }
+      // Judged only where known neighbours carry at least half the interpolation weight.
+      if (known * 2 < 65536) continue;
+      // Gittoes & Green III.E: occupied when the obstacle share exceeds obstacle_fraction
+      // (weighted / known > fraction, without the division).
+      const bool occupied = weighted > obstacle_fraction_q8_ * known;
+      cell_value = updated(cell_value, occupied ? camera_hit_q8_ : camera_miss_q8_, max_q8_);
+    }
+  }
+}
+
+void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
+                                    std::span<const RangerGeometry> rangers, const Pose2D& robot,
+                                    const CameraObservation* camera_seen) noexcept {
+  if (!usable(robot)) return;
+  const std::size_t n = std::min(ranges.size(), rangers.size());
+  const double rc = std::cos(robot.yaw_rad), rs = std::sin(robot.yaw_rad);
+  const std::int32_t rc14 = q14(rc), rs14 = q14(rs);
+  const auto robot_x = static_cast<std::int32_t>(std::lround(robot.x_mm));
+  const auto robot_y = static_cast<std::int32_t>(std::lround(robot.y_mm));
+  const std::int32_t cell = config_.cell_mm;
+  // Half thickness of the occupied arc: 3/4 cell, so every bearing in the cone crosses at
+  // least one cell centre on it.
+  const std::int64_t arc = std::max<std::int32_t>(1, cell * 3 / 4);
+  for (std::size_t i = 0; i < n; ++i) {
+    const hal::RangeReading& z = ranges[i];
+    const RangerGeometry& g = rangers[i];
+    bool echo = false;
+    std::int64_t range = g.max_mm;
+    if (z.status == hal::RangeStatus::kValid) {
+      if (z.range_mm < g.min_mm) continue;
+      if (z.range_mm <= g.max_mm) {
+        echo = true;
+        range = z.range_mm;
+      }
+    } else if (z.status != hal::RangeStatus::kNoEcho) {
+      continue;  // too close, fault, not yet: says nothing about the cone
+    }
+    const double sx = robot.x_mm + rc * g.x_mm - rs * g.y_mm;
+    const double sy = robot.y_mm + rs * g.x_mm + rc * g.y_mm;
+    const double yaw = robot.yaw_rad + g.yaw_rad;
+    const std::int32_t ux = q14(std::cos(yaw)), uy = q14(std::sin(yaw));
+    const std::int64_t tan_half_q16 = q16(std::tan(std::clamp(0.5 * g.beam_width_rad, 0.0, 1.4)));
+    const auto sxi = static_cast<std::int32_t>(std::lround(sx));
+    const auto syi = static_cast<std::int32_t>(std::lround(sy));
+    const std::int64_t reach = echo ? range + arc : range;
+    const std::int64_t free2 = echo ? (range - arc) * (range - arc) : range * range;
+    const std::int64_t hit_lo2 = echo ? free2 : 0;
+    const std::int64_t hit_hi2 = reach * reach;
+    const std::int32_t c0 = std::max<std::int32_t>(
+        origin_col_,
+        static_cast<std::int32_t>(std::floor((sx - static_cast<double>(reach)) / cell)));
+    const std::int32_t c1 = std::min<std::int32_t>(
+        origin_col_ + n_ - 1,
+        static_cast<std::int32_t>(std::floor((sx + static_cast<double>(reach)) / cell)));
+    const std::int32_t r0 = std::max<std::int32_t>(
+        origin_row_,
+        static_cast<std::int32_t>(std::floor((sy - static_cast<double>(reach)) / cell)));
+    const std::int32_t r1 = std::min<std::int32_t>(
+        origin_row_ + n_ - 1,
+        static_cast<std::int32_t>(std::floor((sy + static_cast<double>(reach)) / cell)));
+    for (std::int32_t wr = r0; wr <= r1; ++wr) {
+      std::int16_t* const row = cells_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
+      const std::int32_t cy = wr * cell + cell / 2;
+      const std::int64_t dy = cy - syi;
+      std::int32_t sc = wrap(c0);
+      for (std::int32_t wc = c0; wc <= c1; ++wc) {
+        std::int16_t& cell_value = row[sc];
+        if (++sc == n_) sc = 0;
+        const std::int32_t cx = wc * cell + cell / 2;
+        const std::int64_t dx = cx - sxi;
+        const std::int64_t along = dx * ux + dy * uy;  // Q14 mm
+        if (along <= 0) continue;
+        const std::int64_t across = -dx * uy + dy * ux;
+        if ((across < 0 ? -across : across) * 65536 > tan_half_q16 * along) continue;
+        const std::int64_t d2 = dx * dx + dy * dy;
+        std::int32_t delta = 0;
+        if (d2 < free2) {
+          delta = sonar_miss_q8_;  // free before the echo (or to max range without one)
+        } else if (echo && d2 >= hit_lo2 && d2 <= hit_hi2) {
+          delta = sonar_hit_q8_;  // the echo's arc
+        } else {
+          continue;
+        }
+        if (camera_seen != nullptr) {
+          const std::int64_t ex = cx - robot_x, ey = cy - robot_y;
+          const auto fx = static_cast<std::int32_t>((ex * rc14 + ey * rs14) >> 14);
+          const auto fy = static_cast<std::int32_t>((-ex * rs14 + ey * rc14) >> 14);
+          if (camera_seen->seen_at(fx, fy)) delta = delta * sonar_seen_weight_q8_ / 256;
+        }
+        cell_value = updated(cell_value, delta, max_q8_);
+      }
+    }
+  }
+}
+
+GridInfo OccupancyGrid::info() const noexcept {
+  return GridInfo{n_, n_, config_.cell_mm, static_cast<double>(origin_col_) * config_.cell_mm,
+                  static_cast<double>(origin_row_) * config_.cell_mm};
+}
+
+void OccupancyGrid::export_occupancy(std::span<std::int8_t> out,
+                                     GridInfo& info_out) const noexcept {
+  info_out = info();
+  const std::size_t need = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
+  if (out.size() < need) {
+    info_out.width = info_out.height = 0;
+    return;
+  }
+  std::int8_t* o = out.data();
+  for (std::int32_t r = 0; r < n_; ++r) {
+    const std::int16_t* const row =
+        cells_.data() + static_cast<std::ptrdiff_t>(wrap(origin_row_ + r)) * n_;
+    std::int32_t sc = wrap(origin_col_);
+    for (std::int32_t c = 0; c < n_; ++c) {
+      const std::int16_t l = row[sc];
+      if (++sc == n_) sc = 0;
+      *o++ =
+          l == kUnknown ? std::int8_t{-1} : percent_table_[static_cast<std::size_t>(l + max_q8_)];
+    }
+  }
+}
+
+bool OccupancyGrid::cell_of(double x_mm, double y_mm, std::int32_t& wx,
+                            std::int32_t& wy) const noexcept {
+  if (!std::isfinite(x_mm) || !std::isfinite(y_mm)) return false;
+  const double fx = std::floor(x_mm / config_.cell_mm), fy = std::floor(y_mm / config_.cell_mm);
+  if (fx < origin_col_ || fx >= static_cast<double>(origin_col_) + n_ || fy < origin_row_ ||
+      fy >= static_cast<double>(origin_row_) + n_) {
+    return false;
+  }
+  wx = static_cast<std::int32_t>(fx);
+  wy = static_cast<std::int32_t>(fy);
+  return true;
+}
+
+std::int16_t OccupancyGrid::log_odds_q8_at(double x_mm, double y_mm) const noexcept {
+  std::int32_t wx = 0, wy = 0;
+  if (!cell_of(x_mm, y_mm, wx, wy)) return kUnknown;
+  return cells_[static_cast<std::size_t>(wrap(wy) * n_ + wrap(wx))];
+}
+
+bool OccupancyGrid::occupied_at(double x_mm, double y_mm) const noexcept {
+  const std::int16_t l = log_odds_q8_at(x_mm, y_mm);
+  return l != kUnknown && l >= occupied_q8_;
+}
+
+}  // namespace ge::mapping

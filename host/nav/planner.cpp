@@ -1,0 +1,365 @@
+#include "host/nav/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "host/nav/joystick_goal.hpp"
+#include "host/nav/speed_governor.hpp"
+
+namespace ge::nav {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double wrap(double a) noexcept {
+  return std::remainder(a, 2 * kPi);
+}
+
+void require(bool ok, const char* field, double value, const char* what) {
+  if (!ok) {
+    throw std::invalid_argument(std::string("nav planner config: ") + field + " = " +
+                                std::to_string(value) + " is invalid: " + what);
+  }
+}
+
+const PlannerConfig& validated(const PlannerConfig& c) {
+  require(c.robot_length_mm > 0, "robot_length_mm", c.robot_length_mm, "must be > 0");
+  require(c.robot_width_mm > 0, "robot_width_mm", c.robot_width_mm, "must be > 0");
+  require(c.robot_radius_mm >= 0, "robot_radius_mm", c.robot_radius_mm,
+          "must be >= 0 (0: derived from length and width)");
+  require(c.track_width_mm > 0, "track_width_mm", c.track_width_mm, "must be > 0");
+  require(c.max_speed_mm_s > 0, "max_speed_mm_s", c.max_speed_mm_s, "must be > 0");
+  require(c.max_yaw_rate_rad_s > 0, "max_yaw_rate_rad_s", c.max_yaw_rate_rad_s, "must be > 0");
+  require(c.max_accel_mm_s2 > 0, "max_accel_mm_s2", c.max_accel_mm_s2, "must be > 0");
+  require(c.max_decel_mm_s2 > 0, "max_decel_mm_s2", c.max_decel_mm_s2, "must be > 0");
+  require(c.slip_left >= 0 && c.slip_left < 0.9, "slip_left", c.slip_left, "must be in [0, 0.9)");
+  require(c.slip_right >= 0 && c.slip_right < 0.9, "slip_right", c.slip_right,
+          "must be in [0, 0.9)");
+  require(c.goal_tolerance_mm > 0, "goal_tolerance_mm", c.goal_tolerance_mm, "must be > 0");
+  require(c.joystick_scale_mm > 0, "joystick_scale_mm", c.joystick_scale_mm, "must be > 0");
+  require(c.joystick_deadband >= 0 && c.joystick_deadband < 1, "joystick_deadband",
+          c.joystick_deadband, "must be in [0, 1)");
+  require(c.replan_period_ms > 0, "replan_period_ms", c.replan_period_ms, "must be > 0");
+  require(c.lookahead_mm >= c.cell_mm, "lookahead_mm", c.lookahead_mm, "must be >= cell_mm");
+  require(c.stale_perception_ms > 0, "stale_perception_ms", c.stale_perception_ms, "must be > 0");
+  require(c.latency_ms >= 0, "latency_ms", c.latency_ms, "must be >= 0");
+  require(c.stop_margin_mm >= 0, "stop_margin_mm", c.stop_margin_mm, "must be >= 0");
+  require(c.inflation_margin_mm >= 0, "inflation_margin_mm", c.inflation_margin_mm, "must be >= 0");
+  require(c.heading_gain > 0, "heading_gain", c.heading_gain, "must be > 0");
+  require(c.turn_in_place_rad > 0 && c.turn_in_place_rad <= kPi, "turn_in_place_rad",
+          c.turn_in_place_rad, "must be in (0, pi]");
+  return c;
+}
+
+double radius_of(const PlannerConfig& c) {
+  return c.robot_radius_mm > 0 ? c.robot_radius_mm
+                               : std::hypot(c.robot_length_mm, c.robot_width_mm) / 2;
+}
+
+InflationConfig inflation_of(const PlannerConfig& c) {
+  return {c.cell_mm, radius_of(c) + c.inflation_margin_mm, c.occupied_percent, c.max_map_cells};
+}
+
+AStarConfig astar_of(const PlannerConfig& c) {
+  return {c.max_map_cells, c.unknown_weight, 8};
+}
+
+ReactiveConfig reactive_of(const PlannerConfig& c) {
+  ReactiveConfig r;
+  r.sectors = c.sectors;
+  r.window_mm = c.window_mm;
+  r.robot_radius_mm = radius_of(c);
+  r.half_length_mm = c.robot_length_mm / 2;
+  r.half_width_mm = c.robot_width_mm / 2;
+  r.occupied_percent = c.occupied_percent;
+  r.block_distance_mm = c.block_distance_mm;
+  r.density_half_speed = c.density_half_speed;
+  r.ranger_max_age_ms = c.stale_perception_ms;
+  return r;
+}
+
+SlipEstimatorConfig slip_of(const PlannerConfig& c) {
+  SlipEstimatorConfig s;
+  s.track_width_mm = c.track_width_mm;
+  s.slip_left = c.slip_left;
+  s.slip_right = c.slip_right;
+  return s;
+}
+
+// Records the cycle's time when step() returns, on every return path.
+struct Stamp {
+  core::Nanos& last;
+  core::Nanos now;
+  ~Stamp() { last = now; }
+};
+
+bool finite(const Pose& p) noexcept {
+  return std::isfinite(p.x_mm) && std::isfinite(p.y_mm) && std::isfinite(p.yaw_rad);
+}
+
+double distance(const Pose& a, const Pose& b) noexcept {
+  return std::hypot(a.x_mm - b.x_mm, a.y_mm - b.y_mm);
+}
+
+}  // namespace
+
+Planner::Planner(const PlannerConfig& config)
+    : config_(validated(config)),
+      inflator_(inflation_of(config)),
+      astar_(astar_of(config)),
+      histogram_(reactive_of(config)),
+      slip_(slip_of(config)) {
+  path_cells_.assign(config.max_map_cells, Cell{});
+  path_.assign(config.max_map_cells, Pose{});
+}
+
+PlannerOutput Planner::stop(StopReason why) noexcept {
+  PlannerOutput out;
+  out.stop = why;
+  out.goal_reached = why == StopReason::kGoalReached;
+  out.goal = goal_;
+  out.path = {path_.data(), path_len_};
+  last_command_ = {};
+  last_forward_mm_s_ = 0;
+  steady_cycles_ = 0;
+  return out;
+}
+
+void Planner::update_slip(const PlannerInput& in) noexcept {
+  if (!config_.estimate_slip || !in.imu_yaw_rate_rad_s) return;
+  if (in.measured_tracks) {
+    slip_.update(*in.measured_tracks, *in.imu_yaw_rate_rad_s);
+  } else if (steady_cycles_ >= 3) {
+    // The tracks have had a few cycles to reach the command they were given.
+    slip_.update({static_cast<double>(last_command_.left_mm_s),
+                  static_cast<double>(last_command_.right_mm_s)},
+                 *in.imu_yaw_rate_rad_s);
+  }
+}
+
+bool Planner::line_of_sight(double x0, double y0, double x1, double y1) const noexcept {
+  const CostGrid& g = inflator_.grid();
+  const double len = std::hypot(x1 - x0, y1 - y0);
+  const double step = g.cell_mm / 3;
+  const auto n = static_cast<std::int32_t>(std::ceil(len / step));
+  bool leaving = true;  // still inside the inflated zone the robot stands in
+  for (std::int32_t i = 0; i <= n; ++i) {
+    const double t = n == 0 ? 0.0 : static_cast<double>(i) / n;
+    const Cell c = g.cell_of(x0 + t * (x1 - x0), y0 + t * (y1 - y0));
+    if (!g.inside(c)) {
+      leaving = false;
+      continue;
+    }
+    const std::uint8_t v = g.at(c);
+    if (v == kOccupied) return false;
+    if (v == kInflated) {
+      if (!leaving) return false;
+    } else {
+      leaving = false;
+    }
+  }
+  return true;
+}
+
+bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
+                     bool pull_back_goal) noexcept {
+  last_plan_ns_ = now_ns;
+  planned_goal_ = goal_;
+  ++replans_;
+  have_plan_ = false;
+  path_len_ = 0;
+  progress_ = 0;
+  plan_failed_ = true;
+  if (!inflator_.inflate(map)) {
+    plan_failure_ = StopReason::kBadMap;
+    return false;
+  }
+  const CostGrid& g = inflator_.grid();
+  if (pull_back_goal) {
+    // Joystick mode: a stick pushed toward an obstacle means "go as far as you can that way"
+    // (HMMR: the robot drives toward the goal avoiding obstacles), so a goal inside an
+    // inflated or occupied cell slides back along the ray to the robot to the first
+    // cell the robot may stand in.
+    const double dx = pose.x_mm - goal_->x_mm, dy = pose.y_mm - goal_->y_mm;
+    const double len = std::hypot(dx, dy);
+    const auto n = static_cast<std::int32_t>(std::ceil(len / (g.cell_mm / 2)));
+    for (std::int32_t i = 0; i < n; ++i) {
+      const double t = static_cast<double>(i) / n;
+      const Cell c = g.cell_of(goal_->x_mm + t * dx, goal_->y_mm + t * dy);
+      if (!g.inside(c) || (g.at(c) != kInflated && g.at(c) != kOccupied)) {
+        goal_->x_mm += t * dx;
+        goal_->y_mm += t * dy;
+        break;
+      }
+    }
+    planned_goal_ = goal_;
+  }
+  const PlanResult r = astar_.plan(g, g.cell_of(pose.x_mm, pose.y_mm),
+                                   g.cell_of(goal_->x_mm, goal_->y_mm), path_cells_);
+  switch (r.status) {
+    case PlanStatus::kFound: break;
+    case PlanStatus::kNoPath: plan_failure_ = StopReason::kNoPath; return false;
+    case PlanStatus::kStartBlocked: plan_failure_ = StopReason::kStartBlocked; return false;
+    case PlanStatus::kTooLarge: plan_failure_ = StopReason::kBadMap; return false;
+  }
+  for (std::size_t i = 0; i < r.length; ++i) {
+    path_[i] = {g.centre_x_mm(path_cells_[i].x), g.centre_y_mm(path_cells_[i].y), 0.0};
+  }
+  path_len_ = r.length;
+  have_plan_ = true;
+  plan_failed_ = false;
+  return true;
+}
+
+Pose Planner::lookahead_point(const Pose& pose) noexcept {
+  if (path_len_ == 0) return *goal_;
+  // Progress: the nearest path point a little ahead of the last one.
+  const auto window = static_cast<std::size_t>(2 * config_.lookahead_mm / config_.cell_mm) + 4;
+  const std::size_t end = std::min(path_len_, progress_ + window);
+  double best = distance(path_[progress_], pose);
+  for (std::size_t i = progress_ + 1; i < end; ++i) {
+    const double d = distance(path_[i], pose);
+    if (d < best) {
+      best = d;
+      progress_ = i;
+    }
+  }
+  // Line-of-sight shortcut: the furthest point within the look-ahead the robot sees.
+  Pose target = path_[progress_];
+  std::size_t reached = progress_;
+  for (std::size_t i = progress_ + 1; i < path_len_; ++i) {
+    if (distance(path_[i], pose) > config_.lookahead_mm) break;
+    if (line_of_sight(pose.x_mm, pose.y_mm, path_[i].x_mm, path_[i].y_mm)) {
+      target = path_[i];
+      reached = i;
+    }
+  }
+  const CostGrid& g = inflator_.grid();
+  const bool goal_inside = g.inside(g.cell_of(goal_->x_mm, goal_->y_mm));
+  if (reached + 1 == path_len_ && goal_inside && distance(*goal_, pose) <= config_.lookahead_mm &&
+      line_of_sight(pose.x_mm, pose.y_mm, goal_->x_mm, goal_->y_mm)) {
+    target = *goal_;
+  }
+  return target;
+}
+
+PlannerOutput Planner::step(const PlannerInput& in) noexcept {
+  const Stamp stamp(last_step_ns_, in.now_ns);
+  // 1. Safety supervisor.
+  if (!finite(in.pose)) return stop(StopReason::kPoseNotFinite);
+  update_slip(in);
+  if (in.motor_fault) return stop(StopReason::kMotorFault);
+  bool ranger_fault = false;
+  for (const hal::RangeReading& r : in.ranges) ranger_fault |= r.status == hal::RangeStatus::kFault;
+  if (in.sensor_fault || ranger_fault) return stop(StopReason::kSensorFault);
+  const bool joystick_mode = in.mode == ControlMode::kJoystick;
+  if (joystick_mode && !in.joystick_connected) {
+    goal_.reset();
+    last_joystick_.reset();
+    return stop(StopReason::kJoystickDisconnected);
+  }
+  if (in.map == nullptr) return stop(StopReason::kNoMap);
+  const core::Nanos age_ns = in.now_ns - in.map_stamp_ns;
+  if (static_cast<double>(age_ns) > config_.stale_perception_ms * 1e6) {
+    return stop(StopReason::kStalePerception);
+  }
+
+  // 2. Goal.
+  if (joystick_mode) {
+    if (!in.joystick || !std::isfinite((*in.joystick)[0]) || !std::isfinite((*in.joystick)[1])) {
+      goal_.reset();
+      last_joystick_.reset();
+      return stop(in.joystick ? StopReason::kJoystickDisconnected : StopReason::kJoystickReleased);
+    }
+    const std::array<double, 2> j = *in.joystick;
+    if (std::fabs(j[0]) <= config_.joystick_deadband &&
+        std::fabs(j[1]) <= config_.joystick_deadband) {
+      goal_.reset();
+      last_joystick_.reset();
+      return stop(StopReason::kJoystickReleased);
+    }
+    const bool moved = !last_joystick_ ||
+                       std::fabs(j[0] - (*last_joystick_)[0]) > config_.joystick_deadband / 2 ||
+                       std::fabs(j[1] - (*last_joystick_)[1]) > config_.joystick_deadband / 2;
+    const bool held_long =
+        static_cast<double>(in.now_ns - last_joystick_goal_ns_) >= config_.replan_period_ms * 1e6;
+    if (moved || held_long || !goal_) {
+      goal_ =
+          joystick_goal(in.pose, j[0], j[1], config_.joystick_scale_mm, config_.joystick_deadband);
+      last_joystick_ = j;
+      last_joystick_goal_ns_ = in.now_ns;
+    }
+  } else {
+    if (!in.goal || !finite(*in.goal)) {
+      goal_.reset();
+      return stop(StopReason::kNoGoal);
+    }
+    goal_ = in.goal;
+  }
+  const double goal_dist = distance(*goal_, in.pose);
+  if (goal_dist <= config_.goal_tolerance_mm) return stop(StopReason::kGoalReached);
+
+  // 3. Deliberative layer.
+  const bool goal_moved = !planned_goal_ || distance(*goal_, *planned_goal_) > config_.cell_mm;
+  const bool due = static_cast<double>(in.now_ns - last_plan_ns_) >= config_.replan_period_ms * 1e6;
+  if (goal_moved || due || (!have_plan_ && !plan_failed_)) {
+    (void)replan(*in.map, in.pose, in.now_ns, joystick_mode);
+  }
+  if (plan_failed_) return stop(plan_failure_);
+
+  // 4. Look-ahead; 5. reactive layer.
+  const Pose target = lookahead_point(in.pose);
+  const double bearing =
+      wrap(std::atan2(target.y_mm - in.pose.y_mm, target.x_mm - in.pose.x_mm) - in.pose.yaw_rad);
+  histogram_.build(in.map, in.pose, in.ranges, in.rangers, in.now_ns);
+  const ReactiveResult fused = histogram_.fuse(bearing);
+
+  // 6. Speed governor, heading control, eq. 11.
+  const double latency_s =
+      config_.latency_ms / 1e3 + static_cast<double>(std::max<core::Nanos>(age_ns, 0)) / 1e9;
+  const TrackParams tp{config_.track_width_mm, slip_.slip_left(), slip_.slip_right(),
+                       config_.max_speed_mm_s};
+  const double u =
+      in.measured_tracks ? tracks_to_body(*in.measured_tracks, tp).v_mm_s : last_forward_mm_s_;
+  const double v_stop = governed_speed(fused.free_ahead_mm, config_.max_decel_mm_s2, latency_s,
+                                       config_.stop_margin_mm, config_.max_speed_mm_s, u);
+  const double v_goal = std::sqrt(2.0 * config_.max_decel_mm_s2 * goal_dist);
+  double v = std::min({config_.max_speed_mm_s * fused.speed_factor, v_stop, v_goal});
+  // Speeding up follows the acceleration limit (braking is asked for at once).
+  const double dt_s =
+      static_cast<double>(std::max<core::Nanos>(in.now_ns - last_step_ns_, 0)) / 1e9;
+  v = std::min(v, std::max(u, last_forward_mm_s_) + config_.max_accel_mm_s2 * dt_s);
+  const double e = fused.heading_rad;
+  const double omega =
+      std::clamp(config_.heading_gain * e, -config_.max_yaw_rate_rad_s, config_.max_yaw_rate_rad_s);
+  if (fused.all_blocked || std::fabs(e) >= config_.turn_in_place_rad) {
+    v = 0;
+  } else {
+    v *= std::cos(std::fabs(e) / config_.turn_in_place_rad * kPi / 2);
+  }
+  last_forward_mm_s_ = v;
+  const TrackSpeeds t = body_to_tracks({v, omega}, tp);
+  const hal::MotorCommand cmd{static_cast<std::int32_t>(std::lround(t.left_mm_s)),
+                              static_cast<std::int32_t>(std::lround(t.right_mm_s))};
+  steady_cycles_ =
+      (cmd.left_mm_s == last_command_.left_mm_s && cmd.right_mm_s == last_command_.right_mm_s)
+          ? steady_cycles_ + 1
+          : 0;
+  last_command_ = cmd;
+
+  PlannerOutput out;
+  out.command = cmd;
+  out.stop = StopReason::kNone;
+  out.heading_rad = wrap(in.pose.yaw_rad + e);
+  out.speed_mm_s = v;
+  out.free_ahead_mm = fused.free_ahead_mm;
+  out.goal = goal_;
+  out.path = {path_.data(), path_len_};
+  return out;
+}
+
+}  // namespace ge::nav

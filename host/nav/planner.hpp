@@ -1,0 +1,150 @@
+#pragma once
+// The planner stage's facade: the app calls step() once per control cycle with the latest
+// map, pose, rangers, goal or joystick, and gets the motor command. Per cycle:
+//   1. safety supervisor (stop, reason named): pose not finite, motor or sensor fault,
+//      joystick disconnected (joystick mode), no map, stale perception;
+//   2. goal: the autonomous goal, or HMMR eq. 8 from the joystick (each new input moves the
+//      goal; released = stop);
+//   3. deliberative: A* on the map inflated by robot radius + margin (Maier et al. VI.C),
+//      every replan_period_ms and whenever the goal moves; no path = stop;
+//   4. look-ahead: the furthest path point within lookahead_mm that the straight segment
+//      reaches through free cells of the inflated grid (the line-of-sight shortcut; also
+//      HMMR's trajectory feasibility check against the floor map);
+//   5. reactive: polar histogram of the map and rangers fused with goal seeking (Lin et al.
+//      V.C), giving heading and speed;
+//   6. speed governor (stop within the free distance ahead given decel and latency), heading
+//      control (turn on the spot beyond turn_in_place_rad), HMMR eq. 11 with the slips
+//      estimated online from the IMU's yaw rate.
+// All buffers are sized at construction; step() does not allocate and does not throw.
+// Doubles are used for the scalar control law and geometry (a handful of operations per
+// cycle); the per-cell kernels (inflation, A*, histogram) are integer.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "hal/motor_controller.hpp"
+#include "hal/range_sensor.hpp"
+#include "host/core/clock.hpp"
+#include "host/nav/astar.hpp"
+#include "host/nav/inflation.hpp"
+#include "host/nav/nav_types.hpp"
+#include "host/nav/polar_histogram.hpp"
+#include "host/nav/stop_reason.hpp"
+#include "host/nav/track_kinematics.hpp"
+
+namespace ge::nav {
+
+enum class ControlMode : std::uint8_t { kAutonomous, kJoystick };
+
+struct PlannerConfig {
+  // Robot (robot file: base and limits).
+  double robot_length_mm = 400, robot_width_mm = 350;
+  double robot_radius_mm = 0;  // 0: half the footprint's diagonal (circumscribed)
+  double track_width_mm = 300;
+  double max_speed_mm_s = 500;
+  double max_yaw_rate_rad_s = 1.5;
+  double max_accel_mm_s2 = 1000, max_decel_mm_s2 = 2000;
+  double slip_left = 0, slip_right = 0;  // initial slips (HMMR eq. 11)
+  bool estimate_slip = true;
+  // Goals.
+  double goal_tolerance_mm = 150;
+  double joystick_scale_mm = 1500;  // HMMR eq. 8's s
+  double joystick_deadband = 0.05;
+  // Map and planning.
+  double cell_mm = 50;
+  std::size_t max_map_cells = 200 * 200;
+  std::int32_t occupied_percent = 90;
+  double inflation_margin_mm = 60;
+  std::uint32_t unknown_weight = 2;
+  double replan_period_ms = 500;
+  double lookahead_mm = 800;
+  // Safety and speed.
+  double stale_perception_ms = 500;
+  double latency_ms = 100;  // actuation latency; the map's age is added each cycle
+  double stop_margin_mm = 50;
+  // Reactive layer.
+  std::size_t sectors = 72;
+  double window_mm = 2000;
+  double block_distance_mm = 100;
+  double density_half_speed = 1e6;
+  // Heading control.
+  double heading_gain = 2.5;       // omega = gain * heading error
+  double turn_in_place_rad = 0.8;  // beyond this heading error, turn on the spot
+};
+
+struct PlannerInput {
+  const LocalMap* map = nullptr;
+  core::Nanos map_stamp_ns = 0;  // when the map's newest data was sensed
+  Pose pose;
+  std::span<const hal::RangeReading> ranges;
+  std::span<const RangerPlacement> rangers;  // rangers[i] places ranges[i]
+  ControlMode mode = ControlMode::kAutonomous;
+  std::optional<Pose> goal;                       // autonomous goal (world)
+  std::optional<std::array<double, 2>> joystick;  // (jx, jy) in [-1, 1], joystick mode
+  bool joystick_connected = true;
+  std::optional<double> imu_yaw_rate_rad_s;
+  std::optional<TrackSpeeds> measured_tracks;  // encoder speeds; none: the last command
+  bool sensor_fault = false, motor_fault = false;
+  core::Nanos now_ns = 0;
+};
+
+struct PlannerOutput {
+  hal::MotorCommand command;
+  StopReason stop = StopReason::kNone;
+  bool goal_reached = false;
+  double heading_rad = 0;  // world frame, the fused heading
+  double speed_mm_s = 0;   // the governed forward speed asked for
+  double free_ahead_mm = 0;
+  std::optional<Pose> goal;    // the goal in use
+  std::span<const Pose> path;  // view into the planner's path buffer (world), for drawing
+};
+
+class Planner {
+ public:
+  // Start-up: allocates; throws std::invalid_argument naming a bad config field.
+  explicit Planner(const PlannerConfig& config);
+
+  [[nodiscard]] PlannerOutput step(const PlannerInput& in) noexcept;
+
+  [[nodiscard]] const PlannerConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const SlipEstimator& slip() const noexcept { return slip_; }
+  [[nodiscard]] const PolarHistogram& histogram() const noexcept { return histogram_; }
+  [[nodiscard]] const CostGrid& inflated() const noexcept { return inflator_.grid(); }
+  [[nodiscard]] std::size_t replans() const noexcept { return replans_; }
+
+ private:
+  [[nodiscard]] PlannerOutput stop(StopReason why) noexcept;
+  [[nodiscard]] bool replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
+                            bool pull_back_goal) noexcept;
+  [[nodiscard]] bool line_of_sight(double x0, double y0, double x1, double y1) const noexcept;
+  [[nodiscard]] Pose lookahead_point(const Pose& pose) noexcept;
+  void update_slip(const PlannerInput& in) noexcept;
+
+  PlannerConfig config_;
+  Inflator inflator_;
+  AStar astar_;
+  PolarHistogram histogram_;
+  SlipEstimator slip_;
+  std::vector<Cell> path_cells_;
+  std::vector<Pose> path_;
+  std::size_t path_len_ = 0;
+  std::size_t progress_ = 0;  // index of the path point nearest the robot
+  bool have_plan_ = false;
+  bool plan_failed_ = false;
+  StopReason plan_failure_ = StopReason::kNoPath;
+  core::Nanos last_plan_ns_ = 0;
+  std::optional<Pose> goal_;
+  std::optional<Pose> planned_goal_;
+  std::optional<std::array<double, 2>> last_joystick_;
+  core::Nanos last_joystick_goal_ns_ = 0;
+  hal::MotorCommand last_command_;
+  core::Nanos last_step_ns_ = 0;
+  double last_forward_mm_s_ = 0;     // the forward speed last asked for
+  std::uint32_t steady_cycles_ = 0;  // cycles the command has been unchanged
+  std::size_t replans_ = 0;
+};
+
+}  // namespace ge::nav

@@ -1,0 +1,16 @@
+# Mapping kernels against double references (issue 5): the camera-cell lookup table, the
+# fixed-point log-odds grid (saturation, scrolling, sonar cones), the visual sonar, and no
+# allocation over 1000 steady-state frames.
+ge_unit_test(ge_mapping_tests camera_cells_test.cpp occupancy_grid_test.cpp
+             sonar_model_test.cpp visual_sonar_test.cpp mapping_alloc_test.cpp)
+target_link_libraries(ge_mapping_tests PRIVATE ge_mapping)
+
+# The map export files (host/app, OpenCV and the program's libraries): not in cross builds.
+if(TARGET ge_app)
+  ge_unit_test(ge_map_files_tests map_files_test.cpp)
+  target_link_libraries(ge_map_files_tests PRIVATE ge_app)
+endif()
+
+# The grid stage with its channels and rings (host/pipeline), as the pipeline runs it.
+ge_unit_test(ge_grid_stage_tests grid_stage_test.cpp)
+target_link_libraries(ge_grid_stage_tests PRIVATE ge_pipeline)

@@ -1,0 +1,84 @@
+// The ROS map_server export on a small grid: P5 header, rows flipped so the image's top is
+// the highest y, trinary grey levels, and the YAML keys map_server reads.
+
+#include "host/app/map_files.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace ge::app {
+namespace {
+
+// 3 x 2 cells; row 0 (lowest y): unknown, free (0), 24%; row 1: 50%, 90%, 100%.
+const std::vector<std::int8_t> kCells{-1, 0, 24, 50, 90, 100};
+const mapping::GridInfo kInfo{3, 2, 50, -1500.0, 250.0};
+
+TEST(RosMapPgm, IsAP5ImageWithTheHighestRowFirstAndTrinaryGreys) {
+  const std::vector<std::uint8_t> pgm = ros_map_pgm(kCells, kInfo);
+  const std::string text(pgm.begin(), pgm.end());
+  ASSERT_EQ(text.rfind("P5\n", 0), 0u);
+  const std::string dims = "\n3 2\n255\n";
+  const std::size_t at = text.find(dims);
+  ASSERT_NE(at, std::string::npos);
+  const std::vector<std::uint8_t> pixels(
+      pgm.begin() + static_cast<std::ptrdiff_t>(at + dims.size()), pgm.end());
+  // Top image row = grid row 1: 50% (neither) -> 205, 90% -> 0, 100% -> 0.
+  // Bottom image row = grid row 0: unknown -> 205, 0% -> 254, 24% -> 254.
+  EXPECT_EQ(pixels, (std::vector<std::uint8_t>{205, 0, 0, 205, 254, 254}));
+}
+
+TEST(RosMapYaml, NamesTheImageResolutionInMetresOriginAndThresholds) {
+  const std::string y = ros_map_yaml("map.pgm", kInfo);
+  EXPECT_NE(y.find("image: map.pgm\n"), std::string::npos);
+  EXPECT_NE(y.find("resolution: 0.05\n"), std::string::npos);
+  EXPECT_NE(y.find("origin: [-1.5, 0.25, 0.0]\n"), std::string::npos);
+  EXPECT_NE(y.find("negate: 0\n"), std::string::npos);
+  EXPECT_NE(y.find("occupied_thresh: 0.65\n"), std::string::npos);
+  EXPECT_NE(y.find("free_thresh: 0.196\n"), std::string::npos);
+  EXPECT_NE(y.find("mode: trinary\n"), std::string::npos);
+}
+
+// map_server's trinary reading: p = (255 - v) / 255 (negate 0); occupied above
+// occupied_thresh, free below free_thresh, else unknown. The three grey levels round-trip.
+TEST(RosMapYaml, TheGreyLevelsReadBackAsOccupiedFreeAndUnknown) {
+  auto read_back = [](int v) {
+    const double p = (255.0 - v) / 255.0;
+    return p > 0.65 ? 100 : p < 0.196 ? 0 : -1;
+  };
+  EXPECT_EQ(read_back(0), 100);
+  EXPECT_EQ(read_back(254), 0);
+  EXPECT_EQ(read_back(205), -1);
+}
+
+TEST(WriteRosMap, WritesBothFilesAndTheYamlNamesThePgmBesideIt) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ge_map_files_test";
+  std::filesystem::create_directories(dir);
+  const auto files = write_ros_map(dir / "grid", kCells, kInfo);
+  ASSERT_EQ(files.size(), 2u);
+  std::ifstream yaml(dir / "grid.yaml");
+  const std::string text((std::istreambuf_iterator<char>(yaml)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("image: grid.pgm\n"), std::string::npos);
+  EXPECT_EQ(std::filesystem::file_size(dir / "grid.pgm"), ros_map_pgm(kCells, kInfo).size());
+  MapPicture pic;
+  pic.robot = {-1400, 300, 0.3};
+  pic.has_camera = true;
+  pic.rangers = {{180, 60, 0, 0.26, 20, 4500}};
+  pic.ranges = {{800, hal::RangeStatus::kValid, 0}};
+  pic.caption = "test";
+  write_grid_png(dir / "grid.png", kCells, kInfo, pic);
+  EXPECT_GT(std::filesystem::file_size(dir / "grid.png"), 100u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(WriteRosMap, AnEmptyGridIsRefusedWithAMessage) {
+  EXPECT_THROW((void)ros_map_pgm({}, mapping::GridInfo{}), std::runtime_error);
+  EXPECT_THROW((void)write_ros_map("/nonexistent-folder/x", kCells, kInfo), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace ge::app

@@ -1,0 +1,201 @@
+// The fixed-point log-odds grid: the standard update against a double reference, saturation,
+// the ROS export convention, scrolling with odometry (drive and turn) and the camera update.
+
+#include "host/mapping/occupancy_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "host/mapping/camera_cells.hpp"
+#include "mapping_test_support.hpp"
+
+namespace ge::mapping {
+namespace {
+
+constexpr double kPi = 3.14159265358979;
+
+double logit(double p) {
+  return std::log(p / (1 - p));
+}
+
+TEST(LogOddsQ8, HitAndMissIncrementsAreTheLogitsOfTheSensorModelInQ8) {
+  const OccupancyGrid grid(GridConfig{});
+  EXPECT_EQ(grid.camera_hit_q8(), std::lround(logit(0.7) * 256));
+  EXPECT_EQ(grid.camera_miss_q8(), std::lround(logit(0.4) * 256));
+  EXPECT_EQ(grid.max_log_odds_q8(), std::lround(logit(0.99) * 256));
+  EXPECT_GE(grid.occupied_threshold_q8() / 256.0, logit(0.9));
+  EXPECT_LT((grid.occupied_threshold_q8() - 1) / 256.0, logit(0.9));
+}
+
+TEST(LogOddsQ8, UpdatesFollowTheDoubleReferenceWithinRoundingUntilTheyClamp) {
+  const OccupancyGrid grid(GridConfig{});
+  const double lmax = logit(0.99);
+  std::int16_t q = OccupancyGrid::kUnknown;
+  double ref = 0;
+  // A mixed sequence of hits and misses, as a flickering cell sees.
+  for (int i = 0; i < 200; ++i) {
+    const bool hit = (i * 7) % 5 < 3;
+    q = OccupancyGrid::updated(q, hit ? grid.camera_hit_q8() : grid.camera_miss_q8(),
+                               grid.max_log_odds_q8());
+    ref = std::clamp(ref + (hit ? logit(0.7) : logit(0.4)), -lmax, lmax);
+    // Each step rounds by at most half a Q8 unit; clamping resets the error.
+    EXPECT_NEAR(q / 256.0, ref, 0.5 / 256 * 30) << "step " << i;
+  }
+}
+
+TEST(LogOddsQ8, SaturatesAtTheClampBothWaysAndRecoversInABoundedNumberOfUpdates) {
+  const OccupancyGrid grid(GridConfig{});
+  std::int16_t q = 0;
+  for (int i = 0; i < 10000; ++i) q = OccupancyGrid::updated(q, 32767, grid.max_log_odds_q8());
+  EXPECT_EQ(q, grid.max_log_odds_q8());
+  int misses = 0;
+  while (q >= grid.occupied_threshold_q8()) {
+    q = OccupancyGrid::updated(q, grid.camera_miss_q8(), grid.max_log_odds_q8());
+    ++misses;
+  }
+  // From the clamp (logit 0.99 = 4.6) to below 90% (2.2) at 0.405 a miss: 6 misses.
+  EXPECT_EQ(misses, 6);
+  for (int i = 0; i < 10000; ++i) q = OccupancyGrid::updated(q, -32768, grid.max_log_odds_q8());
+  EXPECT_EQ(q, -grid.max_log_odds_q8());
+}
+
+TEST(OccupancyGrid, StartsUnknownAndExportsMinusOneInTheRosLayout) {
+  const OccupancyGrid grid(GridConfig{});
+  std::vector<std::int8_t> out(80 * 80, 7);
+  GridInfo info;
+  grid.export_occupancy(out, info);
+  EXPECT_EQ(info.width, 80);
+  EXPECT_EQ(info.height, 80);
+  EXPECT_EQ(info.cell_mm, 50);
+  for (std::int8_t v : out) EXPECT_EQ(v, -1);
+  std::vector<std::int8_t> small(10);
+  grid.export_occupancy(small, info);
+  EXPECT_EQ(info.width, 0) << "a buffer too small is refused";
+}
+
+// A sonar-free, camera-free way to set one cell: a zero-width cone along +x hitting it.
+void mark_occupied_ahead(OccupancyGrid& grid, const Pose2D& robot, std::uint32_t range_mm) {
+  const RangerGeometry ranger{0, 0, 0, 0.1, 20, 4500};
+  const hal::RangeReading z{range_mm, hal::RangeStatus::kValid, 0};
+  for (int i = 0; i < 10; ++i) grid.integrate_sonar({&z, 1}, {&ranger, 1}, robot, nullptr);
+}
+
+TEST(OccupancyGrid, ExportRowZeroIsTheLowestWorldYAndColumnZeroTheLowestX) {
+  OccupancyGrid grid(GridConfig{});
+  const Pose2D robot{1030, -480, kPi / 2};  // facing +y
+  grid.recentre(robot);
+  mark_occupied_ahead(grid, robot, 800);  // obstacle at world (1030, 320)
+  ASSERT_TRUE(grid.occupied_at(1030, 320));
+  std::vector<std::int8_t> out(80 * 80);
+  GridInfo info;
+  grid.export_occupancy(out, info);
+  const int col = static_cast<int>(std::floor((1030 - info.origin_x_mm) / 50));
+  const int row = static_cast<int>(std::floor((320 - info.origin_y_mm) / 50));
+  EXPECT_GE(out[static_cast<std::size_t>(row * 80 + col)], 90);
+  EXPECT_EQ(info.origin_x_mm, (std::floor(1030 / 50.0) - 40) * 50);
+  EXPECT_EQ(info.origin_y_mm, (std::floor(-480 / 50.0) - 40) * 50);
+  // The cells between the robot and the echo were cleared.
+  const int free_row = static_cast<int>(std::floor((-100 - info.origin_y_mm) / 50));
+  EXPECT_GE(out[static_cast<std::size_t>(free_row * 80 + col)], 0);
+  EXPECT_LT(out[static_cast<std::size_t>(free_row * 80 + col)], 50);
+}
+
+TEST(OccupancyGrid, ScrollingKeepsAStaticObstacleAtItsWorldPositionWhileDrivingAndTurning) {
+  OccupancyGrid grid(GridConfig{});
+  Pose2D robot{0, 0, 0};
+  grid.recentre(robot);
+  mark_occupied_ahead(grid, robot, 1500);  // obstacle at world (1500, 0)
+  const std::int16_t before = grid.log_odds_q8_at(1500, 0);
+  ASSERT_TRUE(grid.occupied_at(1500, 0));
+  // Drive a square-ish path: 1.2 m along x, turning, sideways in y, back; never seeing it.
+  for (int step = 0; step < 240; ++step) {
+    if (step < 60)
+      robot.x_mm += 20;
+    else if (step < 120)
+      robot.yaw_rad += kPi / 120;
+    else if (step < 180)
+      robot.y_mm -= 25;
+    else
+      robot.yaw_rad -= kPi / 60, robot.x_mm -= 10;
+    grid.recentre(robot);
+    ASSERT_TRUE(grid.occupied_at(1500, 0)) << "step " << step;
+    EXPECT_EQ(grid.log_odds_q8_at(1500, 0), before);
+    EXPECT_FALSE(grid.occupied_at(1500 - 200, 0));
+    EXPECT_FALSE(grid.occupied_at(1500, 0 + 100));
+  }
+}
+
+TEST(OccupancyGrid, CellsThatEnterTheWindowAreUnknownNotLeftOversOfTheCellsThatLeft) {
+  OccupancyGrid grid(GridConfig{});
+  Pose2D robot{0, 0, 0};
+  grid.recentre(robot);
+  mark_occupied_ahead(grid, robot, 1900);  // near the window's +x edge
+  ASSERT_TRUE(grid.occupied_at(1900, 0));
+  // Drive 1 m toward -x: the obstacle leaves the window; its storage is reused by the
+  // cells entering at -x, which must read unknown.
+  robot.x_mm = -1000;
+  grid.recentre(robot);
+  EXPECT_FALSE(grid.occupied_at(1900, 0));
+  std::vector<std::int8_t> out(80 * 80);
+  GridInfo info;
+  grid.export_occupancy(out, info);
+  for (std::int8_t v : out) EXPECT_LT(v, 50);
+  for (int col = 0; col < 20; ++col) EXPECT_EQ(out[static_cast<std::size_t>(40 * 80 + col)], -1);
+  // Far jumps clear everything.
+  robot.x_mm = 1e6;
+  grid.recentre(robot);
+  grid.export_occupancy(out, info);
+  for (std::int8_t v : out) EXPECT_EQ(v, -1);
+}
+
+// The camera path: a box's floor footprint drawn into the mask as obstacle, seen from
+// several poses while driving and turning; it lands at its world position.
+TEST(OccupancyGrid, CameraObservationsPlaceABoxAtItsWorldPositionFromEveryPose) {
+  const vision::CameraGeometry g = test::demo_camera();
+  const GridConfig cfg;
+  const CameraCellProjector projector(g, 320, 240, cfg);
+  CameraObservation obs = projector.make_observation();
+  OccupancyGrid grid(cfg);
+  const double bx0 = 1200, bx1 = 1500, by0 = -100, by1 = 200;  // world footprint
+  Pose2D robot{0, 0, 0};
+  for (int step = 0; step < 12; ++step) {
+    robot.x_mm = 40.0 * step;
+    robot.yaw_rad = 0.03 * step;  // turning left while driving
+    const double c = std::cos(robot.yaw_rad), s = std::sin(robot.yaw_rad);
+    const test::Mask m = test::draw_mask(g, 320, 240, [&](double x, double y) {
+      const double wx = robot.x_mm + c * x - s * y, wy = robot.y_mm + s * x + c * y;
+      return wx >= bx0 && wx < bx1 && wy >= by0 && wy < by1;
+    });
+    ASSERT_TRUE(projector.observe(m.view(), obs));
+    grid.recentre(robot);
+    grid.integrate_camera(obs, robot);
+  }
+  // Inside the footprint (a cell clear of its edges): occupied; well outside: free.
+  for (double x = 1250; x <= 1450; x += 50) {
+    for (double y = -50; y <= 150; y += 50) {
+      EXPECT_TRUE(grid.occupied_at(x + 25, y + 25)) << x << ", " << y;
+    }
+  }
+  for (double x : {700.0, 900.0}) EXPECT_LT(grid.log_odds_q8_at(x, 50), 0) << x;
+  EXPECT_LT(grid.log_odds_q8_at(1350, 500), 0);
+  EXPECT_EQ(grid.log_odds_q8_at(-500, 0), OccupancyGrid::kUnknown) << "behind the camera";
+}
+
+TEST(OccupancyGrid, ABadConfigIsRejectedWithTheKeyNamed) {
+  GridConfig c;
+  c.size_cells = 2;
+  EXPECT_THROW(OccupancyGrid{c}, std::invalid_argument);
+  c = GridConfig{};
+  c.occupied_probability = 0.995;  // above the clamp
+  try {
+    OccupancyGrid grid(c);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("clamp_probability"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ge::mapping

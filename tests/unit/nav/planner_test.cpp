@@ -1,0 +1,245 @@
+// The planner facade: every stop condition, the joystick mode, no allocation per cycle.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "host/nav/planner.hpp"
+#include "tests/support/alloc_guard.hpp"
+
+namespace ge::nav {
+namespace {
+
+constexpr core::Nanos kMs = core::kNanosPerMilli;
+
+// 6 m x 6 m, 50 mm cells, free; origin at (-3000, -3000).
+struct Fixture : ::testing::Test {
+  std::vector<std::int8_t> cells = std::vector<std::int8_t>(120 * 120, 0);
+  LocalMap map{cells, 120, 120, 50, -3000, -3000};
+  PlannerConfig config = [] {
+    PlannerConfig c;
+    c.max_map_cells = 120 * 120;
+    return c;
+  }();
+  Planner planner{config};
+  PlannerInput in = [this] {
+    PlannerInput i;
+    i.map = &map;
+    i.map_stamp_ns = 1000 * kMs;
+    i.now_ns = 1000 * kMs;
+    i.goal = Pose{2000, 0, 0};
+    return i;
+  }();
+  void box(double x0, double y0, double x1, double y1) {
+    for (int y = 0; y < 120; ++y) {
+      for (int x = 0; x < 120; ++x) {
+        const double cx = -3000 + (x + 0.5) * 50, cy = -3000 + (y + 0.5) * 50;
+        if (cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1)
+          cells[static_cast<std::size_t>(y * 120 + x)] = 100;
+      }
+    }
+  }
+};
+
+void expect_stopped(const PlannerOutput& out, StopReason why) {
+  EXPECT_EQ(out.stop, why) << "got " << to_string(out.stop) << ", want " << to_string(why);
+  EXPECT_EQ(out.command.left_mm_s, 0);
+  EXPECT_EQ(out.command.right_mm_s, 0);
+}
+
+using PlannerTest = Fixture;
+
+TEST_F(PlannerTest, DrivesTowardAFreeGoal) {
+  const PlannerOutput out = planner.step(in);
+  EXPECT_EQ(out.stop, StopReason::kNone);
+  EXPECT_GT(out.command.left_mm_s, 0);
+  EXPECT_GT(out.command.right_mm_s, 0);
+  EXPECT_GT(out.path.size(), 30u);
+  EXPECT_NEAR(out.path.back().x_mm, 2025, 1e-9);
+}
+
+TEST_F(PlannerTest, StopsWhenPoseIsNotFinite) {
+  in.pose.yaw_rad = std::numeric_limits<double>::quiet_NaN();
+  expect_stopped(planner.step(in), StopReason::kPoseNotFinite);
+}
+
+TEST_F(PlannerTest, StopsOnMotorFault) {
+  in.motor_fault = true;
+  expect_stopped(planner.step(in), StopReason::kMotorFault);
+}
+
+TEST_F(PlannerTest, StopsOnSensorFaultFlagOrAFaultyRanger) {
+  in.sensor_fault = true;
+  expect_stopped(planner.step(in), StopReason::kSensorFault);
+  in.sensor_fault = false;
+  const std::vector<hal::RangeReading> r{{0, hal::RangeStatus::kFault, in.now_ns}};
+  const std::vector<RangerPlacement> p{{}};
+  in.ranges = r;
+  in.rangers = p;
+  expect_stopped(planner.step(in), StopReason::kSensorFault);
+}
+
+TEST_F(PlannerTest, StopsWhenPerceptionIsStaleOrAbsent) {
+  in.now_ns = in.map_stamp_ns + 501 * kMs;
+  expect_stopped(planner.step(in), StopReason::kStalePerception);
+  in.now_ns = in.map_stamp_ns + 499 * kMs;
+  EXPECT_EQ(planner.step(in).stop, StopReason::kNone);
+  in.map = nullptr;
+  expect_stopped(planner.step(in), StopReason::kNoMap);
+}
+
+TEST_F(PlannerTest, StopsWithoutAGoalAndAtTheGoal) {
+  in.goal.reset();
+  expect_stopped(planner.step(in), StopReason::kNoGoal);
+  in.goal = Pose{100, 50, 0};
+  const PlannerOutput out = planner.step(in);
+  expect_stopped(out, StopReason::kGoalReached);
+  EXPECT_TRUE(out.goal_reached);
+}
+
+TEST_F(PlannerTest, StopsAndSaysSoWhenThereIsNoPath) {
+  box(1500, -3000, 1600, 3000);  // a wall across the room
+  expect_stopped(planner.step(in), StopReason::kNoPath);
+}
+
+TEST_F(PlannerTest, StopsOnAMapOfTheWrongCellSize) {
+  map.cell_mm = 100;
+  map.width = 60;
+  map.height = 60;
+  map.cells = {cells.data(), 3600};
+  expect_stopped(planner.step(in), StopReason::kBadMap);
+}
+
+TEST_F(PlannerTest, JoystickModeStopsWhenDisconnectedOrReleased) {
+  in.mode = ControlMode::kJoystick;
+  in.joystick = std::array<double, 2>{1.0, 0.0};
+  EXPECT_EQ(planner.step(in).stop, StopReason::kNone);
+  in.joystick_connected = false;
+  expect_stopped(planner.step(in), StopReason::kJoystickDisconnected);
+  in.joystick_connected = true;
+  in.joystick = std::array<double, 2>{0.0, 0.0};
+  expect_stopped(planner.step(in), StopReason::kJoystickReleased);
+  // Released is the dead band, however small the last change was.
+  in.joystick = std::array<double, 2>{0.06, 0.0};  // 90 mm ahead: within the goal tolerance
+  EXPECT_EQ(planner.step(in).stop, StopReason::kGoalReached);
+  in.joystick = std::array<double, 2>{0.04, 0.0};
+  expect_stopped(planner.step(in), StopReason::kJoystickReleased);
+  // A disconnected joystick does not matter in autonomous mode.
+  in.mode = ControlMode::kAutonomous;
+  in.joystick_connected = false;
+  EXPECT_EQ(planner.step(in).stop, StopReason::kNone);
+}
+
+TEST_F(PlannerTest, EachJoystickInputMovesTheGoalByEq8) {
+  in.mode = ControlMode::kJoystick;
+  in.pose = {500, 200, 0.5};
+  in.joystick = std::array<double, 2>{0.8, 0.0};
+  PlannerOutput out = planner.step(in);
+  ASSERT_TRUE(out.goal.has_value());
+  EXPECT_NEAR(out.goal->x_mm, 500 + 1200 * std::cos(0.5), 1e-6);
+  EXPECT_NEAR(out.goal->y_mm, 200 + 1200 * std::sin(0.5), 1e-6);
+  in.joystick = std::array<double, 2>{0.0, -0.5};  // to the right of the robot
+  in.now_ns += 50 * kMs;
+  out = planner.step(in);
+  EXPECT_NEAR(out.goal->x_mm, 500 + 750 * std::sin(0.5), 1e-6);
+  EXPECT_NEAR(out.goal->y_mm, 200 - 750 * std::cos(0.5), 1e-6);
+  EXPECT_GT(out.command.left_mm_s, out.command.right_mm_s);  // turning right
+}
+
+TEST_F(PlannerTest, GovernorSlowsForAnObstacleAheadAndForAnOlderMap) {
+  config.max_speed_mm_s = 1000;
+  config.max_decel_mm_s2 = 300;
+  in.goal = Pose{2500, 0, 0};
+  const double open = Planner(config).step(in).speed_mm_s;
+  box(1500, -100, 1600, 100);  // straight ahead, 1.5 m away
+  const double fresh = Planner(config).step(in).speed_mm_s;
+  PlannerInput old = in;
+  old.now_ns = in.map_stamp_ns + 400 * kMs;  // the same map, 400 ms old: more latency
+  const double aged = Planner(config).step(old).speed_mm_s;
+  EXPECT_GT(fresh, 0.0);
+  EXPECT_LT(fresh, open);
+  EXPECT_LT(aged, fresh);
+}
+
+TEST_F(PlannerTest, JoystickTowardAWallSlidesTheGoalBackInsteadOfNoPath) {
+  box(1300, -3000, 1700, 3000);  // a thick wall 1.3 m ahead, across the room
+  in.mode = ControlMode::kJoystick;
+  in.joystick = std::array<double, 2>{1.0, 0.0};  // goal 1.5 m ahead: inside the wall
+  const PlannerOutput out = planner.step(in);
+  EXPECT_EQ(out.stop, StopReason::kNone);
+  ASSERT_TRUE(out.goal.has_value());
+  // In front of the wall, clear of its inflation (robot radius 266 + margin 60).
+  const CostGrid& g = planner.inflated();
+  EXPECT_EQ(g.at(g.cell_of(out.goal->x_mm, out.goal->y_mm)), kFree);
+  EXPECT_LT(out.goal->x_mm, 1300 - 266 - 60 + 50);  // within a cell of the inflated edge
+  EXPECT_GT(out.goal->x_mm, 1300 - 266 - 60 - 50);
+  // Autonomous mode keeps "no path" for the same goal: it is the caller's goal, not a stick.
+  Planner autonomous(config);
+  in.mode = ControlMode::kAutonomous;
+  in.goal = Pose{1500, 0, 0};
+  expect_stopped(autonomous.step(in), StopReason::kNoPath);
+}
+
+TEST_F(PlannerTest, RangerEchoNotInTheMapStopsTheRobotShortOfIt) {
+  const std::vector<RangerPlacement> rangers{{200, 0, 0, 4500, 0.26}};
+  const std::vector<hal::RangeReading> ranges{{150, hal::RangeStatus::kValid, in.now_ns}};
+  in.rangers = rangers;
+  in.ranges = ranges;  // something 350 mm ahead of the centre the camera missed (glass)
+  const PlannerOutput out = planner.step(in);
+  EXPECT_EQ(out.stop, StopReason::kNone);
+  EXPECT_LT(out.free_ahead_mm, 150);
+  // No forward speed: it cannot stop within what is left after the margin and latency.
+  EXPECT_LT(out.speed_mm_s, 150.0);
+  EXPECT_LE(out.command.left_mm_s + out.command.right_mm_s, 300);
+}
+
+TEST(StopReason, EveryReasonHasItsOwnName) {
+  std::set<std::string> names;
+  for (int r = 0; r <= static_cast<int>(StopReason::kNoPath); ++r) {
+    names.insert(to_string(static_cast<StopReason>(r)));
+  }
+  EXPECT_EQ(names.size(), static_cast<std::size_t>(StopReason::kNoPath) + 1);
+  EXPECT_EQ(names.count("unknown"), 0u);
+}
+
+TEST(PlannerConfigTest, BadConfigNamesTheField) {
+  PlannerConfig c;
+  c.max_decel_mm_s2 = 0;
+  try {
+    Planner p(c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_decel_mm_s2"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(PlannerTest, StepsWithoutAllocating) {
+  box(800, -300, 1100, 300);
+  const std::vector<RangerPlacement> rangers{{200, 0, 0, 4500, 0.26}};
+  std::vector<hal::RangeReading> ranges{{1500, hal::RangeStatus::kValid, 0}};
+  in.rangers = rangers;
+  in.imu_yaw_rate_rad_s = 0.01;
+  (void)planner.step(in);
+  test::expect_no_allocations(
+      [&] {
+        for (int k = 0; k < 300; ++k) {
+          in.now_ns += 50 * kMs;
+          in.map_stamp_ns = in.now_ns;
+          ranges[0].stamp_ns = in.now_ns;
+          in.ranges = ranges;
+          in.pose.x_mm += 5;
+          in.mode = k % 100 < 50 ? ControlMode::kAutonomous : ControlMode::kJoystick;
+          in.joystick = std::array<double, 2>{0.5, 0.01 * (k % 7)};
+          (void)planner.step(in);
+        }
+      },
+      "Planner::step");
+  EXPECT_GT(planner.replans(), 10u);
+}
+
+}  // namespace
+}  // namespace ge::nav
