@@ -75,6 +75,16 @@ struct FloorHistogram {
   }
 };
 
+// floor(n / d) without a division per value: inv = floor(2^shift / d), computed once for
+// many n. The estimate (n * inv) >> shift is low by less than 1 + n / 2^shift, and the
+// correction steps make it exact, provided n * inv fits 64 bits (the caller's bound).
+[[nodiscard]] constexpr std::uint32_t reciprocal_div(std::uint64_t n, std::uint64_t d,
+                                                     std::uint64_t inv, int shift) noexcept {
+  std::uint64_t q = (n * inv) >> shift;
+  while ((q + 1) * d <= n) ++q;
+  return static_cast<std::uint32_t>(q);
+}
+
 // Adds every pixel whose seed weight is non-zero, weighted by it (HMMR eq. 4: the expected
 // floor appearance is the confidence-weighted mean over the image). step > 1 samples every
 // step-th pixel of every step-th row, for large regions whose distribution is all we need.
@@ -107,6 +117,7 @@ class FloorModel {
   [[nodiscard]] std::uint8_t luma_score(int bin) const noexcept { return luma_score_[bin]; }
   // min(chroma score, luma score) of a (Y, U, V) cell (cell_index()), the per-pixel table.
   [[nodiscard]] std::uint8_t score(int cell) const noexcept { return cell_score_[cell]; }
+  [[nodiscard]] const std::uint8_t* cell_scores() const noexcept { return cell_score_.data(); }
   [[nodiscard]] const std::array<std::uint32_t, kChromaBins>& chroma_q16() const noexcept {
     return chroma_q16_;
   }
@@ -126,7 +137,8 @@ class FloorModel {
 
 // Gittoes & Green III.D, the rule: a pixel is floor when its chroma score and its luma score
 // both reach params.score_threshold; its confidence is the smaller of the two scores. Writes mask
-// (255 floor, 0 not) and confidence (0..255). A model that is not valid marks nothing.
+// (255 floor, 0 not) and confidence (0..255), which must not overlap. A model that is not
+// valid marks nothing.
 void classify_floor(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
                     const FloorModel& model, const FloorModelParams& params, const PlaneView& mask,
                     const PlaneView& confidence) noexcept;

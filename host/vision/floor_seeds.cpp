@@ -83,17 +83,54 @@ void seed_below_line(const PlaneView& weight, const BaseLine& line, std::int32_t
   }
 }
 
+namespace {
+
+// floor(a / b) for b > 0.
+constexpr std::int64_t floor_div(std::int64_t a, std::int64_t b) noexcept {
+  const std::int64_t q = a / b;
+  return q * b > a ? q - 1 : q;
+}
+
+}  // namespace
+
 void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
                       std::int32_t margin_px) noexcept {
-  const double ax = band.line.a.x_q4 / 16.0, ay = band.line.a.y_q4 / 16.0;
-  const double bx = band.line.b.x_q4 / 16.0, by = band.line.b.y_q4 / 16.0;
-  const double slope = std::abs(bx - ax) < 1e-9 ? 0.0 : (by - ay) / (bx - ax);
-  const int x0 = std::max(0, static_cast<int>(std::floor(band.x0_q4 / 16.0)));
-  const int x1 = std::min(mask.width - 1, static_cast<int>(std::ceil(band.x1_q4 / 16.0)));
+  // The line's row at column x in Q4 units: y(x) = ay + (16 x - ax) dy / dx (Q4 points, so
+  // 16 x is column x in Q4). Its pixel row floor(y / 16) = floor(num(x) / den) with
+  // num(x) = ay dx + (16 x - ax) dy and den = 16 dx, made exact in integers by stepping the
+  // quotient and remainder of num / den from one column to the next (a DDA: no division
+  // per column). A vertical line (dx = 0) counts as level through a.
+  std::int64_t dx = band.line.b.x_q4 - band.line.a.x_q4;
+  std::int64_t dy = band.line.b.y_q4 - band.line.a.y_q4;
+  if (dx < 0) {
+    dx = -dx;
+    dy = -dy;
+  }
+  if (dx == 0) {
+    dx = 1;
+    dy = 0;
+  }
+  const std::int64_t den = 16 * dx;
+  const int x0 = std::max(0, band.x0_q4 >> 4);                     // floor(x0 / 16)
+  const int x1 = std::min(mask.width - 1, -((-band.x1_q4) >> 4));  // ceil(x1 / 16)
+  if (x0 > x1) return;
+  const std::int64_t num0 = static_cast<std::int64_t>(band.line.a.y_q4) * dx +
+                            (16 * static_cast<std::int64_t>(x0) - band.line.a.x_q4) * dy;
+  std::int64_t q = floor_div(num0, den);
+  std::int64_t rem = num0 - q * den;  // in [0, den)
+  const std::int64_t step = 16 * dy;  // num(x + 1) - num(x)
+  const std::int64_t step_q = floor_div(step, den);
+  const std::int64_t step_r = step - step_q * den;  // in [0, den)
   for (int x = x0; x <= x1; ++x) {
-    const double line_y = ay + (x - ax) * slope;
-    const int rows = std::clamp(static_cast<int>(std::floor(line_y)) - margin_px, 0, mask.height);
+    const std::int64_t rows64 = std::clamp<std::int64_t>(q - margin_px, 0, mask.height);
+    const int rows = static_cast<int>(rows64);
     for (int y = 0; y < rows; ++y) mask.row(y)[x] = 0;
+    q += step_q;
+    rem += step_r;
+    if (rem >= den) {
+      rem -= den;
+      ++q;
+    }
   }
 }
 

@@ -3,8 +3,25 @@
 #include <algorithm>
 
 #include "host/vision/morphology.hpp"
+#include "host/vision/simd_dispatch.hpp"
 
 namespace ge::vision {
+
+namespace {
+
+// Pixels with a value >= t, in per-row sums the compiler vectorises.
+GE_VECTOR_CLONES std::uint32_t count_at_least(const ConstPlaneView& p, std::uint8_t t) noexcept {
+  std::uint32_t n = 0;
+  for (int row = 0; row < p.height; ++row) {
+    const std::uint8_t* s = p.row(row);
+    std::uint32_t c = 0;
+    for (int x = 0; x < p.width; ++x) c += s[x] >= t ? 1U : 0U;
+    n += c;
+  }
+  return n;
+}
+
+}  // namespace
 
 FloorSegmenter::FloorSegmenter(int width, int height, const SegmenterParams& params)
     : width_(width),
@@ -75,20 +92,13 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   }
 
   // 5. Clean-up, then the floor connected to the seeds.
-  if (params_.morph_radius > 0) {
-    morph_open(raw, view(scratch_), params_.morph_radius);
-    morph_close(raw, view(scratch_), params_.morph_radius);
-  }
+  if (params_.morph_radius > 0) morph_open_close(raw, view(scratch_), params_.morph_radius);
   // The rangers' echoes overrule appearance above the obstacle's base (sensor fusion in the
   // spirit of HMMR III: the sonar finds what the camera cannot tell from the floor).
   if (in.obstacle_band) clear_above_band(raw, *in.obstacle_band, params_.band_margin_px);
   result.floor_pixels =
       filler_.keep_connected(view(raw_), view(seeds_), params_.connect_min_seed, mask);
-  for (int row = 0; row < height_; ++row) {
-    const std::uint8_t* s = seeds_.data() + static_cast<std::size_t>(row) * width_;
-    result.seed_pixels += static_cast<std::uint32_t>(std::count_if(
-        s, s + width_, [&](std::uint8_t w) { return w >= params_.connect_min_seed; }));
-  }
+  result.seed_pixels = count_at_least(view(seeds_), params_.connect_min_seed);
 
   // The final floor is the recall term of the next frame (eq. 5's F_p). A distribution of
   // tens of thousands of pixels: every other pixel of every other row is plenty.

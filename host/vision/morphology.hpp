@@ -21,4 +21,7 @@ inline void morph_close(const PlaneView& mask, const PlaneView& scratch, int r) 
   erode(mask, scratch, r);
 }
 
+// morph_open then morph_close, the same result in three passes instead of four.
+void morph_open_close(const PlaneView& mask, const PlaneView& scratch, int r) noexcept;
+
 }  // namespace ge::vision

@@ -164,6 +164,62 @@ TEST(ClassifyFloor, MatchesTheRuleOnEveryPixel) {
     }
 }
 
+TEST(ReciprocalDiv, EqualsIntegerDivisionOverTheModelsRanges) {
+  // Exact, no tolerance: normalise_q16 (n = counts << 16 with counts <= total, shift 47) and
+  // scores_q8 (n = s * 255 + peak / 2 with s <= peak, shift 40), including the edges where
+  // counts == total and d is a power of two.
+  std::mt19937_64 rng(21);
+  for (int i = 0; i < 20000; ++i) {
+    const std::uint64_t d = 1 + rng() % (i % 2 == 0 ? 4000000 : 0xFFFFFFFFull);
+    const std::uint64_t c = i % 7 == 0 ? d : rng() % (d + 1);
+    const std::uint64_t n = c << 16;
+    ASSERT_EQ(reciprocal_div(n, d, (std::uint64_t{1} << 47) / d, 47), n / d) << n << " / " << d;
+    const std::uint64_t peak = 1 + rng() % 0xFFFFFFFFull;
+    const std::uint64_t s = i % 5 == 0 ? peak : rng() % (peak + 1);
+    const std::uint64_t m = s * 255 + peak / 2;
+    ASSERT_EQ(reciprocal_div(m, peak, (std::uint64_t{1} << 40) / peak, 40), m / peak);
+  }
+  for (int k = 0; k < 32; ++k) {
+    const std::uint64_t d = std::uint64_t{1} << k;
+    ASSERT_EQ(reciprocal_div(d << 16, d, (std::uint64_t{1} << 47) / d, 47), 65536u);
+  }
+}
+
+TEST(FloorHistogram, AccumulateMatchesADirectSumOverTheWeights) {
+  // Exact: the copies and the skipping of zero-weight blocks must not change any bin.
+  std::mt19937 rng(22);
+  for (const int w : {1, 7, 64, 129, 300}) {
+    for (const int step : {1, 2, 3}) {
+      const int h = 9;
+      Plane y(w, h), u(w, h), v(w, h), wt(w, h);
+      for (auto* pl : {&y, &u, &v})
+        for (auto& b : pl->px) b = static_cast<std::uint8_t>(rng());
+      // Sparse weights with whole zero stretches, and a dense uniform patch.
+      for (int yy = 0; yy < h; ++yy)
+        for (int x = 0; x < w; ++x)
+          if (rng() % 5 == 0 || (yy > 5 && x < w / 3))
+            wt.at(x, yy) = static_cast<std::uint8_t>(rng());
+      FloorHistogram got;
+      got.chroma[3] = 11;  // accumulate adds to what is there
+      got.total = 11;
+      accumulate_floor_histogram(y.cview(), u.cview(), v.cview(), wt.cview(), got, step);
+      FloorHistogram ref;
+      ref.chroma[3] = 11;
+      ref.total = 11;
+      for (int yy = 0; yy < h; yy += step)
+        for (int x = 0; x < w; x += step) {
+          const std::uint32_t k = wt.at(x, yy);
+          ref.chroma[chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy))] += k;
+          ref.luma[luma_bin(y.at(x, yy))] += k;
+          ref.total += k;
+        }
+      ASSERT_EQ(got.chroma, ref.chroma) << w << " step " << step;
+      ASSERT_EQ(got.luma, ref.luma) << w << " step " << step;
+      ASSERT_EQ(got.total, ref.total) << w << " step " << step;
+    }
+  }
+}
+
 // ---- seeds -------------------------------------------------------------------------------
 
 TEST(SeedBelowLine, FollowsEquationTwoWithinFourSteps) {
@@ -242,6 +298,33 @@ TEST_P(MorphologyVsBruteForce, ErodeAndDilateAreExact) {
 
 INSTANTIATE_TEST_SUITE_P(Radii, MorphologyVsBruteForce, ::testing::Values(1, 2, 3));
 
+TEST(Morphology, ErodeAndDilateAreExactOnEveryShapeAndLayout) {
+  // Exact against brute force on contiguous planes (one loop over bands of 16 rows) of
+  // heights around the band size, on tiny ones, and on a padded plane (row by row).
+  std::mt19937 rng(25);
+  for (const auto& [w, h] :
+       {std::pair{1, 1}, {2, 3}, {5, 1}, {7, 16}, {9, 17}, {33, 31}, {40, 50}}) {
+    for (int r = 1; r <= 3; ++r) {
+      Plane m(w, h), scratch(w, h);
+      for (auto& b : m.px) b = (rng() % 3 == 0) ? 0 : 255;
+      Plane e = m, d = m;
+      erode(e.view(), scratch.view(), r);
+      dilate(d.view(), scratch.view(), r);
+      ASSERT_EQ(e.px, brute(m, r, false).px) << w << "x" << h << " r " << r;
+      ASSERT_EQ(d.px, brute(m, r, true).px) << w << "x" << h << " r " << r;
+    }
+  }
+  // Padded: a 20 x 19 view with stride 24 inside a larger buffer.
+  Plane big(24, 19), scratch(24, 19), in(20, 19);
+  for (int y = 0; y < 19; ++y)
+    for (int x = 0; x < 20; ++x) in.at(x, y) = big.at(x, y) = (rng() % 3 == 0) ? 0 : 255;
+  const PlaneView view{big.px.data(), 20, 19, 24}, sview{scratch.px.data(), 20, 19, 24};
+  erode(view, sview, 1);
+  const Plane ref = brute(in, 1, false);
+  for (int y = 0; y < 19; ++y)
+    for (int x = 0; x < 20; ++x) ASSERT_EQ(big.at(x, y), ref.at(x, y)) << x << "," << y;
+}
+
 TEST(Morphology, OpeningRemovesSpecksAndClosingFillsHoles) {
   Plane m(20, 20, 0), scratch(20, 20);
   for (int y = 5; y < 15; ++y)
@@ -253,6 +336,23 @@ TEST(Morphology, OpeningRemovesSpecksAndClosingFillsHoles) {
   EXPECT_EQ(m.at(1, 1), 0);
   EXPECT_EQ(m.at(10, 10), 255);
   EXPECT_EQ(m.at(5, 5), 255);
+}
+
+TEST(Morphology, OpenCloseInThreePassesEqualsOpeningThenClosing) {
+  // Exact: erode r, dilate 2r, erode r is the same as erode, dilate, dilate, erode, also at
+  // the borders and on images narrower or lower than the element.
+  std::mt19937 rng(23);
+  for (const auto& [w, h] : {std::pair{1, 1}, {3, 2}, {2, 9}, {37, 23}, {64, 5}}) {
+    for (int r = 1; r <= 3; ++r) {
+      Plane m(w, h), scratch(w, h);
+      for (auto& b : m.px) b = (rng() % 3 == 0) ? 0 : 255;
+      Plane four = m;
+      morph_open(four.view(), scratch.view(), r);
+      morph_close(four.view(), scratch.view(), r);
+      morph_open_close(m.view(), scratch.view(), r);
+      ASSERT_EQ(m.px, four.px) << w << "x" << h << " r " << r;
+    }
+  }
 }
 
 // ---- region filling vs BFS ---------------------------------------------------------------
@@ -500,6 +600,56 @@ TEST(ObstacleBand, ClearsOnlyAboveTheLineWithinItsColumns) {
   EXPECT_EQ(m.at(15, 25), 255);  // below the line
   EXPECT_EQ(m.at(5, 0), 255);    // outside the band's columns
   EXPECT_EQ(m.at(25, 0), 255);
+}
+
+// The former double-precision column rule, the float reference of clear_above_band.
+void clear_above_band_ref(Plane& m, const ObstacleBand& band, int margin_px) {
+  const double ax = band.line.a.x_q4 / 16.0, ay = band.line.a.y_q4 / 16.0;
+  const double bx = band.line.b.x_q4 / 16.0, by = band.line.b.y_q4 / 16.0;
+  const double slope = std::abs(bx - ax) < 1e-9 ? 0.0 : (by - ay) / (bx - ax);
+  const int x0 = std::max(0, static_cast<int>(std::floor(band.x0_q4 / 16.0)));
+  const int x1 = std::min(m.w - 1, static_cast<int>(std::ceil(band.x1_q4 / 16.0)));
+  for (int x = x0; x <= x1; ++x) {
+    const double line_y = ay + (x - ax) * slope;
+    const int rows = std::clamp(static_cast<int>(std::floor(line_y)) - margin_px, 0, m.h);
+    for (int y = 0; y < rows; ++y) m.at(x, y) = 0;
+  }
+}
+
+TEST(ObstacleBand, FixedPointRowsMatchTheFloatReference) {
+  // Tolerance: the integer rule is exact; the double reference may round a line row that is
+  // an exact integer (or within 1e-9 of one) to the row above, so there its column may
+  // differ by one row. Everywhere else the masks are equal.
+  std::mt19937 rng(24);
+  const int w = 90, h = 70;
+  for (int trial = 0; trial < 300; ++trial) {
+    auto coord = [&](int lo, int hi) { return lo + static_cast<int>(rng() % (hi - lo)); };
+    ObstacleBand band{
+        {{coord(-400, 1800), coord(-300, 1400)}, {coord(-400, 1800), coord(-300, 1400)}},
+        coord(-200, 1500),
+        0};
+    band.x1_q4 = band.x0_q4 + coord(0, 1200);
+    if (trial % 10 == 0) band.line.b.x_q4 = band.line.a.x_q4;  // vertical: level through a
+    if (trial % 10 == 1) band.line.b.y_q4 = band.line.a.y_q4;  // level
+    const int margin = coord(0, 4);
+    Plane got(w, h, 255), ref(w, h, 255);
+    clear_above_band(got.view(), band, margin);
+    clear_above_band_ref(ref, band, margin);
+    const double ax = band.line.a.x_q4 / 16.0, ay = band.line.a.y_q4 / 16.0;
+    const double dx = (band.line.b.x_q4 - band.line.a.x_q4) / 16.0;
+    const double slope =
+        std::abs(dx) < 1e-9 ? 0.0 : (band.line.b.y_q4 - band.line.a.y_q4) / 16.0 / dx;
+    for (int x = 0; x < w; ++x) {
+      int rows_got = 0, rows_ref = 0;
+      while (rows_got < h && got.at(x, rows_got) == 0) ++rows_got;
+      while (rows_ref < h && ref.at(x, rows_ref) == 0) ++rows_ref;
+      const double line_y = ay + (x - ax) * slope;
+      const bool on_a_row = std::abs(line_y - std::round(line_y)) < 1e-9;
+      ASSERT_LE(std::abs(rows_got - rows_ref), on_a_row ? 1 : 0)
+          << "trial " << trial << " column " << x << " line row " << line_y;
+      for (int y = rows_got; y < h; ++y) ASSERT_EQ(got.at(x, y), 255);
+    }
+  }
 }
 
 TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
