@@ -27,6 +27,7 @@
 #include "hal/sim/sim_world.hpp"
 #include "hal/sim/world_file.hpp"
 #include "host/app/commands.hpp"
+#include "host/app/distance_trials.hpp"
 #include "host/app/drivers.hpp"
 #include "host/app/map_files.hpp"
 #include "host/app/perception_pipeline.hpp"
@@ -70,7 +71,8 @@ struct SimArgs {
   std::uint32_t ground_points = 16;
   bool quiet = false;
   bool no_navigation = false;
-  double trial_seconds = 60.0;
+  bool no_distance = false;
+  double trial_seconds = 30.0;
 };
 
 // Lets one pipeline (its pool, stages and statistics) run over many trials, each with its
@@ -541,8 +543,11 @@ class DeadReckoning {
     double yaw = std::remainder(pose_.yaw_rad + dth_odo, 2 * kPi);
     if (imu && imu->attitude_valid) {
       const double imu_yaw = imu->yaw_mrad / 1000.0;
-      if (!imu_yaw0_) imu_yaw0_ = imu_yaw;
-      yaw = std::remainder(start_yaw_ + imu_yaw - *imu_yaw0_, 2 * kPi);
+      if (!have_imu_yaw0_) {
+        imu_yaw0_ = imu_yaw;
+        have_imu_yaw0_ = true;
+      }
+      yaw = std::remainder(start_yaw_ + imu_yaw - imu_yaw0_, 2 * kPi);
     }
     const double ground = ds * (1.0 - 0.5 * (slip_left + slip_right));
     const double mid = pose_.yaw_rad + std::remainder(yaw - pose_.yaw_rad, 2 * kPi) / 2;
@@ -556,7 +561,8 @@ class DeadReckoning {
   nav::Pose pose_;
   sim::OdometryPose last_odo_;
   double start_yaw_;
-  std::optional<double> imu_yaw0_;
+  double imu_yaw0_ = 0.0;       // the IMU's yaw at the first sample (a plain pair, not an
+  bool have_imu_yaw0_ = false;  // optional: GCC 12 -O3 warns maybe-uninitialized on it)
 };
 
 // The scripted stick at time t_s: (0, 0) after the script's end.
@@ -845,7 +851,8 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   if (trajectory) {
     write_trajectory(sim_world, trail, nr, (fs::path(s.out) / "trajectory.png").string());
     r.images.push_back("trajectory.png");
-    if (s.pipeline->has_grid() && have_map) {
+    if (s.pipeline->has_grid() &&
+        (s.pipeline->grid_channel().read(*grid_read, grid_cursor) || have_map)) {
       write_map_report(s, grid_read->value, ranges, r);
     }
   }
@@ -963,7 +970,7 @@ const char* driving_note(const std::vector<TrialResult>& trials) {
 
 void write_metrics(const Session& s, const std::string& world_name, std::uint64_t seed,
                    const std::vector<TrialResult>& trials, bool trial_mode, double wall_s,
-                   const std::string& path) {
+                   const std::string& distance, const std::string& path) {
   std::ostringstream j;
   j.precision(8);
   SegmentationScore all;
@@ -1029,6 +1036,7 @@ void write_metrics(const Session& s, const std::string& world_name, std::uint64_
     }
     j << "  },\n";
   }
+  if (!distance.empty()) j << "  \"distance\": " << distance << ",\n";
   j << "  \"timing\": {";
   bool first = true;
   for (const core::Stage* st : s.pipeline->runner().stages()) {
@@ -1168,7 +1176,21 @@ int run_sim(const SimArgs& a) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string metrics = (fs::path(a.out) / "metrics.json").string();
-  write_metrics(s, world_name, seed, results, a.trials > 0, wall_s, metrics);
+  // Lin et al. Table I on this robot: distance by projection and ray tracing (issue 5).
+  std::string distance;
+  if (!a.no_distance && s.pipeline->has_grid()) {
+    if (!a.quiet) std::fprintf(stderr, "groundeye sim: distance trials (a box 1.6 to 6 m ahead)\n");
+    const DistanceReport dr = run_distance_trials(s.config, seed);
+    distance = distance_json(dr);
+    if (!a.quiet) {
+      std::fprintf(stderr,
+                   "groundeye sim: distance: median relative error %.2f%% within %.0f m (%zu "
+                   "boxes)\n",
+                   dr.median_relative_error_within * 100.0, dr.within_mm / 1000.0,
+                   dr.trials_within);
+    }
+  }
+  write_metrics(s, world_name, seed, results, a.trials > 0, wall_s, distance, metrics);
 
   std::uint64_t frames = 0, collisions = 0, nav_runs = 0, nav_reached = 0;
   SegmentationScore seg;
@@ -1248,6 +1270,9 @@ Command add_sim_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-navigation", args->no_navigation,
                 "Trials: score the segmentation views only, without the drive to a goal.");
+  cmd->add_flag("--no-distance", args->no_distance,
+                "Skip the distance trials (a box 1.6 to 6 m ahead, Lin et al. Table I) that\n"
+                "fill metrics.json's \"distance\".");
   cmd->add_option("--trial-seconds", args->trial_seconds,
                   "Trials: simulated time the planner gets to reach each goal.")
       ->check(CLI::Range(1.0, 3600.0))

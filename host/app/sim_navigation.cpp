@@ -20,6 +20,11 @@ nav::PlannerConfig planner_config(const RobotConfig& c) {
   nav::PlannerConfig p;
   p.robot_length_mm = c.base.length_mm;
   p.robot_width_mm = c.base.width_mm;
+  // Obstacles are inflated by half the base's width (its inscribed radius) plus the margin:
+  // with the circumscribed radius every stray false-obstacle cell grows a disc wider than
+  // the robot and the local map closes up. The reactive layer and the governor keep the
+  // footprint's corners off obstacles while it turns.
+  p.robot_radius_mm = c.base.width_mm / 2.0;
   p.track_width_mm = c.base.track_width_mm;
   p.max_speed_mm_s = c.motors.limits.max_speed_mm_s;
   p.max_accel_mm_s2 = c.motors.limits.max_accel_mm_s2;

@@ -23,6 +23,11 @@ struct GridConfig {
   // unknown (at 320 x 240, 300 mm high, 20 degrees down, a 50 mm cell at 3 m holds about two
   // pixels, so 2 keeps cells out to the trusted range while one stray pixel never decides).
   std::int32_t min_cell_pixels = 2;
+  // Occlusion (camera cells): in each image column, obstacle pixels from the obstacle's base
+  // upward count as obstacle only while their flat-floor projection lies within this far
+  // beyond the base; the column above is unseen. 100 mm (two default cells) keeps the cell
+  // just behind the base wholly inside the band, so a base is marked however it falls.
+  std::int32_t occlusion_band_mm = 100;
   // Log-odds increments (Maier et al. VI.C, the standard occupancy update) as probabilities
   // of the inverse sensor models: camera cell seen occupied / free, sonar echo arc / cone.
   double camera_hit_probability = 0.7;

@@ -66,15 +66,15 @@ set_tests_properties(Cli.EvalScoresTheLabelledImages Cli.EvalNamesAMaskOfTheWron
                      PROPERTIES FIXTURES_REQUIRED "label_images;label_masks")
 
 # groundeye sim (issue 3).
-ge_cli_test(SimHelpExplainsItsOptions 0 "scripted path.*--world.*--trials.*--seed.*--out" sim --help)
+ge_cli_test(SimHelpExplainsItsOptions 0 "goal.*joystick.*--world.*--trials.*--seed.*--out.*--no-distance" sim --help)
 ge_cli_test(SimRunsTheDefaultWorldAndSaysWhereTheResultsAre 0
-            "groundeye sim: default, seed 1: 20 frames .* collisions.*cli-out/sim"
+            "groundeye sim: default, seed 1: 20 frames .* collisions.*cli-out/sim.*distance: median relative error [0-9.]+% within 5 m"
             sim --frames 20 --out ${GE_CLI_OUT}/sim)
 ge_cli_test(SimRunsAScenarioWorld 0 "outdoor-stones, seed 18: 5 frames"
             sim --world ${CMAKE_SOURCE_DIR}/hal/sim/worlds/outdoor-stones.yaml --frames 5 -q
-            --out ${GE_CLI_OUT}/sim-outdoor)
-ge_cli_test(SimTrialsRunRandomWorlds 0 "random x2 trials, seed 3: 20 frames"
-            sim --trials 2 --seed 3 -q --out ${GE_CLI_OUT}/sim-trials)
+            --no-distance --out ${GE_CLI_OUT}/sim-outdoor)
+ge_cli_test(SimTrialsRunRandomWorlds 0 "random x2 trials, seed 3: 20 frames.*goals reached [0-9]+/[0-9]+"
+            sim --trials 2 --seed 3 --trial-seconds 2 --no-distance -q --out ${GE_CLI_OUT}/sim-trials)
 ge_cli_test(SimBadWorldFileIsNamed 2 "bad_world\\.yaml:4:[0-9]+: obstacles\\[0\\]\\.height_mm: -5 is not allowed"
             sim --world ${CMAKE_SOURCE_DIR}/tests/sim/data/bad_world.yaml)
 ge_cli_test(SimTrialsExcludeAWorld 2 "excludes"

@@ -3,7 +3,7 @@
 # pose) is identical for the first two and different for the third.
 #   cmake -DGROUNDEYE=<exe> -DOUT=<dir> -P same_digest.cmake
 function(run_sim dir seed result)
-  execute_process(COMMAND ${GROUNDEYE} sim --frames 12 --overlays 0 --seed ${seed} -q --out ${dir}
+  execute_process(COMMAND ${GROUNDEYE} sim --frames 12 --overlays 0 --seed ${seed} --no-distance -q --out ${dir}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "groundeye sim failed (${rc}):\n${out}${err}")

@@ -34,6 +34,18 @@ class AllocationScope {
   AllocationCounts start_;
 };
 
+// How many steady-state frames a hot-path allocation test runs: the stated count in the
+// plain builds (the dev tier proves "zero allocations over 1000 frames"), a tenth of it
+// under a sanitizer, whose tiers look for memory errors and races, not for a count, and
+// run these loops 5-20x slower.
+[[nodiscard]] constexpr int steady_state_frames(int frames) noexcept {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  return frames / 10 > 0 ? frames / 10 : 1;
+#else
+  return frames;
+#endif
+}
+
 // True when malloc/calloc/realloc/free are counted too (not under a sanitizer).
 [[nodiscard]] bool malloc_family_counted() noexcept;
 

@@ -524,7 +524,7 @@ TEST(FloorSegmenter, SteadyStateFramesMakeNoAllocation) {
   seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
   ge::test::expect_no_allocations(
       [&] {
-        for (int i = 0; i < 1000; ++i)
+        for (int i = 0; i < ge::test::steady_state_frames(1000); ++i)
           seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
       },
       "FloorSegmenter::segment over 1000 frames");

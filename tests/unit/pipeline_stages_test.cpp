@@ -80,7 +80,7 @@ TEST(PipelineStages, SteadyStateFramesMakeNoAllocation) {
   for (int i = 0; i < 10; ++i) rig.one_frame();  // warm-up
   ge::test::expect_no_allocations(
       [&] {
-        for (int i = 0; i < 1000; ++i) rig.one_frame();
+        for (int i = 0; i < ge::test::steady_state_frames(1000); ++i) rig.one_frame();
       },
       "capture + preprocess + sink over 1000 frames");
   EXPECT_EQ(rig.sink.frames(), 1010u);

@@ -86,7 +86,7 @@ TEST(SegmentStage, SteadyStateFramesMakeNoAllocation) {
   for (int i = 0; i < 5; ++i) rig.frame();
   ge::test::expect_no_allocations(
       [&] {
-        for (int i = 0; i < 1000; ++i) rig.frame();
+        for (int i = 0; i < ge::test::steady_state_frames(1000); ++i) rig.frame();
       },
       "capture + preprocess + segment over 1000 frames");
 }

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include "host/mapping/floor_backprojection.hpp"
 #include "mapping_test_support.hpp"
@@ -132,6 +134,7 @@ TEST(CameraCellProjector, ObstacleFractionIsTheShareOfObstaclePixels) {
   const vision::CameraGeometry g = demo_camera();
   const CameraCellProjector p(g, 320, 240, GridConfig{});
   // Obstacle on the floor strip 1000 <= x < 1025: half of each 50 mm cell at x 1000..1050.
+  // The strip lies within the occlusion band (100 mm) of its near edge, so all of it counts.
   const test::Mask m =
       draw_mask(g, 320, 240, [](double x, double) { return x >= 1000 && x < 1025; });
   CameraObservation o = p.make_observation();
@@ -147,6 +150,144 @@ TEST(CameraCellProjector, ObstacleFractionIsTheShareOfObstaclePixels) {
     ++checked;
   }
   EXPECT_GT(checked, 5);
+}
+
+// Which cells have every pixel centre satisfying pred(x, y), by the projector's runs.
+std::vector<bool> cells_whose_pixels_all(const CameraCellProjector& p,
+                                         const std::function<bool(int, int)>& pred) {
+  std::vector<bool> all(p.cell_pixels().size(), true);
+  for (const CameraCellProjector::Run& run : p.runs()) {
+    for (int x = run.x0; x < run.x0 + run.length; ++x) {
+      if (!pred(x, run.y)) all[run.cell] = false;
+    }
+  }
+  return all;
+}
+
+// The image row where the floor 1000 mm ahead lies, and a wall standing there: columns
+// 100..199 are obstacle from that row up to the top of the image.
+struct WallScene {
+  static constexpr int kX0 = 100, kX1 = 200;
+  vision::CameraGeometry g = demo_camera();
+  int base_row = 0;
+  test::Mask mask;
+  WallScene() {
+    base_row = static_cast<int>(std::lround(vision::project_floor_point(g, 1000, 0)->y));
+    mask = draw_mask(g, 320, 240, [](double, double) { return false; });
+    for (int y = 0; y <= base_row; ++y) {
+      for (int x = kX0; x < kX1; ++x) mask.data[static_cast<std::size_t>(y * 320 + x)] = 0;
+    }
+  }
+};
+
+TEST(CameraCellProjector, TheOcclusionBandReachesOcclusionBandMmBeyondTheBase) {
+  const WallScene w;
+  const GridConfig cfg;
+  const CameraCellProjector p(w.g, 320, 240, cfg);
+  const int top = p.band_top_row(w.base_row);
+  ASSERT_LT(top, w.base_row);
+  const double base_mm = pixel_to_floor(w.g, w.g.cx, w.base_row)->x_mm;
+  EXPECT_LE(pixel_to_floor(w.g, w.g.cx, top)->x_mm, base_mm + cfg.occlusion_band_mm);
+  EXPECT_GT(pixel_to_floor(w.g, w.g.cx, top - 1)->x_mm, base_mm + cfg.occlusion_band_mm);
+}
+
+TEST(CameraCellProjector, AWallMarksItsBaseOccupiedAndLeavesTheCellsBehindItUnknown) {
+  const WallScene w;
+  const CameraCellProjector p(w.g, 320, 240, GridConfig{});
+  CameraObservation o = p.make_observation();
+  ASSERT_TRUE(p.observe(w.mask.view(), o));
+  const int top = p.band_top_row(w.base_row);
+  for (int x = WallScene::kX0; x < WallScene::kX1; ++x) {
+    EXPECT_EQ(o.first_visible_row[static_cast<std::size_t>(x)], top) << "column " << x;
+  }
+  // The base: the cells the wall's foot stands in, straight ahead at 1000..1100 mm.
+  const std::int32_t col = (1000 - p.x0_mm()) / 50, row = (0 - p.y0_mm()) / 50;
+  for (std::int32_t c = col; c < col + 2; ++c) {
+    for (std::int32_t r = row - 1; r <= row; ++r) {
+      EXPECT_GT(o.at(c, r), 64) << "base cell " << c << ", " << r << " is occupied";
+      EXPECT_NE(o.at(c, r), CameraObservation::kUnknown);
+    }
+  }
+  // Behind the wall: every pixel above the band, in the wall's columns.
+  const std::vector<bool> behind = cells_whose_pixels_all(
+      p, [&](int x, int y) { return x >= WallScene::kX0 && x < WallScene::kX1 && y < top; });
+  // In front: every pixel below the base, in the wall's columns.
+  const std::vector<bool> in_front = cells_whose_pixels_all(
+      p, [&](int x, int y) { return x >= WallScene::kX0 && x < WallScene::kX1 && y > w.base_row; });
+  int unknown = 0, free = 0;
+  for (std::size_t c = 0; c < behind.size(); ++c) {
+    if (behind[c]) {
+      EXPECT_EQ(o.fraction_q8[c], CameraObservation::kUnknown) << "cell " << c;
+      EXPECT_EQ(o.visible_pixels[c], 0) << "cell " << c;
+      ++unknown;
+    }
+    if (in_front[c] && p.cell_pixels()[c] >= 2) {
+      EXPECT_EQ(o.fraction_q8[c], 0) << "cell " << c;
+      ++free;
+    }
+  }
+  EXPECT_GT(unknown, 50);
+  EXPECT_GT(free, 30);
+}
+
+TEST(CameraCellProjector, ColumnsWithoutAnObstacleReadAsIfThereWereNoWall) {
+  const WallScene w;
+  const CameraCellProjector p(w.g, 320, 240, GridConfig{});
+  CameraObservation wall = p.make_observation(), open = p.make_observation();
+  ASSERT_TRUE(p.observe(w.mask.view(), wall));
+  const test::Mask floor = draw_mask(w.g, 320, 240, [](double, double) { return false; });
+  ASSERT_TRUE(p.observe(floor.view(), open));
+  const std::vector<bool> clear = cells_whose_pixels_all(
+      p, [](int x, int) { return x < WallScene::kX0 - 1 || x > WallScene::kX1; });
+  int compared = 0;
+  for (std::size_t c = 0; c < clear.size(); ++c) {
+    if (!clear[c]) continue;
+    EXPECT_EQ(wall.fraction_q8[c], open.fraction_q8[c]) << "cell " << c;
+    EXPECT_EQ(wall.visible_pixels[c], p.cell_pixels()[c]) << "cell " << c;
+    ++compared;
+  }
+  EXPECT_GT(compared, 500);
+}
+
+TEST(CameraCellProjector, ASingleObstaclePixelDoesNotOccludeItsColumn) {
+  const vision::CameraGeometry g = demo_camera();
+  const CameraCellProjector p(g, 320, 240, GridConfig{});
+  test::Mask m = draw_mask(g, 320, 240, [](double, double) { return false; });
+  constexpr int kX = 150, kY = 150;  // about 1 m ahead
+  m.data[static_cast<std::size_t>(kY * 320 + kX)] = 0;
+  CameraObservation o = p.make_observation();
+  ASSERT_TRUE(p.observe(m.view(), o));
+  EXPECT_EQ(o.first_visible_row[kX], 0);
+  for (std::size_t c = 0; c < o.visible_pixels.size(); ++c) {
+    EXPECT_EQ(o.visible_pixels[c], p.cell_pixels()[c]) << "cell " << c;
+  }
+  std::size_t obstacles = 0;
+  for (std::uint16_t n : o.obstacle_pixels) obstacles += n;
+  EXPECT_EQ(obstacles, 1u) << "the pixel itself still counts as obstacle";
+}
+
+TEST(CameraCellProjector, TwoStackedObstaclePixelsAreABase) {
+  const vision::CameraGeometry g = demo_camera();
+  const CameraCellProjector p(g, 320, 240, GridConfig{});
+  test::Mask m = draw_mask(g, 320, 240, [](double, double) { return false; });
+  constexpr int kX = 150, kY = 150;
+  m.data[static_cast<std::size_t>(kY * 320 + kX)] = 0;
+  m.data[static_cast<std::size_t>((kY - 1) * 320 + kX)] = 0;
+  CameraObservation o = p.make_observation();
+  ASSERT_TRUE(p.observe(m.view(), o));
+  EXPECT_EQ(o.first_visible_row[kX], p.band_top_row(kY));
+  EXPECT_EQ(o.first_visible_row[kX + 1], 0);
+}
+
+TEST(CameraCellProjector, ANegativeOcclusionBandIsRejectedAtStartUp) {
+  GridConfig cfg;
+  cfg.occlusion_band_mm = -1;
+  try {
+    const CameraCellProjector p(demo_camera(), 320, 240, cfg);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("occlusion_band_mm"), std::string::npos);
+  }
 }
 
 TEST(CameraCellProjector, AMaskOfAnotherSizeIsRefusedAndLeavesEverythingUnknown) {

@@ -35,7 +35,7 @@ TEST(MappingHotPath, ThousandFramesOfProjectionGridSonarAndExportAllocateNothing
   std::uint64_t occupied = 0;
   ge::test::expect_no_allocations(
       [&] {
-        for (int i = 0; i < 1000; ++i) {
+        for (int i = 0; i < ge::test::steady_state_frames(1000); ++i) {
           robot.x_mm = 3.0 * i;
           robot.yaw_rad = 0.001 * i;
           grid.recentre(robot);

@@ -154,7 +154,10 @@ TEST(OccupancyGrid, CellsThatEnterTheWindowAreUnknownNotLeftOversOfTheCellsThatL
 // several poses while driving and turning; it lands at its world position.
 TEST(OccupancyGrid, CameraObservationsPlaceABoxAtItsWorldPositionFromEveryPose) {
   const vision::CameraGeometry g = test::demo_camera();
-  const GridConfig cfg;
+  // The box is drawn as a flat 300 mm footprint on the floor (no face rising above its
+  // base), so the whole footprint must count, not just the occlusion band behind its base.
+  GridConfig cfg;
+  cfg.occlusion_band_mm = 400;
   const CameraCellProjector projector(g, 320, 240, cfg);
   CameraObservation obs = projector.make_observation();
   OccupancyGrid grid(cfg);
