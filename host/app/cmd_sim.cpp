@@ -34,6 +34,7 @@
 #include "host/app/robot_config.hpp"
 #include "host/app/sim_navigation.hpp"
 #include "host/core/clock.hpp"
+#include "host/mapping/world_map.hpp"
 #include "host/nav/planner.hpp"
 #include "host/pipeline/grid_stage.hpp"
 #include "host/pipeline/seed_lane.hpp"
@@ -636,6 +637,20 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
     }
   }
   DeadReckoning dead_reckoning(sim_world);
+  // A world map for the whole run (the local grid covers only the robot's surroundings):
+  // the room's extent plus 2 m, at twice the local cell, fed from the local grid every few
+  // frames before its cells scroll out (mapping/world_map.hpp). Report runs only.
+  std::optional<mapping::WorldMap> world_map;
+  if (trajectory && s.pipeline->has_grid()) {
+    const TrueMap extent = true_map(sim_world, 500.0);
+    mapping::WorldMapConfig wc;
+    wc.cell_mm = 2 * static_cast<std::int32_t>(s.config.grid.cell_mm);
+    wc.origin_x_mm = extent.origin_x_mm - 1000.0;
+    wc.origin_y_mm = extent.origin_y_mm - 1000.0;
+    wc.width_cells = static_cast<std::int32_t>((extent.width * 500.0 + 2000.0) / wc.cell_mm) + 1;
+    wc.height_cells = static_cast<std::int32_t>((extent.height * 500.0 + 2000.0) / wc.cell_mm) + 1;
+    world_map.emplace(wc, s.pipeline->grid()->grid());
+  }
   auto grid_read = std::make_unique<core::LatestValue<pipeline::GridSnapshot>::Read>();
   std::uint64_t grid_cursor = 0;
   bool have_map = false;
@@ -696,6 +711,7 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
       s.pipeline->range_channel().publish(rs);
     }
     if (s.pipeline->step_once()) {
+      if (world_map && i % 5 == 0) world_map->merge(s.pipeline->grid()->grid());
       const pipeline::FrameRecord* f = s.pipeline->last_frame();
       const sim::GroundTruth* t = camera->truth(f->info.sequence);
       ++r.frames;
@@ -854,6 +870,31 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
     if (s.pipeline->has_grid() &&
         (s.pipeline->grid_channel().read(*grid_read, grid_cursor) || have_map)) {
       write_map_report(s, grid_read->value, ranges, r);
+    }
+    if (world_map) {
+      world_map->merge(s.pipeline->grid()->grid());
+      const mapping::GridInfo wi = world_map->info();
+      std::vector<std::int8_t> cells(static_cast<std::size_t>(wi.width) *
+                                     static_cast<std::size_t>(wi.height));
+      mapping::GridInfo info;
+      world_map->export_occupancy(cells, info);
+      const int occupied_percent =
+          static_cast<int>(std::lround(s.config.grid.occupied_probability * 100.0));
+      for (const fs::path& p :
+           write_ros_map(fs::path(s.out) / "world_map", cells, info,
+                         MapFileOptions{.occupied_percent = occupied_percent})) {
+        r.images.push_back(p.filename().string());
+      }
+      MapPicture pic;
+      pic.robot = {dead_reckoning.pose().x_mm, dead_reckoning.pose().y_mm,
+                   dead_reckoning.pose().yaw_rad};
+      pic.robot_length_mm = s.config.base.length_mm;
+      pic.robot_width_mm = s.config.base.width_mm;
+      pic.caption = "world map of the whole run (" + std::to_string(info.width) + " x " +
+                    std::to_string(info.height) + " cells of " + std::to_string(info.cell_mm) +
+                    " mm), fed from the local grid";
+      write_grid_png(fs::path(s.out) / "world_map.png", cells, info, pic, 4);
+      r.images.push_back("world_map.png");
     }
   }
   return r;

@@ -14,3 +14,8 @@ endif()
 # The grid stage with its channels and rings (host/pipeline), as the pipeline runs it.
 ge_unit_test(ge_grid_stage_tests grid_stage_test.cpp)
 target_link_libraries(ge_grid_stage_tests PRIVATE ge_pipeline)
+
+# The world map the local grid feeds for long runs: merging while driving, coarser cells,
+# cells off the map, zero allocations over many merges, bad configurations.
+ge_unit_test(ge_world_map_tests world_map_test.cpp)
+target_link_libraries(ge_world_map_tests PRIVATE ge_mapping)
