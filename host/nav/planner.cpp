@@ -75,6 +75,7 @@ ReactiveConfig reactive_of(const PlannerConfig& c) {
   r.robot_radius_mm = radius_of(c);
   r.half_length_mm = c.robot_length_mm / 2;
   r.half_width_mm = c.robot_width_mm / 2;
+  r.corridor_margin_mm = c.inflation_margin_mm;  // the corridor matches the inflated map
   r.occupied_percent = c.occupied_percent;
   r.block_distance_mm = c.block_distance_mm;
   r.density_half_speed = c.density_half_speed;

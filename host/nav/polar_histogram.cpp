@@ -43,12 +43,13 @@ double PolarHistogram::sector_centre_rad(std::size_t s) const noexcept {
   return -kPi + (static_cast<double>(s) + 0.5) * sector_rad_;
 }
 
-void PolarHistogram::add_point(double ax, double ay, std::uint32_t percent,
-                               double extra_mm) noexcept {
+void PolarHistogram::add_point(double ax, double ay, std::uint32_t percent, double extra_mm,
+                               double corridor_extra_mm) noexcept {
   const double d = std::hypot(ax, ay);
   if (d > config_.window_mm) return;
   // Corridor ahead: the robot sweeps |y| <= half_width + margin while driving forward.
-  if (ax > 0 && std::fabs(ay) <= config_.half_width_mm + config_.corridor_margin_mm + extra_mm) {
+  if (ax > 0 &&
+      std::fabs(ay) <= config_.half_width_mm + config_.corridor_margin_mm + corridor_extra_mm) {
     free_ahead_mm_ =
         std::min(free_ahead_mm_, std::max(0.0, ax - config_.half_length_mm - extra_mm));
   }
@@ -100,8 +101,11 @@ void PolarHistogram::build(const LocalMap* map, const Pose& pose,
         if (row[x] < config_.occupied_percent) continue;
         const double dx = map->origin_x_mm + (x + 0.5) * cell - pose.x_mm;
         // Cells are squares: their nearest point may be half a diagonal closer than the centre.
+        // The corridor is judged on cell centres, as the planner's inflation is (half the
+        // width plus the margin from a centre): otherwise a cell the A* path may pass shuts
+        // the corridor, and the robot stands still on a path it is allowed to drive.
         add_point(c * dx + s * dy, -s * dx + c * dy, static_cast<std::uint32_t>(row[x]),
-                  0.71 * cell);
+                  0.71 * cell, 0.0);
       }
     }
   }
@@ -120,7 +124,7 @@ void PolarHistogram::build(const LocalMap* map, const Pose& pose,
     // The echo may come from anywhere in the cone: spread it by the cone's half width.
     const double spread = range * std::tan(p.beam_width_rad / 2);
     add_point(p.x_mm + range * std::cos(p.yaw_rad), p.y_mm + range * std::sin(p.yaw_rad), 100,
-              spread);
+              spread, spread);
   }
 }
 

@@ -69,7 +69,10 @@ class PolarHistogram {
   [[nodiscard]] const ReactiveConfig& config() const noexcept { return config_; }
 
  private:
-  void add_point(double ax_mm, double ay_mm, std::uint32_t percent, double extra_mm) noexcept;
+  // extra_mm grows the point (a cell's half diagonal, a sonar cone's half width) for the
+  // sectors and the free distance; corridor_extra_mm widens the corridor test.
+  void add_point(double ax_mm, double ay_mm, std::uint32_t percent, double extra_mm,
+                 double corridor_extra_mm) noexcept;
 
   ReactiveConfig config_;
   double sector_rad_;

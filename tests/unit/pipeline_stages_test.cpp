@@ -83,7 +83,7 @@ TEST(PipelineStages, SteadyStateFramesMakeNoAllocation) {
         for (int i = 0; i < ge::test::steady_state_frames(1000); ++i) rig.one_frame();
       },
       "capture + preprocess + sink over 1000 frames");
-  EXPECT_EQ(rig.sink.frames(), 1010u);
+  EXPECT_EQ(rig.sink.frames(), 10u + static_cast<unsigned>(ge::test::steady_state_frames(1000)));
 }
 
 TEST(PipelineStages, FreshestFrameWinsWhenPreprocessFallsBehind) {
