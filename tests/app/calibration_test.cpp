@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "hal/sim/camera_model.hpp"
 #include "host/app/camera_file.hpp"
 #include "host/app/robot_config.hpp"
@@ -160,7 +162,12 @@ TEST(CameraFile, ResolutionMismatchSaysWhatToDo) {
 class RobotCalibrationKey : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::path(::testing::TempDir()) / "ge_calibration_key";
+    // One directory per test and process: ctest runs these tests in parallel, and a shared
+    // directory let one test's TearDown delete the files another was reading.
+    dir_ = std::filesystem::path(::testing::TempDir()) /
+           ("ge_calibration_key_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
     std::filesystem::create_directories(dir_ / "cameras");
     std::ofstream(dir_ / "cameras" / "cam.yaml") << ros_text();
   }

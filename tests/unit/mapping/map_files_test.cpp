@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -56,7 +57,8 @@ TEST(RosMapYaml, TheGreyLevelsReadBackAsOccupiedFreeAndUnknown) {
 }
 
 TEST(WriteRosMap, WritesBothFilesAndTheYamlNamesThePgmBesideIt) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ge_map_files_test";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("ge_map_files_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto files = write_ros_map(dir / "grid", kCells, kInfo);
   ASSERT_EQ(files.size(), 2u);
