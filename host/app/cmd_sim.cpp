@@ -195,6 +195,7 @@ struct NavigationResult {
   double goal_error_mm = 0.0;         // true distance to the goal at the end
   double pose_error_mm = 0.0;         // the planner's pose (dead reckoning) against the truth
   std::string outcome;                // reached, collision, timeout, no path, ...
+  std::uint64_t collisions = 0;       // while the planner drove (a trial's views are scripted)
   std::vector<std::pair<std::string, std::uint64_t>> stops;  // cycles per stop reason
   std::vector<nav::Pose> planned;                // the last planned path, for the picture
   std::vector<std::pair<double, double>> goals;  // joystick goals as they moved
@@ -427,18 +428,23 @@ struct Session {
 // The grid at the end of a run, as users take it away: ROS map_server PGM + YAML, the
 // OccupancyGrid-style int8 array (-1 unknown, 0..100) as a raw file, and a PNG with the
 // robot, its camera's field of view and the sonar cones (host/app/map_files.hpp).
+// The local grid at the end of a run: <prefix>map.png, and with ros_files also the ROS
+// map_server files and the raw int8 array (a single world's report; trials write the PNG).
 void write_map_report(const Session& s, const pipeline::GridSnapshot& snap,
-                      const std::vector<hal::RangeReading>& ranges, TrialResult& r) {
+                      const std::vector<hal::RangeReading>& ranges, TrialResult& r,
+                      const std::string& prefix, bool ros_files) {
   const std::span<const std::int8_t> cells(
       snap.cells.data(),
       static_cast<std::size_t>(snap.info.width) * static_cast<std::size_t>(snap.info.height));
   const int occupied_percent =
       static_cast<int>(std::lround(s.config.grid.occupied_probability * 100.0));
-  for (const fs::path& p : write_ros_map(fs::path(s.out) / "map", cells, snap.info,
-                                         MapFileOptions{.occupied_percent = occupied_percent})) {
-    r.images.push_back(p.filename().string());
+  if (ros_files) {
+    for (const fs::path& p : write_ros_map(fs::path(s.out) / "map", cells, snap.info,
+                                           MapFileOptions{.occupied_percent = occupied_percent})) {
+      r.images.push_back(p.filename().string());
+    }
   }
-  {
+  if (ros_files) {
     const std::string raw = (fs::path(s.out) / "map_occupancy.int8").string();
     std::ofstream f(raw, std::ios::binary);
     f.write(reinterpret_cast<const char*>(cells.data()),
@@ -474,8 +480,8 @@ void write_map_report(const Session& s, const pipeline::GridSnapshot& snap,
                 "sonar cones",
                 snap.info.width, snap.info.height, snap.info.cell_mm, snap.frame_sequence);
   pic.caption = caption;
-  write_grid_png(fs::path(s.out) / "map.png", cells, snap.info, pic);
-  r.images.push_back("map.png");
+  write_grid_png(fs::path(s.out) / (prefix + "map.png"), cells, snap.info, pic);
+  r.images.push_back(prefix + "map.png");
 }
 
 // The seed lane's view of the robot: the camera at working resolution and the rangers.
@@ -585,10 +591,17 @@ double joystick_duration_s(const std::vector<sim::JoystickStep>& script) {
 // One world: frames camera periods (or views view_interval_ns apart), lockstep. A world
 // with a goal or a joystick script is driven by the planner, which reads the grid stage's
 // newest map each frame; the run then ends early, once the robot has stopped at the goal.
+// What a run writes besides its overlays: nothing, its trajectory picture (a trial's drive,
+// as <image_prefix>trajectory.png), or the whole report of a single world (trajectory.png,
+// the local and the world map).
+enum class RunReport : std::uint8_t { kNone, kTrajectory, kFull };
+
 TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
                       core::Nanos step_ns, std::uint32_t overlays, const std::string& image_prefix,
-                      bool trajectory, const char* progress_label) {
+                      RunReport report, const char* progress_label) {
+  const bool trajectory = report == RunReport::kFull;
   sim::SimWorld sim_world(world, s.base, s.clock);
+  s.pipeline->reset_world_state();  // each run starts knowing nothing of its world
   Drivers d = make_drivers(s.config, s.clock, {.pace_camera = true, .sim_world = &sim_world});
   auto* camera = dynamic_cast<sim::SimCamera*>(d.camera.get());
   s.camera.set(camera);
@@ -827,6 +840,7 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   r.odometry_error_mm =
       std::hypot(sim_world.odometry().x_mm - b.x_mm, sim_world.odometry().y_mm - b.y_mm);
   if (nr.enabled) {
+    nr.collisions = r.collisions;
     nr.time_s = sim_world.time_s();
     nr.path_mm = r.distance_mm;
     nr.goal_error_mm = std::hypot(nr.goal.x_mm - b.x_mm, nr.goal.y_mm - b.y_mm);
@@ -864,12 +878,21 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
     }
   }
   r.digest = digest.hex();
+  if (report == RunReport::kTrajectory) {
+    const std::string name = image_prefix + "trajectory.png";
+    write_trajectory(sim_world, trail, nr, (fs::path(s.out) / name).string());
+    r.images.push_back(name);
+    if (s.pipeline->has_grid() &&
+        (s.pipeline->grid_channel().read(*grid_read, grid_cursor) || have_map)) {
+      write_map_report(s, grid_read->value, ranges, r, image_prefix, false);
+    }
+  }
   if (trajectory) {
     write_trajectory(sim_world, trail, nr, (fs::path(s.out) / "trajectory.png").string());
     r.images.push_back("trajectory.png");
     if (s.pipeline->has_grid() &&
         (s.pipeline->grid_channel().read(*grid_read, grid_cursor) || have_map)) {
-      write_map_report(s, grid_read->value, ranges, r);
+      write_map_report(s, grid_read->value, ranges, r, "", true);
     }
     if (world_map) {
       world_map->merge(s.pipeline->grid()->grid());
@@ -939,8 +962,8 @@ std::string json_navigation(const NavigationResult& n) {
   j << "{\"mode\": " << (n.joystick ? "\"joystick\"" : "\"goal\"")
     << ", \"goal\": {\"x_mm\": " << n.goal.x_mm << ", \"y_mm\": " << n.goal.y_mm
     << "}, \"outcome\": " << json_string(n.outcome)
-    << ", \"reached\": " << (n.reached ? "true" : "false") << ", \"time_s\": " << n.time_s
-    << ", \"path_mm\": " << n.path_mm;
+    << ", \"reached\": " << (n.reached ? "true" : "false") << ", \"collisions\": " << n.collisions
+    << ", \"time_s\": " << n.time_s << ", \"path_mm\": " << n.path_mm;
   if (n.shortest_mm) {
     j << ", \"shortest_mm\": " << *n.shortest_mm
       << ", \"path_ratio\": " << (*n.shortest_mm > 0 ? n.path_mm / *n.shortest_mm : 0.0);
@@ -1035,7 +1058,7 @@ void write_metrics(const Session& s, const std::string& world_name, std::uint64_
     if (!r.navigation.enabled || r.navigation.joystick) continue;
     ++nav_runs;
     if (r.navigation.reached) ++nav_reached;
-    nav_collisions += r.collisions;
+    nav_collisions += r.navigation.collisions;
     if (r.navigation.reached && r.navigation.shortest_mm && *r.navigation.shortest_mm > 0) {
       ratios.push_back(r.navigation.path_mm / *r.navigation.shortest_mm);
     }
@@ -1159,8 +1182,9 @@ int run_sim(const SimArgs& a) {
     for (std::uint32_t k = 0; k < a.trials; ++k) {
       const sim::World w = sim::random_world(seed, k, s.base, opt);
       char prefix[32];
-      std::snprintf(prefix, sizeof prefix, "trial%03u_view", k);
-      results.push_back(run_world(s, w, opt.views, interval, 1, prefix, false, nullptr));
+      std::snprintf(prefix, sizeof prefix, "trial%03u_", k);
+      results.push_back(run_world(s, w, opt.views, interval, 1, std::string(prefix) + "view",
+                                  RunReport::kNone, nullptr));
       results.back().scenarios = scenario_tags(w);
       if (!a.no_navigation) {
         // The same room, driven by the planner from the start to a goal 3-5 m ahead
@@ -1176,12 +1200,15 @@ int run_sim(const SimArgs& a) {
         if (drive.goal) {
           const auto nav_frames = static_cast<std::uint64_t>(
               std::ceil(a.trial_seconds * core::kNanosPerSecond / static_cast<double>(period)));
-          TrialResult nav_run = run_world(s, drive, nav_frames, period, 0, prefix, false, nullptr);
+          TrialResult nav_run =
+              run_world(s, drive, nav_frames, period, 0, prefix, RunReport::kTrajectory, nullptr);
           results.back().navigation = std::move(nav_run.navigation);
           results.back().collisions += nav_run.collisions;
           results.back().events.insert(results.back().events.end(), nav_run.events.begin(),
                                        nav_run.events.end());
           results.back().digest += nav_run.digest;
+          results.back().images.insert(results.back().images.end(), nav_run.images.begin(),
+                                       nav_run.images.end());
         } else {
           results.back().scenarios.emplace_back("no reachable goal");  // not driven
         }
@@ -1212,7 +1239,7 @@ int run_sim(const SimArgs& a) {
                      : static_cast<std::uint64_t>(std::ceil(w.duration_s * core::kNanosPerSecond /
                                                             static_cast<double>(period)));
     results.push_back(
-        run_world(s, w, frames, period, a.overlays, "overlay_", true, w.name.c_str()));
+        run_world(s, w, frames, period, a.overlays, "overlay_", RunReport::kFull, w.name.c_str()));
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -1282,8 +1309,10 @@ Command add_sim_command(CLI::App& app) {
       "occupancy grid (map.png, map.pgm + map.yaml for ROS map_server, map_occupancy.int8)\n"
       "and metrics.json. A world with a goal is driven there by the planner; one with a\n"
       "joystick script semi-autonomously; others follow their scripted path. --trials runs\n"
-      "random rooms: 10 views for the segmentation figures, then a drive to a goal 3-5 m\n"
-      "ahead for the navigation figures. Scenario worlds are in hal/sim/worlds/.");
+      "random rooms: 10 views for the segmentation figures (trialNNN_view0009.png), then a\n"
+      "drive to a goal 3-5 m ahead for the navigation figures (trialNNN_trajectory.png,\n"
+      "trialNNN_map.png: the local grid at the end).\n"
+      "Scenario worlds are in hal/sim/worlds/.");
   cmd->add_option(
          "-c,--config", args->config,
          "Robot file (YAML): geometry, camera and sensors; its drivers are replaced by the "

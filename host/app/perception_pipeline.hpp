@@ -69,6 +69,13 @@ class PerceptionPipeline {
   // on timing_clock as the runner does. Never mix with start(). True when a frame reached
   // the sink.
   [[nodiscard]] bool step_once() noexcept;
+  // Lockstep mode only, between step_once() calls: forgets what was learnt of the world, the
+  // floor model and the map, as when the robot is put down somewhere else (each world of
+  // `groundeye sim --trials` starts from nothing, not from the previous room's map).
+  void reset_world_state() noexcept {
+    segment_.reset();
+    if (grid_) grid_->reset();
+  }
 
   [[nodiscard]] const pipeline::FrameGeometry& geometry() const noexcept { return geometry_; }
   [[nodiscard]] const pipeline::CaptureStage& capture() const noexcept { return capture_; }

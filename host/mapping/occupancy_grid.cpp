@@ -86,6 +86,39 @@ void OccupancyGrid::clear() noexcept {
   std::fill(cells_.begin(), cells_.end(), kUnknown);
 }
 
+std::uint32_t OccupancyGrid::clear_footprint(const Pose2D& robot, std::int32_t half_length_mm,
+                                             std::int32_t half_width_mm) noexcept {
+  if (!usable(robot) || half_length_mm <= 0 || half_width_mm <= 0) return 0;
+  // Integer geometry: the robot's position in mm, its heading as a Q14 unit vector; a cell
+  // centre c is inside when |(c - p) . u| <= half_length and |(c - p) x u| <= half_width,
+  // both sides scaled by 2^14 (int64: a grid of 1024 cells of 64 km still fits).
+  const auto px = static_cast<std::int64_t>(std::llround(robot.x_mm));
+  const auto py = static_cast<std::int64_t>(std::llround(robot.y_mm));
+  const auto ux = static_cast<std::int64_t>(std::llround(std::cos(robot.yaw_rad) * 16384.0));
+  const auto uy = static_cast<std::int64_t>(std::llround(std::sin(robot.yaw_rad) * 16384.0));
+  const std::int64_t cell = config_.cell_mm;
+  const std::int64_t reach = std::max(half_length_mm, half_width_mm) + half_width_mm;
+  const auto lo = [&](std::int64_t c) { return static_cast<std::int32_t>((c - reach) / cell - 1); };
+  const auto hi = [&](std::int64_t c) { return static_cast<std::int32_t>((c + reach) / cell + 1); };
+  const std::int64_t along = static_cast<std::int64_t>(half_length_mm) << 14;
+  const std::int64_t across = static_cast<std::int64_t>(half_width_mm) << 14;
+  std::uint32_t n = 0;
+  for (std::int32_t wy = std::max(lo(py), origin_row_);
+       wy <= std::min(hi(py), origin_row_ + n_ - 1); ++wy) {
+    const std::int64_t dy = wy * cell + cell / 2 - py;
+    for (std::int32_t wx = std::max(lo(px), origin_col_);
+         wx <= std::min(hi(px), origin_col_ + n_ - 1); ++wx) {
+      const std::int64_t dx = wx * cell + cell / 2 - px;
+      const std::int64_t a = dx * ux + dy * uy, b = dy * ux - dx * uy;
+      if (a > along || -a > along || b > across || -b > across) continue;
+      cells_[static_cast<std::size_t>(wrap(wy) * n_ + wrap(wx))] =
+          static_cast<std::int16_t>(-max_q8_);
+      ++n;
+    }
+  }
+  return n;
+}
+
 void OccupancyGrid::clear_storage_column(std::int32_t sc) noexcept {
   for (std::int32_t r = 0; r < n_; ++r) cells_[static_cast<std::size_t>(r * n_ + sc)] = kUnknown;
 }

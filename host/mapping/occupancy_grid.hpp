@@ -59,6 +59,15 @@ class OccupancyGrid {
 
   void clear() noexcept;  // every cell unknown; the window stays
 
+  // The cells under the robot are free: it stands there (the footprint clearing of ROS's
+  // costmaps). Every cell whose centre lies inside the rectangle of half_length_mm (along
+  // the heading) by half_width_mm around the robot's pose is set to the most free value.
+  // Removes what no sensor can see from where it is mounted (the camera does not see under
+  // the robot) and what an obstacle's cone or a false detection left where the robot now is.
+  // Returns the number of cells set.
+  std::uint32_t clear_footprint(const Pose2D& robot, std::int32_t half_length_mm,
+                                std::int32_t half_width_mm) noexcept;
+
   [[nodiscard]] const GridConfig& config() const noexcept { return config_; }
   [[nodiscard]] std::int32_t size() const noexcept { return n_; }
   [[nodiscard]] std::int16_t max_log_odds_q8() const noexcept { return max_q8_; }

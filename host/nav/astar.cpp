@@ -15,16 +15,17 @@ constexpr std::int32_t kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 
 AStar::AStar(const AStarConfig& config) : config_(config) {
   // Costs are 32-bit: a path of max_cells steps at 1414 x the largest weight must fit.
-  const std::uint64_t worst = static_cast<std::uint64_t>(config.max_cells) * kDiagonal *
-                              std::max({config.unknown_weight, config.escape_weight, 1u});
+  const std::uint64_t worst =
+      static_cast<std::uint64_t>(config.max_cells) * kDiagonal *
+      std::max({config.unknown_weight, config.escape_weight, config.caution_weight, 1u});
   if (config.max_cells == 0 || worst >= 0xFFFFFFFFull / 2) {
     throw std::invalid_argument("nav A*: max_cells " + std::to_string(config.max_cells) +
                                 " with these weights overflows 32-bit costs; use a smaller "
                                 "local map or smaller unknown/escape weights");
   }
-  if (config.unknown_weight < 1 || config.escape_weight < 1) {
+  if (config.unknown_weight < 1 || config.escape_weight < 1 || config.caution_weight < 1) {
     throw std::invalid_argument(
-        "nav A*: unknown_weight and escape_weight must be >= 1 (the "
+        "nav A*: unknown_weight, escape_weight and caution_weight must be >= 1 (the "
         "octile heuristic assumes no step is cheaper than free)");
   }
   const std::size_t n = config.max_cells + 1;
@@ -48,6 +49,7 @@ std::uint32_t AStar::step_weight(std::uint8_t from, std::uint8_t to,
   switch (to) {
     case kFree: return 1;
     case kUnknown: return config.unknown_weight;
+    case kCaution: return std::max(config.caution_weight, config.unknown_weight);
     case kInflated: return from == kInflated ? config.escape_weight : 0;
     default: return 0;
   }

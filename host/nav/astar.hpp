@@ -6,7 +6,8 @@
 // preallocated for max_cells: an indexed binary heap over a fixed array (decrease-key, no
 // duplicates), cost, parent and state arrays.
 //
-// Moves: into kFree (weight 1) and kUnknown (unknown_weight); into kInflated only from a
+// Moves: into kFree (weight 1), kUnknown (unknown_weight), kCaution (caution_weight, at
+// least the unknown weight: near an obstacle, seen or not); into kInflated only from a
 // kInflated cell (escape_weight): a robot that stands inside an inflated zone (pushed there
 // by tracking error or a newly seen obstacle) may leave it, but a path never enters one;
 // never into kOccupied. A diagonal move needs both cells beside it enterable (no corner
@@ -26,6 +27,7 @@ struct AStarConfig {
   std::size_t max_cells = 200 * 200;
   std::uint32_t unknown_weight = 2;  // inflation.hpp says why unknown is traversable
   std::uint32_t escape_weight = 8;   // leaving an inflated zone
+  std::uint32_t caution_weight = 4;  // entering a kCaution cell (near an obstacle)
 };
 
 enum class PlanStatus : std::uint8_t {

@@ -1,5 +1,6 @@
 #include "host/nav/inflation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -28,11 +29,20 @@ Inflator::Inflator(const InflationConfig& config) : config_(config) {
   if (config.max_cells == 0) {
     throw std::invalid_argument("nav inflation: max_cells must be > 0");
   }
-  const auto r = static_cast<std::int32_t>(std::ceil(config.radius_mm / config.cell_mm));
+  if (!(config.caution_radius_mm >= 0) || config.caution_radius_mm > 100 * config.cell_mm) {
+    throw std::invalid_argument("nav inflation: caution_radius_mm must be in [0, 100 cells] (got " +
+                                std::to_string(config.caution_radius_mm) + ")");
+  }
+  const double outer = std::max(config.radius_mm, config.caution_radius_mm);
+  const auto r = static_cast<std::int32_t>(std::ceil(outer / config.cell_mm));
   const double r2 = (config.radius_mm / config.cell_mm) * (config.radius_mm / config.cell_mm);
+  const double o2 = (outer / config.cell_mm) * (outer / config.cell_mm);
   for (std::int32_t dy = -r; dy <= r; ++dy) {
     for (std::int32_t dx = -r; dx <= r; ++dx) {
-      if (static_cast<double>(dx * dx + dy * dy) <= r2 + 1e-9) disc_.push_back({dx, dy});
+      const auto d2 = static_cast<double>(dx * dx + dy * dy);
+      if (d2 > o2 + 1e-9) continue;
+      disc_.push_back({dx, dy});
+      disc_class_.push_back(d2 <= r2 + 1e-9 ? kInflated : kCaution);
     }
   }
   cells_.assign(config.max_cells, kUnknown);
@@ -56,6 +66,7 @@ bool Inflator::inflate(const LocalMap& map) noexcept {
   // has a 4-neighbour that is not occupied, or the neighbour of q one step toward p would
   // be occupied and nearer.
   const Cell* disc = disc_.data();
+  const std::uint8_t* disc_class = disc_class_.data();
   const std::size_t disc_n = disc_.size();
   auto occupied = [&](std::int32_t x, std::int32_t y) {
     return cells_[static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)] == kOccupied;
@@ -71,7 +82,8 @@ bool Inflator::inflate(const LocalMap& map) noexcept {
         const std::int32_t cx = x + disc[k].x, cy = y + disc[k].y;
         if (cx < 0 || cy < 0 || cx >= map.width || cy >= map.height) continue;
         std::uint8_t& c = cells_[static_cast<std::size_t>(cy) * w + static_cast<std::size_t>(cx)];
-        if (c != kOccupied) c = kInflated;
+        if (c == kOccupied || c == kInflated) continue;
+        c = disc_class[k];  // kInflated, or kCaution over kFree, kUnknown or kCaution
       }
     }
   }

@@ -13,6 +13,11 @@
 //              it like free would prefer unseen routes over seen ones. The reactive layer,
 //              the rangers and the speed governor guard what is found there, and the fixed
 //              replan rate re-routes as the map fills in.
+//   kCaution   free or unknown, but within the caution radius of an occupied cell: where the
+//              robot may drive but not turn on the spot (a tracked base turning in place
+//              sweeps its circumscribed circle, wider than the inscribed radius the lethal
+//              zone is grown by), so paths pay more to pass here and keep their distance
+//              where there is room (the decaying cost band of ROS's costmap inflation)
 //   kInflated  within the inflation radius of an occupied cell: lethal for the planner,
 //              except to leave it when the robot already stands in it (astar.hpp)
 //   kOccupied  percent >= occupied threshold
@@ -25,7 +30,13 @@
 
 namespace ge::nav {
 
-enum CellCost : std::uint8_t { kFree = 0, kUnknown = 1, kInflated = 254, kOccupied = 255 };
+enum CellCost : std::uint8_t {
+  kFree = 0,
+  kUnknown = 1,
+  kCaution = 2,
+  kInflated = 254,
+  kOccupied = 255
+};
 
 // The inflated grid with the geometry of the map it came from.
 struct CostGrid {
@@ -57,6 +68,8 @@ struct InflationConfig {
                            // occupied cell's centre are inflated
   std::int32_t occupied_percent = 90;  // percent >= this is occupied
   std::size_t max_cells = 200 * 200;   // capacity (width * height of the largest map)
+  double caution_radius_mm = 0;        // cells this close (and not inflated) are kCaution; <=
+                                       // radius_mm: none
 };
 
 class Inflator {
@@ -74,7 +87,8 @@ class Inflator {
 
  private:
   InflationConfig config_;
-  std::vector<Cell> disc_;  // offsets (dx, dy) with |(dx, dy)| * cell <= radius
+  std::vector<Cell> disc_;  // offsets (dx, dy) with |(dx, dy)| * cell <= caution radius
+  std::vector<std::uint8_t> disc_class_;  // per offset: kInflated or kCaution
   std::vector<std::uint8_t> cells_;
   CostGrid grid_;
 };

@@ -49,6 +49,9 @@ const PlannerConfig& validated(const PlannerConfig& c) {
   require(c.latency_ms >= 0, "latency_ms", c.latency_ms, "must be >= 0");
   require(c.stop_margin_mm >= 0, "stop_margin_mm", c.stop_margin_mm, "must be >= 0");
   require(c.inflation_margin_mm >= 0, "inflation_margin_mm", c.inflation_margin_mm, "must be >= 0");
+  require(c.caution_radius_mm >= 0, "caution_radius_mm", c.caution_radius_mm,
+          "must be >= 0 (0: circumscribed radius + inflation margin)");
+  require(c.caution_weight >= 1, "caution_weight", c.caution_weight, "must be >= 1");
   require(c.heading_gain > 0, "heading_gain", c.heading_gain, "must be > 0");
   require(c.turn_in_place_rad > 0 && c.turn_in_place_rad <= kPi, "turn_in_place_rad",
           c.turn_in_place_rad, "must be in (0, pi]");
@@ -61,11 +64,16 @@ double radius_of(const PlannerConfig& c) {
 }
 
 InflationConfig inflation_of(const PlannerConfig& c) {
-  return {c.cell_mm, radius_of(c) + c.inflation_margin_mm, c.occupied_percent, c.max_map_cells};
+  const double caution =
+      c.caution_radius_mm > 0
+          ? c.caution_radius_mm
+          : std::hypot(c.robot_length_mm, c.robot_width_mm) / 2 + c.inflation_margin_mm;
+  return {c.cell_mm, radius_of(c) + c.inflation_margin_mm, c.occupied_percent, c.max_map_cells,
+          caution};
 }
 
 AStarConfig astar_of(const PlannerConfig& c) {
-  return {c.max_map_cells, c.unknown_weight, 8};
+  return {c.max_map_cells, c.unknown_weight, 8, c.caution_weight};
 }
 
 ReactiveConfig reactive_of(const PlannerConfig& c) {
@@ -147,7 +155,7 @@ bool Planner::line_of_sight(double x0, double y0, double x1, double y1) const no
   const double len = std::hypot(x1 - x0, y1 - y0);
   const double step = g.cell_mm / 3;
   const auto n = static_cast<std::int32_t>(std::ceil(len / step));
-  bool leaving = true;  // still inside the inflated zone the robot stands in
+  bool leaving = true;  // still inside the inflated or caution zone the robot stands in
   for (std::int32_t i = 0; i <= n; ++i) {
     const double t = n == 0 ? 0.0 : static_cast<double>(i) / n;
     const Cell c = g.cell_of(x0 + t * (x1 - x0), y0 + t * (y1 - y0));
@@ -157,7 +165,7 @@ bool Planner::line_of_sight(double x0, double y0, double x1, double y1) const no
     }
     const std::uint8_t v = g.at(c);
     if (v == kOccupied) return false;
-    if (v == kInflated) {
+    if (v == kInflated || v == kCaution) {
       if (!leaving) return false;
     } else {
       leaving = false;

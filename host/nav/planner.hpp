@@ -58,6 +58,12 @@ struct PlannerConfig {
   std::size_t max_map_cells = 200 * 200;
   std::int32_t occupied_percent = 90;
   double inflation_margin_mm = 60;
+  // The caution band (inflation.hpp kCaution): cells this close to an obstacle cost
+  // caution_weight to enter, and the look-ahead does not cut into them. 0: the
+  // circumscribed radius plus the inflation margin (what turning on the spot sweeps);
+  // at most the inflation radius: no band.
+  double caution_radius_mm = 0;
+  std::uint32_t caution_weight = 4;
   std::uint32_t unknown_weight = 2;
   double replan_period_ms = 500;
   double lookahead_mm = 800;

@@ -40,7 +40,9 @@ GridStage::GridStage(const FrameGeometry& geometry, const GridStageConfig& confi
                  checked(config.grid)),
       sonar_(config.camera, geometry.working_width(), geometry.working_height(), config.sonar),
       grid_(config.grid),
-      observation_(projector_.make_observation()) {
+      observation_(projector_.make_observation()),
+      footprint_half_length_mm_(config.footprint_half_length_mm),
+      footprint_half_width_mm_(config.footprint_half_width_mm) {
   if (rangers_.size() > RangeState::kMaxRangers) {
     throw std::invalid_argument("grid stage: " + std::to_string(rangers_.size()) +
                                 " rangers, at most " + std::to_string(RangeState::kMaxRangers) +
@@ -77,6 +79,8 @@ core::StepResult GridStage::step() noexcept {
     grid_.integrate_sonar(std::span<const hal::RangeReading>(r.readings.data(), n), rangers_,
                           robot_, camera ? &observation_ : nullptr);
   }
+
+  (void)grid_.clear_footprint(robot_, footprint_half_length_mm_, footprint_half_width_mm_);
 
   grid_.export_occupancy(snapshot_.cells, snapshot_.info);
   snapshot_.pose = robot_;

@@ -59,6 +59,9 @@ struct GridStageConfig {
   mapping::GridConfig grid;
   mapping::VisualSonarConfig sonar;
   std::vector<mapping::RangerGeometry> rangers;
+  // The robot's footprint (half length along the heading, half width), cleared to free
+  // every frame (OccupancyGrid::clear_footprint); 0: not cleared.
+  std::int32_t footprint_half_length_mm = 0, footprint_half_width_mm = 0;
 };
 
 class GridStage final : public core::Stage {
@@ -74,6 +77,9 @@ class GridStage final : public core::Stage {
   [[nodiscard]] core::StepResult step() noexcept override;
 
   [[nodiscard]] const mapping::OccupancyGrid& grid() const noexcept { return grid_; }
+  // Every cell unknown again. Not thread-safe: call it only while the stage is not running
+  // (lockstep mode, between steps).
+  void reset() noexcept { grid_.clear(); }
   [[nodiscard]] const mapping::CameraObservation& last_observation() const noexcept {
     return observation_;
   }
@@ -97,6 +103,7 @@ class GridStage final : public core::Stage {
   core::LatestValue<PoseState>::Read pose_read_{};
   core::LatestValue<RangeState>::Read range_read_{};
   mapping::Pose2D robot_{};
+  std::int32_t footprint_half_length_mm_ = 0, footprint_half_width_mm_ = 0;
   GridSnapshot snapshot_{};
 };
 

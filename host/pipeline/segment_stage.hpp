@@ -45,6 +45,9 @@ class SegmentStage final : public core::Stage {
   [[nodiscard]] core::StepResult step() noexcept override;
 
   [[nodiscard]] std::uint64_t frames_without_model() const noexcept { return no_model_; }
+  // Forgets the previous frame's floor (HMMR eq. 5's recall term). Not thread-safe: call it
+  // only while the stage is not running (lockstep mode, between steps).
+  void reset() noexcept { segmenter_.reset(); }
 
  private:
   core::FramePool<FrameRecord>& pool_;

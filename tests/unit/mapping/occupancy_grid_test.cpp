@@ -127,6 +127,53 @@ TEST(OccupancyGrid, ScrollingKeepsAStaticObstacleAtItsWorldPositionWhileDrivingA
   }
 }
 
+TEST(OccupancyGrid, TheFootprintIsClearedExactlyWhereCellCentresLieUnderTheRobot) {
+  // Against a double reference of the rotated rectangle, for poses with both signs of x and
+  // y, turned by every octant and in between; cells within 1 mm of the edge may go either way.
+  for (const Pose2D robot : {Pose2D{0, 0, 0}, Pose2D{-1234, 567, 0.3}, Pose2D{2020, -3030, 2.2},
+                             Pose2D{-75, -75, -kPi / 4}, Pose2D{610, 40, kPi}}) {
+    OccupancyGrid grid(GridConfig{});
+    grid.recentre(robot);
+    mark_occupied_ahead(grid, robot, 800);  // outside the footprint: must stay
+    const double c = grid.config().cell_mm;
+    std::vector<std::int16_t> before;
+    for (std::int32_t wy = grid.origin_row(); wy < grid.origin_row() + grid.size(); ++wy)
+      for (std::int32_t wx = grid.origin_col(); wx < grid.origin_col() + grid.size(); ++wx)
+        before.push_back(grid.log_odds_q8_at((wx + 0.5) * c, (wy + 0.5) * c));
+    const std::uint32_t n = grid.clear_footprint(robot, 200, 175);
+    std::uint32_t inside = 0;
+    std::size_t k = 0;
+    for (std::int32_t wy = grid.origin_row(); wy < grid.origin_row() + grid.size(); ++wy) {
+      for (std::int32_t wx = grid.origin_col(); wx < grid.origin_col() + grid.size(); ++wx) {
+        const double x = (wx + 0.5) * c, y = (wy + 0.5) * c;
+        const std::int16_t was = before[k++];
+        const double a =
+            (x - robot.x_mm) * std::cos(robot.yaw_rad) + (y - robot.y_mm) * std::sin(robot.yaw_rad);
+        const double b =
+            (y - robot.y_mm) * std::cos(robot.yaw_rad) - (x - robot.x_mm) * std::sin(robot.yaw_rad);
+        const double margin = std::max(std::fabs(a) - 200, std::fabs(b) - 175);
+        if (std::fabs(margin) < 1.0) {
+          if (grid.log_odds_q8_at(x, y) != was) ++inside;
+          continue;
+        }
+        if (margin < 0) {
+          ++inside;
+          EXPECT_EQ(grid.log_odds_q8_at(x, y), -grid.max_log_odds_q8()) << x << ", " << y;
+        } else {
+          EXPECT_EQ(grid.log_odds_q8_at(x, y), was) << x << ", " << y;
+        }
+      }
+    }
+    EXPECT_EQ(n, inside);
+    EXPECT_GE(n, 48u);  // 400 x 350 mm of 50 mm cells: 8 x 7 = 56 centres, fewer when turned
+    EXPECT_TRUE(grid.occupied_at(robot.x_mm + 800 * std::cos(robot.yaw_rad),
+                                 robot.y_mm + 800 * std::sin(robot.yaw_rad)));
+  }
+  OccupancyGrid grid(GridConfig{});
+  EXPECT_EQ(grid.clear_footprint({0, 0, 0}, 0, 175), 0u);
+  EXPECT_EQ(grid.clear_footprint({NAN, 0, 0}, 200, 175), 0u);
+}
+
 TEST(OccupancyGrid, CellsThatEnterTheWindowAreUnknownNotLeftOversOfTheCellsThatLeft) {
   OccupancyGrid grid(GridConfig{});
   Pose2D robot{0, 0, 0};

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -44,9 +45,11 @@ OwnedMap random_map(std::mt19937& rng, std::int32_t w, std::int32_t h, double p_
 
 TEST(Inflation, MatchesBruteForceDiscOnRandomMaps) {
   std::mt19937 rng(7);
-  for (int trial = 0; trial < 20; ++trial) {
-    const double radius = 40.0 + 15.0 * trial;  // 0.8 .. 6.5 cells
-    Inflator inf({50, radius, 90, 40 * 30});
+  for (int trial = 0; trial < 40; ++trial) {
+    const double radius = 40.0 + 15.0 * (trial % 20);  // 0.8 .. 6.5 cells
+    // The second half with a caution band 0.5 .. 3 cells wider (kCaution).
+    const double caution = trial < 20 ? 0.0 : radius + 25.0 + 6.0 * (trial - 20);
+    Inflator inf({50, radius, 90, 40 * 30, caution});
     OwnedMap m = random_map(rng, 23, 17, 0.05, 0.2);
     ASSERT_TRUE(inf.inflate(m.map));
     const CostGrid& g = inf.grid();
@@ -58,7 +61,12 @@ TEST(Inflation, MatchesBruteForceDiscOnRandomMaps) {
           for (std::int32_t oy = 0; oy < 17; ++oy) {
             for (std::int32_t ox = 0; ox < 23; ++ox) {
               const double d2 = 2500.0 * ((ox - x) * (ox - x) + (oy - y) * (oy - y));
-              if (m.at(ox, oy) >= 90 && d2 <= radius * radius + 1e-6) want = kInflated;
+              if (m.at(ox, oy) < 90) continue;
+              if (d2 <= radius * radius + 1e-6) {
+                want = kInflated;
+              } else if (d2 <= caution * caution + 1e-6 && want != kInflated) {
+                want = kCaution;
+              }
             }
           }
         }
@@ -100,6 +108,7 @@ struct Reference {
 std::uint32_t ref_weight(std::uint8_t from, std::uint8_t to, const AStarConfig& c) {
   if (to == kFree) return 1;
   if (to == kUnknown) return c.unknown_weight;
+  if (to == kCaution) return std::max(c.caution_weight, c.unknown_weight);
   if (to == kInflated && from == kInflated) return c.escape_weight;
   return 0;
 }
@@ -155,7 +164,7 @@ std::uint64_t path_cost(const CostGrid& g, std::span<const Cell> p, const AStarC
 
 TEST(AStar, SameCostAsExhaustiveDijkstraOnRandomGrids) {
   std::mt19937 rng(11);
-  const AStarConfig config{16 * 16, 3, 8};
+  const AStarConfig config{16 * 16, 3, 8, 5};
   AStar astar(config);
   std::vector<Cell> path(config.max_cells);
   int found = 0, none = 0;
@@ -166,7 +175,7 @@ TEST(AStar, SameCostAsExhaustiveDijkstraOnRandomGrids) {
     std::uniform_int_distribution<int> kind(0, 9);
     for (auto& c : cells) {
       const int k = kind(rng);
-      c = k < 5 ? kFree : (k < 7 ? kUnknown : (k < 8 ? kInflated : kOccupied));
+      c = k < 4 ? kFree : (k < 6 ? kUnknown : (k < 7 ? kCaution : (k < 8 ? kInflated : kOccupied)));
     }
     CostGrid g{cells, w, h, 50, 0, 0};
     std::uniform_int_distribution<std::int32_t> xs(0, w - 1), ys(0, h - 1);
@@ -178,7 +187,7 @@ TEST(AStar, SameCostAsExhaustiveDijkstraOnRandomGrids) {
     }
     const Reference ref = dijkstra(g, start, config);
     const std::uint64_t want = ref.dist[static_cast<std::size_t>(goal.y * w + goal.x)];
-    const bool goal_ok = g.at(goal) == kFree || g.at(goal) == kUnknown;
+    const bool goal_ok = g.at(goal) == kFree || g.at(goal) == kUnknown || g.at(goal) == kCaution;
     if (want == Reference::kInf || !goal_ok) {
       EXPECT_EQ(r.status, PlanStatus::kNoPath) << "trial " << trial;
       ++none;
@@ -262,6 +271,29 @@ TEST(AStar, EscapesAnInflatedZoneTheRobotStandsIn) {
   const PlanResult around = astar.plan(g, {0, 4}, {9, 4}, path);
   ASSERT_EQ(around.status, PlanStatus::kFound);
   for (std::size_t i = 0; i < around.length; ++i) EXPECT_NE(g.at(path[i]), kInflated);
+}
+
+TEST(AStar, TheCautionBandKeepsPathsAwayFromObstaclesWhereThereIsRoom) {
+  // One obstacle cell in the middle of an open 41 x 21 map, start and goal on either side of
+  // it on its row. Without a band the path grazes the lethal zone (what a tracked base
+  // turning on the spot there would clip); with it, it keeps out of the band.
+  const auto min_distance_cells = [](bool band) {
+    OwnedMap m(41, 21);
+    m.at(20, 10) = 100;
+    Inflator inf({50, 150, 90, 41 * 21, band ? 300.0 : 0.0});  // 3 and 6 cells
+    EXPECT_TRUE(inf.inflate(m.map));
+    AStar astar({41 * 21, 2, 8, 4});
+    std::vector<Cell> path(41 * 21);
+    const PlanResult r = astar.plan(inf.grid(), {2, 10}, {38, 10}, path);
+    EXPECT_EQ(r.status, PlanStatus::kFound);
+    double d = 1e9;
+    for (std::size_t i = 0; i < r.length; ++i) {
+      d = std::min(d, std::hypot(path[i].x - 20.0, path[i].y - 10.0));
+    }
+    return d;
+  };
+  EXPECT_LT(min_distance_cells(false), 4.5);  // just outside the 3-cell lethal disc
+  EXPECT_GT(min_distance_cells(true), 6.0);   // outside the 6-cell band
 }
 
 TEST(AStar, PlansWithoutAllocating) {
