@@ -74,6 +74,7 @@ struct SimArgs {
   bool no_navigation = false;
   bool no_distance = false;
   double trial_seconds = 30.0;
+  std::optional<std::uint32_t> only_trial;  // --trial K: just that one of the --trials rooms
 };
 
 // Lets one pipeline (its pool, stages and statistics) run over many trials, each with its
@@ -1173,6 +1174,11 @@ int run_sim(const SimArgs& a) {
   std::vector<TrialResult> results;
   std::string world_name;
   std::uint64_t seed = 0;
+  if (a.only_trial && *a.only_trial >= a.trials) {
+    throw ConfigError("--trial " + std::to_string(*a.only_trial) + ": there are only " +
+                      std::to_string(a.trials) + " rooms (0 to " + std::to_string(a.trials - 1) +
+                      "); give a K below --trials");
+  }
   if (a.trials > 0) {
     // Lin et al. V.B: random rooms and textures, 10 consecutive views per trial.
     seed = a.seed.value_or(1);
@@ -1180,6 +1186,7 @@ int run_sim(const SimArgs& a) {
     const sim::TrialOptions opt;
     const auto interval = static_cast<core::Nanos>(opt.view_interval_s * core::kNanosPerSecond);
     for (std::uint32_t k = 0; k < a.trials; ++k) {
+      if (a.only_trial && k != *a.only_trial) continue;
       const sim::World w = sim::random_world(seed, k, s.base, opt);
       char prefix[32];
       std::snprintf(prefix, sizeof prefix, "trial%03u_", k);
@@ -1347,6 +1354,10 @@ Command add_sim_command(CLI::App& app) {
                   "Trials: simulated time the planner gets to reach each goal.")
       ->check(CLI::Range(1.0, 3600.0))
       ->capture_default_str();
+  cmd->add_option("--trial", args->only_trial,
+                  "With --trials N: run only room K (0-based) of those N, the same room as in the\n"
+                  "full run (to look into one trial's outcome).")
+      ->needs(trials);
   cmd->add_flag("-q,--quiet", args->quiet, "Print only the summary line.");
   return {cmd, [args] { return run_sim(*args); }};
 }

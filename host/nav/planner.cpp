@@ -188,11 +188,16 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
     return false;
   }
   const CostGrid& g = inflator_.grid();
-  if (pull_back_goal) {
-    // Joystick mode: a stick pushed toward an obstacle means "go as far as you can that way"
-    // (HMMR: the robot drives toward the goal avoiding obstacles), so a goal inside an
-    // inflated or occupied cell slides back along the ray to the robot to the first
-    // cell the robot may stand in.
+  // A goal inside an inflated or occupied cell slides back along the ray to the robot to the
+  // first cell the robot may stand in. Joystick mode: a stick pushed toward an obstacle means
+  // "go as far as you can that way" (HMMR: the robot drives toward the goal avoiding
+  // obstacles), so that becomes the goal. Autonomous mode: the goal stays, the plan aims at
+  // the nearest point before it (a planner's goal tolerance, as ROS's navfn has): a goal
+  // seen behind a false obstacle at the far end of the camera's range is approached, and
+  // looked at again from closer, instead of the robot standing at the start.
+  target_ = *goal_;
+  target_pulled_back_ = false;
+  {
     const double dx = pose.x_mm - goal_->x_mm, dy = pose.y_mm - goal_->y_mm;
     const double len = std::hypot(dx, dy);
     const auto n = static_cast<std::int32_t>(std::ceil(len / (g.cell_mm / 2)));
@@ -200,15 +205,20 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
       const double t = static_cast<double>(i) / n;
       const Cell c = g.cell_of(goal_->x_mm + t * dx, goal_->y_mm + t * dy);
       if (!g.inside(c) || (g.at(c) != kInflated && g.at(c) != kOccupied)) {
-        goal_->x_mm += t * dx;
-        goal_->y_mm += t * dy;
+        target_.x_mm += t * dx;
+        target_.y_mm += t * dy;
+        target_pulled_back_ = i > 0;
         break;
       }
     }
+  }
+  if (pull_back_goal) {
+    goal_ = target_;
     planned_goal_ = goal_;
+    target_pulled_back_ = false;
   }
   const PlanResult r = astar_.plan(g, g.cell_of(pose.x_mm, pose.y_mm),
-                                   g.cell_of(goal_->x_mm, goal_->y_mm), path_cells_);
+                                   g.cell_of(target_.x_mm, target_.y_mm), path_cells_);
   switch (r.status) {
     case PlanStatus::kFound: break;
     case PlanStatus::kNoPath: plan_failure_ = StopReason::kNoPath; return false;
@@ -225,7 +235,7 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
 }
 
 Pose Planner::lookahead_point(const Pose& pose) noexcept {
-  if (path_len_ == 0) return *goal_;
+  if (path_len_ == 0) return target_;
   // Progress: the nearest path point a little ahead of the last one.
   const auto window = static_cast<std::size_t>(2 * config_.lookahead_mm / config_.cell_mm) + 4;
   const std::size_t end = std::min(path_len_, progress_ + window);
@@ -248,10 +258,10 @@ Pose Planner::lookahead_point(const Pose& pose) noexcept {
     }
   }
   const CostGrid& g = inflator_.grid();
-  const bool goal_inside = g.inside(g.cell_of(goal_->x_mm, goal_->y_mm));
-  if (reached + 1 == path_len_ && goal_inside && distance(*goal_, pose) <= config_.lookahead_mm &&
-      line_of_sight(pose.x_mm, pose.y_mm, goal_->x_mm, goal_->y_mm)) {
-    target = *goal_;
+  const bool goal_inside = g.inside(g.cell_of(target_.x_mm, target_.y_mm));
+  if (reached + 1 == path_len_ && goal_inside && distance(target_, pose) <= config_.lookahead_mm &&
+      line_of_sight(pose.x_mm, pose.y_mm, target_.x_mm, target_.y_mm)) {
+    target = target_;
   }
   return target;
 }
@@ -319,13 +329,27 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
     (void)replan(*in.map, in.pose, in.now_ns, joystick_mode);
   }
   if (plan_failed_) return stop(plan_failure_);
+  // At the point before a goal the map still shows inside an obstacle: stand and say so
+  // (each replan looks again; a goal that clears is driven to).
+  if (target_pulled_back_ && distance(target_, in.pose) <= config_.goal_tolerance_mm) {
+    return stop(StopReason::kGoalBlocked);
+  }
 
   // 4. Look-ahead; 5. reactive layer.
   const Pose target = lookahead_point(in.pose);
   const double bearing =
       wrap(std::atan2(target.y_mm - in.pose.y_mm, target.x_mm - in.pose.x_mm) - in.pose.yaw_rad);
   histogram_.build(in.map, in.pose, in.ranges, in.rangers, in.now_ns);
-  const ReactiveResult fused = histogram_.fuse(bearing);
+  ReactiveResult fused = histogram_.fuse(bearing);
+  // The corridor straight ahead is shut (the governor would give zero) while the chosen
+  // heading points into it: an obstacle beside the heading's sector, at a front corner.
+  // Standing there forever helps nobody; avoidance picks the nearest direction outside the
+  // corridor's angle instead, and the robot turns toward it until the corridor opens.
+  if (fused.free_ahead_mm <= config_.stop_margin_mm && !fused.all_blocked) {
+    const double closed = std::atan2(config_.robot_width_mm / 2 + config_.inflation_margin_mm,
+                                     config_.robot_length_mm / 2);
+    if (std::fabs(fused.heading_rad) < closed) fused = histogram_.fuse(bearing, closed);
+  }
 
   // 6. Speed governor, heading control, eq. 11.
   const double latency_s =
@@ -336,7 +360,8 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       in.measured_tracks ? tracks_to_body(*in.measured_tracks, tp).v_mm_s : last_forward_mm_s_;
   const double v_stop = governed_speed(fused.free_ahead_mm, config_.max_decel_mm_s2, latency_s,
                                        config_.stop_margin_mm, config_.max_speed_mm_s, u);
-  const double v_goal = std::sqrt(2.0 * config_.max_decel_mm_s2 * goal_dist);
+  const double v_goal = std::sqrt(2.0 * config_.max_decel_mm_s2 *
+                                  (target_pulled_back_ ? distance(target_, in.pose) : goal_dist));
   double v = std::min({config_.max_speed_mm_s * fused.speed_factor, v_stop, v_goal});
   // Speeding up follows the acceleration limit (braking is asked for at once).
   const double dt_s =

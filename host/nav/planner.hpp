@@ -144,6 +144,8 @@ class Planner {
   core::Nanos last_plan_ns_ = 0;
   std::optional<Pose> goal_;
   std::optional<Pose> planned_goal_;
+  Pose target_;                      // what A* aims at: the goal, or the point before it
+  bool target_pulled_back_ = false;  // the goal's cell is inflated or occupied
   std::optional<std::array<double, 2>> last_joystick_;
   core::Nanos last_joystick_goal_ns_ = 0;
   hal::MotorCommand last_command_;

@@ -128,11 +128,15 @@ void PolarHistogram::build(const LocalMap* map, const Pose& pose,
   }
 }
 
-ReactiveResult PolarHistogram::fuse(double goal_bearing_rad) const noexcept {
+ReactiveResult PolarHistogram::fuse(double goal_bearing_rad,
+                                    double closed_ahead_rad) const noexcept {
   ReactiveResult r;
   r.free_ahead_mm = free_ahead_mm_;
   const std::size_t g = sector_of(goal_bearing_rad);
-  auto blocked = [&](std::size_t s) { return clearance_[s] < config_.block_distance_mm; };
+  auto blocked = [&](std::size_t s) {
+    return clearance_[s] < config_.block_distance_mm ||
+           std::fabs(sector_centre_rad(s)) < closed_ahead_rad;
+  };
   std::size_t chosen = g;
   if (!blocked(g)) {
     r.goal_direction_free = true;

@@ -59,7 +59,11 @@ class PolarHistogram {
              std::span<const RangerPlacement> rangers, std::int64_t now_ns) noexcept;
 
   // Fuses goal seeking (robot-frame bearing of the point to head for) with avoidance.
-  [[nodiscard]] ReactiveResult fuse(double goal_bearing_rad) const noexcept;
+  // closed_ahead_rad > 0 also counts every sector within that angle of straight ahead as
+  // blocked: for when the corridor ahead is shut by an obstacle beside the bearing's sector
+  // (a cell at the front corner), so avoidance turns the robot to a direction it can drive.
+  [[nodiscard]] ReactiveResult fuse(double goal_bearing_rad,
+                                    double closed_ahead_rad = 0) const noexcept;
 
   [[nodiscard]] std::span<const std::uint32_t> density() const noexcept { return density_; }
   [[nodiscard]] std::span<const double> clearance_mm() const noexcept { return clearance_; }

@@ -19,6 +19,7 @@ enum class StopReason : std::uint8_t {
   kPoseNotFinite,         // pose or joystick holds NaN/inf
   kStartBlocked,          // the robot's own cell is inside an inflated obstacle
   kNoPath,                // A* found no path to the goal
+  kGoalBlocked,           // at the nearest point before a goal the map shows in an obstacle
 };
 
 [[nodiscard]] constexpr const char* to_string(StopReason r) noexcept {
@@ -36,6 +37,7 @@ enum class StopReason : std::uint8_t {
     case StopReason::kPoseNotFinite: return "pose not finite";
     case StopReason::kStartBlocked: return "robot inside an inflated obstacle";
     case StopReason::kNoPath: return "no path to the goal";
+    case StopReason::kGoalBlocked: return "goal inside an obstacle (stopped before it)";
   }
   return "unknown";
 }

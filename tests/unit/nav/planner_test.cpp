@@ -177,11 +177,39 @@ TEST_F(PlannerTest, JoystickTowardAWallSlidesTheGoalBackInsteadOfNoPath) {
   EXPECT_EQ(g.at(g.cell_of(out.goal->x_mm, out.goal->y_mm)), kFree);
   EXPECT_LT(out.goal->x_mm, 1300 - 266 - 60 + 50);  // within a cell of the inflated edge
   EXPECT_GT(out.goal->x_mm, 1300 - 266 - 60 - 50);
-  // Autonomous mode keeps "no path" for the same goal: it is the caller's goal, not a stick.
+  // Autonomous mode keeps the caller's goal but drives to the point before it, and stands
+  // there saying why; it is not "reached".
   Planner autonomous(config);
   in.mode = ControlMode::kAutonomous;
   in.goal = Pose{1500, 0, 0};
-  expect_stopped(autonomous.step(in), StopReason::kNoPath);
+  const PlannerOutput driving = autonomous.step(in);
+  EXPECT_EQ(driving.stop, StopReason::kNone);
+  EXPECT_GT(driving.speed_mm_s, 0.0);
+  ASSERT_TRUE(driving.goal.has_value());
+  EXPECT_DOUBLE_EQ(driving.goal->x_mm, 1500.0);  // the goal itself is not moved
+  ASSERT_GE(driving.path.size(), 2u);
+  EXPECT_LT(driving.path.back().x_mm, 1300 - 266 - 60 + 50);  // the plan ends before the wall
+  in.pose = Pose{driving.path.back().x_mm, driving.path.back().y_mm, 0};
+  in.now_ns += 600 * kMs;  // a replan from there
+  in.map_stamp_ns = in.now_ns;
+  const PlannerOutput there = autonomous.step(in);
+  expect_stopped(there, StopReason::kGoalBlocked);
+  EXPECT_FALSE(there.goal_reached);
+}
+
+TEST_F(PlannerTest, AnObstacleAtAFrontCornerTurnsTheRobotInsteadOfFreezingIt) {
+  // Inscribed-radius inflation (as groundeye sim plans): one cell 25 mm ahead of the right
+  // front corner shuts the straight corridor (half width + margin) while the path straight
+  // ahead stays clear of its inflation. Without the closed-corridor rule the robot stood
+  // there for good: zero speed, heading error near zero, no turn.
+  config.robot_radius_mm = 175;
+  Planner p(config);
+  box(210, -240, 240, -210);
+  const PlannerOutput out = p.step(in);
+  EXPECT_EQ(out.stop, StopReason::kNone);
+  EXPECT_LE(out.free_ahead_mm, config.stop_margin_mm);
+  EXPECT_EQ(out.command.left_mm_s, -out.command.right_mm_s);  // on the spot
+  EXPECT_GT(std::abs(out.command.left_mm_s), 50);
 }
 
 TEST_F(PlannerTest, RangerEchoNotInTheMapStopsTheRobotShortOfIt) {
@@ -199,10 +227,10 @@ TEST_F(PlannerTest, RangerEchoNotInTheMapStopsTheRobotShortOfIt) {
 
 TEST(StopReason, EveryReasonHasItsOwnName) {
   std::set<std::string> names;
-  for (int r = 0; r <= static_cast<int>(StopReason::kNoPath); ++r) {
+  for (int r = 0; r <= static_cast<int>(StopReason::kGoalBlocked); ++r) {
     names.insert(to_string(static_cast<StopReason>(r)));
   }
-  EXPECT_EQ(names.size(), static_cast<std::size_t>(StopReason::kNoPath) + 1);
+  EXPECT_EQ(names.size(), static_cast<std::size_t>(StopReason::kGoalBlocked) + 1);
   EXPECT_EQ(names.count("unknown"), 0u);
 }
 
