@@ -75,8 +75,11 @@ ge_cli_test(SimRunsAScenarioWorld 0 "outdoor-stones, seed 18: 5 frames"
             --no-distance --out ${GE_CLI_OUT}/sim-outdoor)
 ge_cli_test(SimTrialsRunRandomWorlds 0 "random x2 trials, seed 3: 20 frames.*goals reached [0-9]+/[0-9]+"
             sim --trials 2 --seed 3 --trial-seconds 2 --no-distance -q --out ${GE_CLI_OUT}/sim-trials)
+# --out: sim creates its folder before it loads the world; the default out/sim is relative to
+# the working directory that the other tests' runs share.
 ge_cli_test(SimBadWorldFileIsNamed 2 "bad_world\\.yaml:4:[0-9]+: obstacles\\[0\\]\\.height_mm: -5 is not allowed"
-            sim --world ${CMAKE_SOURCE_DIR}/tests/sim/data/bad_world.yaml)
+            sim --world ${CMAKE_SOURCE_DIR}/tests/sim/data/bad_world.yaml
+            --out ${GE_CLI_OUT}/sim-bad-world)
 ge_cli_test(SimTrialsExcludeAWorld 2 "excludes"
             sim --trials 2 --world ${CMAKE_SOURCE_DIR}/hal/sim/worlds/default.yaml)
 
@@ -89,8 +92,11 @@ ge_cli_test(DevicesWithoutCamerasSaysSo 0 "no V4L2 capture devices found in .*no
 ge_cli_test(RunMotorsOffOpensNoMotorController 0 "results: .*--motors off: perception only, motors\\.driver \\(mock\\) not opened"
             run --motors off --frames 5 --unpaced --out ${GE_CLI_OUT}/run-motors-off)
 ge_cli_test(RunMotorsTakesOnlyOnOrOff 2 "--motors" run --motors maybe)
+# --out: run creates its folder before starting the camera; without it, the default out/run
+# is relative to the working directory that the other tests' runs share.
 ge_cli_test(RunNamesAMissingV4l2Camera 3 "camera \\(v4l2 /nonexistent/video9\\) did not start: /nonexistent/video9: no such device node"
-            run --motors off --config ${CMAKE_CURRENT_SOURCE_DIR}/data/v4l2_missing_camera.yaml)
+            run --motors off --config ${CMAKE_CURRENT_SOURCE_DIR}/data/v4l2_missing_camera.yaml
+            --out ${GE_CLI_OUT}/run-missing-camera)
 
 # --- calibration (groundeye calibrate) ---
 # Pictures rendered through the simulator's camera model (chessboard_views.hpp) with known

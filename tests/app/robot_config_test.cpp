@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/temp_path.hpp"
+
 namespace ge::app {
 namespace {
 
@@ -576,8 +578,7 @@ TEST(RobotConfigFile, DirectoryIsNotARobotFile) {
 }
 
 TEST(RobotConfigFile, ErrorsInAFileNameTheFilePath) {
-  const std::filesystem::path path =
-      std::filesystem::path(::testing::TempDir()) / "ge_config_test_bad_width.yaml";
+  const std::filesystem::path path = test::unique_temp_path("bad_width.yaml");
   std::ofstream(path) << with_camera("  driver: mock\n  width: 641\n  height: 480\n");
   try {
     (void)load_robot_config_file(path.string());

@@ -185,7 +185,7 @@ TEST_F(McuLinkLockstepTest, ABlockedWheelUnderHardDriveReportsAnEncoderFaultAndS
 //
 // The kernel's pty moves the bytes (termios raw mode, as the robot's USB-serial link), but
 // time is stepped: each side knows how many bytes the other has written, and a reader
-// waits (up to 2 s of wall time, a bound never reached) until all of them have crossed the
+// waits (up to kPtyWaitMs of wall time, a bound never reached) until all of them have crossed the
 // pty, so the kernel's deferred tty flush cannot make a run depend on scheduling.
 
 struct PtyPair {
@@ -195,6 +195,10 @@ struct PtyPair {
   std::uint64_t to_host = 0, host_read = 0;
 };
 
+// 20 s: a stalled kernel worker on a loaded machine (sanitizer tiers in parallel) must not
+// pass for lost bytes; a passing run never waits more than microseconds.
+constexpr int kPtyWaitMs = 20'000;
+
 bool write_all(int fd, std::span<const std::uint8_t> data) {
   std::size_t done = 0;
   while (done < data.size()) {
@@ -203,7 +207,7 @@ bool write_all(int fd, std::span<const std::uint8_t> data) {
       done += static_cast<std::size_t>(n);
     } else if (n < 0 && errno == EAGAIN) {
       pollfd p{fd, POLLOUT, 0};
-      if (::poll(&p, 1, 2000) <= 0) return false;
+      if (::poll(&p, 1, kPtyWaitMs) <= 0) return false;
     } else {
       return false;
     }
@@ -218,7 +222,7 @@ std::size_t read_in_flight(int fd, std::span<std::uint8_t> buf, std::uint64_t in
   std::size_t got = 0;
   while (got < want) {
     pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 2000) <= 0) break;  // lost bytes: the test's counts will show it
+    if (::poll(&p, 1, kPtyWaitMs) <= 0) break;  // lost bytes: the test's counts will show it
     const ssize_t n = ::read(fd, buf.data() + got, want - got);
     if (n <= 0 && errno != EAGAIN) break;
     if (n > 0) got += static_cast<std::size_t>(n);
@@ -398,8 +402,10 @@ class PtySerialPort final : public SerialPort {
 // process. Everything that needs time to be exact (speeds, the 100 ms time-out, no
 // spurious trip) is checked in lockstep above; here only what holds however the two
 // processes are scheduled: the handshake, reports arriving, corrupted frames counted, and
-// a failsafe trip once heartbeats stop. Waits are deadlines (5 s, far beyond the 0.1-0.5 s
-// they take on an idle machine), never fixed sleeps that a loaded machine could outrun.
+// a failsafe trip once heartbeats stop. Waits are deadlines (20 s, far beyond the 0.1-0.5 s
+// they take on an idle machine and the 5-20x of the sanitizer tiers on a loaded one), never
+// fixed sleeps that a loaded machine could outrun; the program lives longer than all of
+// them together, and the link's staleness limit is as loose (see link_config()).
 class VirtualMcuTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -419,7 +425,7 @@ class VirtualMcuTest : public ::testing::Test {
     ASSERT_GE(pid_, 0);
     if (pid_ == 0) {
       ::close(master_);
-      execl(GE_VIRTUAL_MCU_PATH, GE_VIRTUAL_MCU_PATH, "--tty", name, "--seconds", "30",
+      execl(GE_VIRTUAL_MCU_PATH, GE_VIRTUAL_MCU_PATH, "--tty", name, "--seconds", "300",
             static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -433,10 +439,19 @@ class VirtualMcuTest : public ::testing::Test {
     }
     if (master_ >= 0) ::close(master_);
   }
-  // Services the link every 5 ms until done() or 5 s; true when done() held.
+  // A loaded machine can stall the program for longer than the 250 ms silence after which
+  // the link calls it gone (then enable() is refused, kDisconnected); staleness is not what
+  // this test is about (the lockstep tests and McuLink's own tests check it).
+  static McuLinkConfig link_config() {
+    McuLinkConfig c;
+    c.stale_after_ns = kWait;
+    return c;
+  }
+  static constexpr core::Nanos kWait = 20 * core::kNanosPerSecond;
+  // Services the link every 5 ms until done() or kWait; true when done() held.
   template <typename Done>
   bool service_until(McuLink& link, Done&& done, bool heartbeats = true) {
-    const core::Nanos deadline = clock_.now_ns() + 5 * core::kNanosPerSecond;
+    const core::Nanos deadline = clock_.now_ns() + kWait;
     while (clock_.now_ns() < deadline) {
       if (heartbeats) link.service();
       if (done()) return true;
@@ -452,8 +467,8 @@ class VirtualMcuTest : public ::testing::Test {
 
 TEST_F(VirtualMcuTest, TheProgramAgreesVersionReportsCountsCorruptionAndTripsItsFailsafe) {
   PtySerialPort port(master_);
-  McuLink link(port, clock_);
-  ASSERT_TRUE(link.connect(5 * core::kNanosPerSecond).ok());
+  McuLink link(port, clock_, link_config());
+  ASSERT_TRUE(link.connect(kWait).ok());
   std::array<RangeReading, 4> r{};
   ASSERT_TRUE(service_until(link, [&] {
     return link.ranges().read(r).ok() && r[0].status == RangeStatus::kValid &&

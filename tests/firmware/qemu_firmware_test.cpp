@@ -3,13 +3,15 @@
 // McuLink over hal/linux's TermiosSerialPort: the host side a robot would run, against the
 // bytes the MCU would send.
 //
-// Time: QEMU runs with -icount shift=3,sleep=off, so emulated time advances with the
-// instructions the guest executes (8 ns each), not with the wall clock. A loaded machine
-// slows the guest and its clock together, and a descheduled QEMU sees no time pass, so
-// the node's 100 ms heartbeat time-out cannot be tripped by host scheduling. On this
-// machine emulated time runs at about a quarter of wall time (the test prints the ratio).
-// Everything about time is judged in the node's own clock (MotorState.stamp_us,
-// Status.uptime_ms); wall-clock deadlines are only generous upper bounds.
+// Time: QEMU runs with -icount shift=1,sleep=off, so emulated time advances with the
+// instructions the guest executes (2 ns each), not with the wall clock. A loaded machine
+// slows the guest and its clock together, and a descheduled QEMU sees no time pass. This
+// test's process is another matter: while it waits for a CPU, QEMU runs on, so the reports
+// it reads can be old (the failsafe test bounds the time-out by the node's own stamps on
+// both sides), and a stall of 100 ms of node time would trip the heartbeat time-out (the
+// test runs RUN_SERIAL, so only QEMU shares the two cores with it). The test prints the
+// emulated/wall ratio. Everything about time is judged in the node's own clock
+// (MotorState.stamp_us, Status.uptime_ms); wall-clock deadlines are only generous bounds.
 //
 // Exit code 77 (CTest: skipped) when qemu-system-arm is not installed; a missing image is a
 // failure, since CMake builds it whenever this test is registered.
@@ -231,29 +233,45 @@ TEST_F(QemuFirmwareTest, FollowsStreamedCommandsWhileHeartbeatsFlow) {
 TEST_F(QemuFirmwareTest, FailsafeEngagesWithinTheTimeoutOfNodeTimeWhenHeartbeatsStop) {
   enable_and_stream(300);
   ASSERT_NE(link_->mcu_motor_state()->flags & proto::kStateEnabled, 0);
+  // The last frame is a command: set_velocity() services the link first (reads, then sends
+  // a heartbeat when one is due), so the node's last heartbeat came no later than it.
+  ASSERT_TRUE(link_->motors().set_velocity({100, 100}).ok());
+  const std::uint16_t last_seq = link_->last_command_seq();
   // The host hangs: nothing more is sent. Watch the node's MotorState reports (50 Hz).
   // silent_from_us: the node's stamp on the last report read before the host went quiet;
-  // the host's last heartbeat left at most one heartbeat period (20 ms) before that.
+  // the host's last heartbeat left at most one heartbeat period (20 ms) before that, so the
+  // time-out cannot come sooner than 80 ms after it. It can come much later: on a loaded
+  // machine the host reads the reports late (QEMU runs on while the host waits for a CPU)
+  // and the last one it read is old. applied_us, the stamp of the first report that shows
+  // the last command applied, is no earlier than the last heartbeat: the upper bound.
   const std::uint32_t silent_from_us = node_us();
+  std::uint32_t applied_us = 0;
+  bool applied = false;
   std::uint32_t last_enabled_us = silent_from_us;
   std::uint32_t failsafe_us = 0;
   ASSERT_TRUE(listen_silently([&](const proto::Frame& f) {
     proto::MotorState m;
     if (!decode_message(f, m)) return false;
+    if (!applied && m.applied_seq == last_seq) {
+      applied = true;
+      applied_us = m.stamp_us;
+    }
     if (m.flags & proto::kStateEnabled) last_enabled_us = m.stamp_us;
     if ((m.flags & proto::kStateFailsafe) == 0) return false;
     failsafe_us = m.stamp_us;
     EXPECT_NE(m.left_faults & proto::kFaultCommLost, 0);
     return true;
   }));
+  ASSERT_TRUE(applied) << "no report showed the last command (seq " << last_seq << ") applied";
   const auto gap_us = static_cast<std::int32_t>(failsafe_us - silent_from_us);
+  const auto gap_applied_us = static_cast<std::int32_t>(failsafe_us - applied_us);
   std::printf(
-      "[qemu] host silent to first failsafe report: %d us node time (last enabled "
-      "report %d us before it)\n",
-      gap_us, static_cast<std::int32_t>(failsafe_us - last_enabled_us));
+      "[qemu] first failsafe report: %d us node time after the last report read, %d us after "
+      "the last command was applied (last enabled report %d us before it)\n",
+      gap_us, gap_applied_us, static_cast<std::int32_t>(failsafe_us - last_enabled_us));
   // 100 ms time-out after the last heartbeat, seen within one more 20 ms report period.
   EXPECT_GE(gap_us, 100'000 - 20'000);
-  EXPECT_LE(gap_us, 100'000 + 20'000 + 5'000);
+  EXPECT_LE(gap_applied_us, 100'000 + 20'000 + 5'000);
 
   // Heartbeats return: the node stays disarmed and counts one time-out, until enabled.
   std::optional<proto::Status> st;

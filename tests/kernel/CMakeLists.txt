@@ -47,11 +47,16 @@ if(TARGET ge_hal_gpiod AND GE_GPIOD_STATIC_LIBRARY)
   target_include_directories(ge_kernel_tests SYSTEM PRIVATE ${GE_GPIOD_INCLUDE_DIR})
   target_link_libraries(ge_kernel_tests PRIVATE ${GE_GPIOD_STATIC_LIBRARY})
 endif()
-target_compile_definitions(ge_kernel_tests PRIVATE GE_TESTS_UNDER_QEMU_USER=0)
+# GE_TESTS_OWN_DEVICES: here the vcan0 and vivid tests own their device (tests/linux/device_tests.hpp).
+target_compile_definitions(ge_kernel_tests PRIVATE GE_TESTS_UNDER_QEMU_USER=0 GE_TESTS_OWN_DEVICES=1)
 target_link_options(ge_kernel_tests PRIVATE -static)
 
+# The VM (qemu TCG, one vCPU) takes about 40 s on an idle machine; with the rest of the
+# dev tier beside it on two loaded cores it can take several times that (kernel-vm's default
+# bound is 240 s). Both bounds are far above it, the VM's (540 s) below the test's (600 s),
+# so a slow run still prints its console and verdict instead of being killed by ctest.
 add_test(NAME Kernel.DriversInAVm
          COMMAND ${CMAKE_SOURCE_DIR}/scripts/kernel-vm --work ${CMAKE_CURRENT_BINARY_DIR}/vm
-                 $<TARGET_FILE:ge_kernel_tests>)
-set_tests_properties(Kernel.DriversInAVm PROPERTIES LABELS "kernel" TIMEOUT 300
+                 --timeout 540 $<TARGET_FILE:ge_kernel_tests>)
+set_tests_properties(Kernel.DriversInAVm PROPERTIES LABELS "kernel" TIMEOUT 600
                      SKIP_RETURN_CODE 77)

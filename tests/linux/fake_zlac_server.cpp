@@ -26,6 +26,17 @@ modbus_mapping_t* as_map(void* p) {
   return static_cast<modbus_mapping_t*>(p);
 }
 
+// The length of the Modbus RTU reply that starts at b (n bytes so far), or 0 while it
+// cannot be told yet: exception 5, read registers 5 + byte count, write register(s) 8.
+std::size_t reply_length(const std::uint8_t* b, std::size_t n) {
+  if (n < 2) return 0;
+  const std::uint8_t function = b[1];
+  if ((function & 0x80) != 0) return 5;
+  if (function == 0x03 || function == 0x04) return n < 3 ? 0 : 5 + std::size_t{b[2]};
+  if (function == 0x06 || function == 0x10) return 8;
+  return n;  // not a reply this server sends: pass on what there is
+}
+
 bool make_pty(int& master, int& slave, std::string& path) {
   char name[128] = {};
   if (::openpty(&master, &slave, name, nullptr, nullptr) != 0) return false;
@@ -50,7 +61,8 @@ FakeZlacServer::FakeZlacServer() {
   if (mapping_ == nullptr) return;
   server_thread_ = std::thread([this] { serve(); });
   relay_thread_ = std::thread([this] { relay(); });
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  // Returns as soon as the server thread is up; the bound only matters when it never is.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (!server_ready_.load() && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
@@ -208,6 +220,11 @@ void FakeZlacServer::serve() {
 
 void FakeZlacServer::relay() {
   std::uint8_t buf[512];
+  // A reply is dropped or corrupted whole. The server writes each reply at once, but the pty
+  // may hand it to this end in pieces (a loaded machine delays the kernel's flush worker);
+  // acting on a piece would drop half a reply and pass the rest on as the next one.
+  std::uint8_t reply[512];
+  std::size_t have = 0;
   while (!stop_.load()) {
     int client = -1;
     {
@@ -223,18 +240,28 @@ void FakeZlacServer::relay() {
       if (n > 0) (void)!::write(server_master_, buf, static_cast<std::size_t>(n));
     }
     if ((fds[0].revents & POLLIN) != 0) {
-      // A reply (8..21 bytes here) comes out of the server in one write; read it whole.
-      const ssize_t n = ::read(server_master_, buf, sizeof buf);
-      if (n <= 0 || client < 0) continue;
-      if (drop_count_ > 0) {
-        --drop_count_;
+      const ssize_t n = ::read(server_master_, reply + have, sizeof reply - have);
+      if (n <= 0) continue;
+      have += static_cast<std::size_t>(n);
+      if (client < 0) {  // unplugged: the reply goes nowhere
+        have = 0;
         continue;
       }
-      if (corrupt_count_ > 0) {
-        --corrupt_count_;
-        buf[n - 1] ^= 0x5A;  // a CRC byte
+      for (std::size_t len = reply_length(reply, have); len > 0 && len <= have;
+           len = reply_length(reply, have)) {
+        if (drop_count_ > 0) {
+          --drop_count_;
+        } else {
+          if (corrupt_count_ > 0) {
+            --corrupt_count_;
+            reply[len - 1] ^= 0x5A;  // a CRC byte
+          }
+          (void)!::write(client, reply, len);
+        }
+        std::memmove(reply, reply + len, have - len);
+        have -= len;
       }
-      (void)!::write(client, buf, static_cast<std::size_t>(n));
+      if (have == sizeof reply) have = 0;  // no reply is this long: resynchronise
     }
   }
 }

@@ -83,11 +83,14 @@ TEST(Hcsr04OnGpioMockup, AnEchoPulseOnARealChipIsTimedFromKernelEdgeStamps) {
 
   const core::MonotonicClock clock;
   hcsr04::EchoLimits limits;
-  // Under qemu TCG a thread's wake-up can take milliseconds: generous rise/fall windows.
-  limits.rise_timeout_ns = 500 * core::kNanosPerMilli;
-  limits.fall_timeout_ns = 1000 * core::kNanosPerMilli;
-  limits.no_echo_width_ns = 900 * core::kNanosPerMilli;
-  limits.max_mm = 100000;
+  // Under qemu TCG on a loaded two-core machine a thread's wake-up can take far more than
+  // the milliseconds it takes on an idle one (0.5 s was within reach): windows of seconds,
+  // which only a broken edge path waits out, and a max_mm above any width they allow, so a
+  // stretched pulse is still a reading (checked against the measured width below).
+  limits.rise_timeout_ns = 5 * core::kNanosPerSecond;
+  limits.fall_timeout_ns = 10 * core::kNanosPerSecond;
+  limits.no_echo_width_ns = 9 * core::kNanosPerSecond;
+  limits.max_mm = 2'000'000;  // 9 s of echo is 1.55 km at 20 C
   const std::array<Hcsr04Sensor, 1> sensors{Hcsr04Sensor{&*trigger, &*echo, limits}};
   Hcsr04Array array(sensors, clock, 0);
 

@@ -83,9 +83,15 @@ class UinputGamepad {
   UniqueFd fd_;
 };
 
-// The js node that appeared since `before` (udev-less: devtmpfs creates it), within 3 s.
+// Wall-clock bound of the waits below. The VM is qemu TCG on a loaded two-core machine,
+// where device creation and event delivery can take 20x what they take on an idle one; a
+// passing run returns at the first poll that sees the result, so only a failure waits this.
+constexpr auto kWait = std::chrono::seconds(30);
+
+// The js node that appeared since `before` (udev-less: devtmpfs creates it), within kWait.
 std::string wait_for_new_node(const std::set<std::string>& before) {
-  for (int i = 0; i < 300; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + kWait;
+  while (std::chrono::steady_clock::now() < deadline) {
     for (const std::string& n : js_nodes()) {
       if (before.count(n) == 0) return n;
     }
@@ -94,11 +100,14 @@ std::string wait_for_new_node(const std::set<std::string>& before) {
   return {};
 }
 
-// Reads until pred holds for the state (joydev queues events at once; bounded wait).
+// Reads until pred holds for the state, or the read fails with anything but kWouldBlock
+// (kDisconnected once the pad is gone), or kWait passes.
 template <typename Pred>
 core::Result<JoystickState> read_until(LinuxJoystick& js, Pred pred) {
+  const auto deadline = std::chrono::steady_clock::now() + kWait;
   core::Result<JoystickState> s = js.read();
-  for (int i = 0; i < 200 && !(s.ok() && pred(*s)); ++i) {
+  while (!(s.ok() && pred(*s)) && (s.ok() || s.error().code == ErrorCode::kWouldBlock) &&
+         std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     s = js.read();
   }

@@ -19,6 +19,7 @@
 #include "hal/linux/socketcan_bus.hpp"
 #include "hal/mock/mock_can_bus.hpp"
 #include "tests/linux/can_socketpair.hpp"
+#include "tests/linux/device_tests.hpp"
 
 namespace ge::hal::linux_hal {
 namespace {
@@ -26,9 +27,12 @@ namespace {
 using core::ErrorCode;
 namespace od = ge::hal::odrive;
 
-// Polls pred (which itself reads the bus) until it holds or 3 s pass.
+// Polls pred (which itself reads the bus) until it holds or 30 s pass. The simulated ODrive
+// is a thread in real time: under ThreadSanitizer or qemu-user on a loaded two-core machine
+// a step can take 20x what it takes idle, so the bound is far above any passing run (which
+// returns as soon as pred holds) and is reached only when the behaviour is wrong.
 bool eventually(const std::function<bool()>& pred) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (std::chrono::steady_clock::now() < deadline) {
     if (pred()) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -46,6 +50,18 @@ OdriveConfig test_config() {
   c.max_accel_mm_s2 = 10'000'000;  // no visible ramp unless a test sets one
   c.max_decel_mm_s2 = 10'000'000;
   c.heartbeat_timeout_ns = 100 * core::kNanosPerMilli;
+  return c;
+}
+
+// For the driver against SimOdrive's thread on the wall clock: a 100 ms heartbeat time-out
+// (5 of the sim's 20 ms periods) trips whenever a loaded machine stalls the sim thread that
+// long, which made enable, set_velocity and the loss counts fail by chance. 1 s is still
+// well inside the tests' waits, so a heartbeat that really stops is still seen; the exact
+// 100 ms threshold is checked on the manual clock (HeartbeatAgeIsMeasuredOnTheInjectedClock).
+OdriveConfig wall_clock_config() {
+  OdriveConfig c = test_config();
+  c.heartbeat_timeout_ns = core::kNanosPerSecond;
+  c.enable_timeout_ns = 10 * core::kNanosPerSecond;  // enable() returns at the first answer
   return c;
 }
 
@@ -74,7 +90,7 @@ class OdriveOverCan : public ::testing::Test {
 TEST_F(OdriveOverCan, EnablePutsBothAxesInClosedLoopVelocityRampMode) {
   start_sim();
   const core::MonotonicClock clock;
-  OdriveMotorController ctl(pair_.a, clock, test_config());
+  OdriveMotorController ctl(pair_.a, clock, wall_clock_config());
   const core::Status s = ctl.enable();
   ASSERT_TRUE(s.ok()) << s.error().message;
   for (std::size_t i = 0; i < 2; ++i) {
@@ -91,7 +107,7 @@ TEST_F(OdriveOverCan, EnablePutsBothAxesInClosedLoopVelocityRampMode) {
 TEST_F(OdriveOverCan, SetVelocityIsMotorRevPerSecondThroughWheelRadiusAndGearRatio) {
   start_sim();
   const core::MonotonicClock clock;
-  OdriveMotorController ctl(pair_.a, clock, test_config());
+  OdriveMotorController ctl(pair_.a, clock, wall_clock_config());
   ASSERT_TRUE(ctl.enable().ok());
   // 2 pi * 50 mm = 314.16 mm per wheel turn; gear 2: 2 motor rev/s; right side mirrored.
   const auto mm_s = static_cast<std::int32_t>(std::lround(2 * std::numbers::pi * 50.0));
@@ -113,7 +129,7 @@ TEST_F(OdriveOverCan, SetVelocityIsMotorRevPerSecondThroughWheelRadiusAndGearRat
 TEST_F(OdriveOverCan, TheHostRampsWithAccelAndTheHarderDecel) {
   start_sim();
   core::ManualClock clock;
-  OdriveConfig c = test_config();
+  OdriveConfig c = wall_clock_config();  // enable() waits on the socket in real time
   c.max_accel_mm_s2 = 1000;
   c.max_decel_mm_s2 = 2000;
   c.heartbeat_timeout_ns = core::kNanosPerSecond * 3600;  // the manual clock decides
@@ -133,7 +149,7 @@ TEST_F(OdriveOverCan, TheHostRampsWithAccelAndTheHarderDecel) {
 TEST_F(OdriveOverCan, LostHeartbeatIsCommLostStopsBothSidesAndClearsWhenItReturns) {
   start_sim();
   const core::MonotonicClock clock;
-  OdriveMotorController ctl(pair_.a, clock, test_config());
+  OdriveMotorController ctl(pair_.a, clock, wall_clock_config());
   ASSERT_TRUE(ctl.enable().ok());
   ASSERT_TRUE(eventually([&] {
     return ctl.set_velocity({300, 300}).ok() && sim_->axis(1).input_vel_rev_s < -1.0F;
@@ -162,7 +178,7 @@ TEST_F(OdriveOverCan, LostHeartbeatIsCommLostStopsBothSidesAndClearsWhenItReturn
 TEST_F(OdriveOverCan, AnAxisErrorIsADeviceFaultUntilClearedAndReEnabled) {
   start_sim();
   const core::MonotonicClock clock;
-  OdriveMotorController ctl(pair_.a, clock, test_config());
+  OdriveMotorController ctl(pair_.a, clock, wall_clock_config());
   ASSERT_TRUE(ctl.enable().ok());
   ASSERT_TRUE(ctl.set_velocity({200, 200}).ok());
   sim_->inject_error(1, od::kErrDcBusUnderVoltage);
@@ -185,10 +201,12 @@ TEST_F(OdriveOverCan, AnAxisErrorIsADeviceFaultUntilClearedAndReEnabled) {
 
 TEST_F(OdriveOverCan, TheOdriveWatchdogDisarmsAnAxisThatIsNotCommanded) {
   SimOdriveConfig sc;
-  sc.watchdog_timeout_ns = 50 * core::kNanosPerMilli;
+  // Longer than a loaded machine can stall the sim thread between the state change and
+  // the heartbeat that tells enable() of it (50 ms tripped before enable() returned).
+  sc.watchdog_timeout_ns = core::kNanosPerSecond;
   start_sim(sc);
   const core::MonotonicClock clock;
-  OdriveMotorController ctl(pair_.a, clock, test_config());
+  OdriveMotorController ctl(pair_.a, clock, wall_clock_config());
   ASSERT_TRUE(ctl.enable().ok());
   ASSERT_TRUE(eventually([&] {
     core::Result<MotorState> st = ctl.state();
@@ -201,7 +219,7 @@ TEST_F(OdriveOverCan, TheOdriveWatchdogDisarmsAnAxisThatIsNotCommanded) {
 TEST_F(OdriveOverCan, EstopStopsBothAxesAndLatchesUntilEnable) {
   start_sim();
   const core::MonotonicClock clock;
-  OdriveMotorController ctl(pair_.a, clock, test_config());
+  OdriveMotorController ctl(pair_.a, clock, wall_clock_config());
   ASSERT_TRUE(ctl.enable().ok());
   ASSERT_TRUE(ctl.estop().ok());
   ASSERT_TRUE(eventually([&] {
@@ -259,6 +277,7 @@ TEST(OdriveMotorController, HeartbeatAgeIsMeasuredOnTheInjectedClock) {
 // The same driver and simulated ODrive over a real vcan0 (the kernel tier's VM has one):
 // CAN_RAW sockets, kernel filters and timestamps instead of a socketpair.
 TEST(OdriveOverVcan, EnablesDrivesAndReportsALostHeartbeatOverARealCanInterface) {
+  if (!test::kOwnDevices) GTEST_SKIP() << test::kSharedDeviceSkip;
   if (::if_nametoindex("vcan0") == 0) GTEST_SKIP() << "no vcan0 here (the kernel tier has one)";
   core::Result<SocketCanBus> host_bus = SocketCanBus::open("vcan0");
   core::Result<SocketCanBus> sim_bus = SocketCanBus::open("vcan0");
@@ -282,7 +301,7 @@ TEST(OdriveOverVcan, EnablesDrivesAndReportsALostHeartbeatOverARealCanInterface)
     }
   } joiner{stop, sim_thread};
 
-  OdriveMotorController ctl(*host_bus, clock, test_config());
+  OdriveMotorController ctl(*host_bus, clock, wall_clock_config());
   const core::Status s = ctl.enable();
   ASSERT_TRUE(s.ok()) << s.error().message;
   EXPECT_EQ(sim.axis(0).state, od::AxisState::kClosedLoopControl);

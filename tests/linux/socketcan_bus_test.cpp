@@ -13,6 +13,7 @@
 
 #include "host/core/clock.hpp"
 #include "tests/linux/can_socketpair.hpp"
+#include "tests/linux/device_tests.hpp"
 
 namespace ge::hal::linux_hal {
 namespace {
@@ -178,6 +179,7 @@ TEST(SocketCanBus, OpeningAMissingInterfaceSaysWhatToCheck) {
 
 // On a real vcan0 (the kernel tier's VM): two sockets on one interface see each other.
 TEST(SocketCanBusOnVcan, TwoSocketsExchangeFramesWithKernelTimestamps) {
+  if (!test::kOwnDevices) GTEST_SKIP() << test::kSharedDeviceSkip;
   if (::if_nametoindex("vcan0") == 0) GTEST_SKIP() << "no vcan0 here (the kernel tier has one)";
   core::Result<SocketCanBus> a = SocketCanBus::open("vcan0");
   core::Result<SocketCanBus> b = SocketCanBus::open("vcan0");

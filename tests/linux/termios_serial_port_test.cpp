@@ -3,6 +3,7 @@
 #include "hal/linux/termios_serial_port.hpp"
 
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <unistd.h>
 
 #include <vector>
@@ -15,7 +16,11 @@ namespace ge::hal::linux_hal {
 namespace {
 
 using core::ErrorCode;
-constexpr core::Nanos kWait = 200 * core::kNanosPerMilli;
+// How long a read waits for bytes already written on the other end. The pty hands them over
+// on a kernel worker, which a loaded machine (sanitizer and qemu-user tiers in parallel on
+// two cores) can hold back for far more than the microseconds it takes when idle; the read
+// returns as soon as they arrive, so only a real loss costs the whole wait.
+constexpr core::Nanos kWait = 10 * core::kNanosPerSecond;
 
 class SerialOverPty : public ::testing::Test {
  protected:
@@ -48,9 +53,18 @@ TEST_F(SerialOverPty, BytesPassUnchangedBothWaysInRawMode) {
   }
   EXPECT_EQ(got, in);
   ASSERT_TRUE(port_.write(in).ok());
-  std::array<std::uint8_t, 64> back{};
-  ASSERT_EQ(::read(dev_.master(), back.data(), back.size()), static_cast<ssize_t>(in.size()));
-  EXPECT_TRUE(std::equal(in.begin(), in.end(), back.begin()));
+  // The bytes may cross in more than one piece: read until all have come or kWait passes.
+  std::vector<std::uint8_t> back;
+  const core::MonotonicClock wall;
+  const core::Nanos deadline = wall.now_ns() + kWait;
+  while (back.size() < in.size() && wall.now_ns() < deadline) {
+    pollfd p{dev_.master(), POLLIN, 0};
+    if (::poll(&p, 1, 100) <= 0) continue;
+    const ssize_t n = ::read(dev_.master(), buf.data(), buf.size());
+    if (n <= 0) break;
+    back.insert(back.end(), buf.begin(), buf.begin() + n);
+  }
+  EXPECT_EQ(back, in);
 }
 
 TEST_F(SerialOverPty, ReadTimesOutWithWouldBlock) {
@@ -108,8 +122,11 @@ TEST_F(SerialOverPty, WitmotionImuReadsFragmentedPacketsIntoOneSample) {
   EXPECT_EQ(imu.read().error().code, ErrorCode::kWouldBlock);  // accel only so far
   ASSERT_TRUE(dev_.write(std::span(bytes).subspan(17)));
   core::Result<ImuSample> s = ge::core::make_error(ErrorCode::kWouldBlock, "");
-  for (int i = 0; i < 100 && !s.ok(); ++i) {
-    usleep(1000);  // retry with a deadline: the pty hands bytes over on a kernel worker
+  // Retry until a wall-clock deadline: the pty hands bytes over on a kernel worker (kWait).
+  const core::MonotonicClock wall;
+  const core::Nanos deadline = wall.now_ns() + kWait;
+  while (!s.ok() && wall.now_ns() < deadline) {
+    usleep(1000);
     s = imu.read();
   }
   ASSERT_TRUE(s.ok()) << s.error().message;

@@ -23,6 +23,8 @@
 #include "hal/linux/reconnect_backoff.hpp"
 #include "hal/linux/unique_fd.hpp"
 #include "host/core/clock.hpp"
+#include "tests/linux/device_tests.hpp"
+#include "tests/support/temp_path.hpp"
 
 namespace ge::hal::linux_hal {
 namespace {
@@ -106,7 +108,7 @@ TEST(V4l2Camera, DevNullIsNotAV4l2CaptureDevice) {
 }
 
 TEST(V4l2Camera, ARegularFileIsNotAV4l2CaptureDevice) {
-  const std::string path = ::testing::TempDir() + "/ge_not_a_camera";
+  const std::string path = test::unique_temp_path("not_a_camera").string();
   std::ofstream(path) << "hello";
   const V4l2Probe p = describe(path);
   EXPECT_FALSE(p.ok);
@@ -186,7 +188,7 @@ TEST(V4l2UnpackFrame, MjpegWithoutADecoderIsNotSupported) {
 }
 
 TEST(V4l2Discovery, ListsVideoNodesInNumericOrderAndNothingElse) {
-  const std::filesystem::path dir = ::testing::TempDir() + "/ge_fake_dev";
+  const std::filesystem::path dir = test::unique_temp_path("fake_dev");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   for (const char* name : {"video10", "video2", "video0", "videoX", "media0", "video"}) {
@@ -217,6 +219,7 @@ std::optional<std::string> vivid_node() {
 }
 
 #define REQUIRE_VIVID(path)                                                               \
+  if (!test::kOwnDevices) GTEST_SKIP() << test::kSharedDeviceSkip;                        \
   const std::optional<std::string> path##_opt = vivid_node();                             \
   if (!path##_opt) GTEST_SKIP() << "no vivid capture device (the kernel tier loads one)"; \
   const std::string& path = *path##_opt

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <modbus.h>
 
+#include <array>
 #include <cstring>
 
 #include "hal/linux/zlac8015d_registers.hpp"
@@ -25,7 +26,12 @@ class ZlacOverModbus : public ::testing::Test {
     c.device = server_.device_path();
     c.baud = 115200;
     c.slave_id = 1;
-    c.response_timeout_ns = 40 * core::kNanosPerMilli;
+    // libmodbus waits in real time, and every reply crosses two ptys and the server's relay
+    // thread. 40 ms (and 300 ms, under stress) was less than a loaded machine can stall those
+    // threads: a late reply became a spurious time-out and retry (wrong counts) or, three in
+    // a row, a failed call. A reply the relay drops on purpose costs one whole time-out, so
+    // the test of many lost replies runs on a link of its own (see below).
+    c.response_timeout_ns = core::kNanosPerSecond;
     c.retries = 2;
     return c;
   }
@@ -76,12 +82,27 @@ TEST_F(ZlacOverModbus, ALostReplyIsRetriedAndThenATimeout) {
   EXPECT_EQ(link_.counters().timeouts, 1u);
   EXPECT_EQ(link_.counters().retries, 1u);
 
+  // Every reply lost: 1 try + 2 retries, then kTimeout. On a second link to the same port
+  // with a short time-out: no reply comes at all, so its length cannot change the outcome,
+  // and the test does not wait out three of the fixture's long ones.
+  ModbusRtuConfig quick_config = link_config();
+  quick_config.response_timeout_ns = 50 * core::kNanosPerMilli;
+  ModbusRtuLink quick(clock_, quick_config);
   server_.drop_replies(100);
-  const core::Status s = ctl_.set_velocity({100, 100});
+  const std::array<std::uint16_t, 2> rpm{0, 0};
+  const core::Status s = quick.write_registers(z::kRegTargetSpeedLeft, rpm);
   EXPECT_EQ(s.error().code, ErrorCode::kTimeout);
   EXPECT_NE(std::strstr(s.error().message, "did not answer"), nullptr) << s.error().message;
-  EXPECT_GE(link_.counters().timeouts, 4u);  // 1 + (1 try + 2 retries)
-  EXPECT_GE(ctl_.counters().stops_commanded, 1u);
+  EXPECT_EQ(quick.counters().timeouts, 3u);
+  EXPECT_EQ(quick.counters().retries, 2u);
+}
+
+TEST_F(ZlacOverModbus, ACommandThatFailsCommandsAStop) {
+  // Corrupt replies (3 for the command, 3 for the stop): fails at once, no time-out to wait.
+  server_.corrupt_replies(6);
+  const core::Status s = ctl_.set_velocity({100, 100});
+  EXPECT_EQ(s.error().code, ErrorCode::kBadData);
+  EXPECT_EQ(ctl_.counters().stops_commanded, 1u);
 }
 
 TEST_F(ZlacOverModbus, ACorruptReplyIsACrcErrorRetriedOrReported) {

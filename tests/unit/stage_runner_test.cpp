@@ -1,6 +1,7 @@
 #include "host/core/stage_runner.hpp"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <atomic>
 #include <cstdint>
@@ -179,12 +180,26 @@ TEST(StageRunner, RealtimePriorityRefusedFallsBackWithOneLogLine) {
   EXPECT_EQ(p.sum.count_, 10u);
 }
 
+// A CPU this process may run on. CPU 0 need not be one: CI containers are often confined to
+// a cpuset (docker --cpuset-cpus=2,3), where pinning to CPU 0 fails with EINVAL.
+int first_allowed_cpu() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return -1;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (CPU_ISSET(cpu, &set)) return cpu;
+  }
+  return -1;
+}
+
 TEST(StageRunner, PinsToAnExistingCpu) {
+  const int cpu = first_allowed_cpu();
+  ASSERT_GE(cpu, 0) << "sched_getaffinity: no CPU in this process's affinity mask";
   MonotonicClock clock;
   Pipeline p(10);
   std::vector<std::string> lines;
   StageRunner runner(clock, [&](std::string_view l) { lines.emplace_back(l); });
-  runner.add_group({"pinned", 0, 0}, {&p.source, &p.square, &p.sum});
+  runner.add_group({"pinned", cpu, 0}, {&p.source, &p.square, &p.sum});
   ASSERT_TRUE(runner.start().ok());
   runner.join();
   EXPECT_TRUE(runner.thread_reports()[0].pinned);

@@ -1,0 +1,30 @@
+#pragma once
+// A scratch path that no other test can be using at the same time: ctest runs every test
+// as its own process in parallel, and the sanitizer and cross tiers of one CI run (or two
+// CI runs on one machine) share ::testing::TempDir(). A fixed name there lets one test's
+// clean-up delete the files another is reading (the RobotCalibrationKey failure).
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace ge::test {
+
+// TempDir()/ge_<stem>_<suite>.<test>_<pid>. Nothing is created; the caller removes what it
+// makes there.
+inline std::filesystem::path unique_temp_path(std::string_view stem) {
+  std::string name = "ge_" + std::string(stem);
+  if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info()) {
+    name += std::string("_") + info->test_suite_name() + "." + info->name();
+  }
+  name += "_" + std::to_string(::getpid());
+  for (char& c : name) {
+    if (c == '/') c = '_';  // parameterised test names ("Suite/Param.Name/0")
+  }
+  return std::filesystem::path(::testing::TempDir()) / name;
+}
+
+}  // namespace ge::test
