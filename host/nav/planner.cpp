@@ -247,10 +247,15 @@ Pose Planner::lookahead_point(const Pose& pose) noexcept {
       progress_ = i;
     }
   }
+  // The path itself is always drivable (A* kept it out of the lethal zone): follow it to at
+  // least two cells away, so the bearing is never that of a point under the robot (which
+  // turns with it and sets it spinning on the spot) when no shortcut is in sight.
+  std::size_t base = progress_;
+  while (base + 1 < path_len_ && distance(path_[base], pose) < 2 * config_.cell_mm) ++base;
   // Line-of-sight shortcut: the furthest point within the look-ahead the robot sees.
-  Pose target = path_[progress_];
-  std::size_t reached = progress_;
-  for (std::size_t i = progress_ + 1; i < path_len_; ++i) {
+  Pose target = path_[base];
+  std::size_t reached = base;
+  for (std::size_t i = base + 1; i < path_len_; ++i) {
     if (distance(path_[i], pose) > config_.lookahead_mm) break;
     if (line_of_sight(pose.x_mm, pose.y_mm, path_[i].x_mm, path_[i].y_mm)) {
       target = path_[i];

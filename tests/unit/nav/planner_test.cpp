@@ -212,6 +212,24 @@ TEST_F(PlannerTest, AnObstacleAtAFrontCornerTurnsTheRobotInsteadOfFreezingIt) {
   EXPECT_GT(std::abs(out.command.left_mm_s), 50);
 }
 
+TEST_F(PlannerTest, APathIntoTheCautionBandIsFollowedNotAimedAtTheCellUnderTheRobot) {
+  // A corridor whose cells are all in the caution band (walls 300 mm either side of its
+  // centre line: inside the 266 + 60 mm band, outside the 175 + 60 mm lethal zone) starts
+  // just ahead. The look-ahead may not shortcut into the band from the free cell the robot
+  // stands on, and aiming at the nearest path point (the cell under the robot, 35 mm away
+  // at 1.2 rad) turned the robot on the spot, round and round as that bearing turned with
+  // it. It follows the path instead.
+  config.robot_radius_mm = 175;
+  Planner p(config);
+  box(150, 300, 3000, 350);
+  box(150, -350, 3000, -300);
+  in.pose = Pose{10, -10, 0};
+  const PlannerOutput out = p.step(in);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  EXPECT_LT(std::fabs(out.heading_rad), 0.4);
+  EXPECT_GT(out.speed_mm_s, 0.0);
+}
+
 TEST_F(PlannerTest, RangerEchoNotInTheMapStopsTheRobotShortOfIt) {
   const std::vector<RangerPlacement> rangers{{200, 0, 0, 4500, 0.26}};
   const std::vector<hal::RangeReading> ranges{{150, hal::RangeStatus::kValid, in.now_ns}};
