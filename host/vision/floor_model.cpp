@@ -1,6 +1,7 @@
 #include "host/vision/floor_model.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 
 #include "host/vision/simd_dispatch.hpp"
@@ -8,18 +9,6 @@
 namespace ge::vision {
 
 namespace {
-
-// The colourless flag per (luma level, chroma cell), indexed by cell_index(): built at
-// compile time so the per-pixel chroma bin is one look-up. 1 = colourless.
-struct ColourlessTable {
-  std::array<std::uint8_t, kCells> flag{};
-  constexpr ColourlessTable() {
-    for (int yq = 0; yq < 32; ++yq)
-      for (int j = 0; j < 1024; ++j)
-        flag[static_cast<std::size_t>((yq << 10) | j)] = colourless_cell(yq, j) ? 1 : 0;
-  }
-};
-constexpr ColourlessTable kColourless{};
 
 // Histogram copies: consecutive samples of a uniform floor fall in the same bin, and one
 // table would make every add wait for the previous one's store. Samples rotate over the
@@ -29,48 +18,96 @@ constexpr int kCopies = 4;
 // Samples per block when looking for the non-zero weights.
 constexpr int kBlock = 64;
 
-}  // namespace
+constexpr std::size_t kChromaMask = (std::size_t{1} << kCodeChromaBits) - 1;
 
-GE_VECTOR_CLONES void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u,
-                                                 const ConstPlaneView& v,
-                                                 const ConstPlaneView& seed_weight,
-                                                 FloorHistogram& hist, int step) noexcept {
+// colour_code() in byte arithmetic. With the thresholds of floor_model.hpp a cell is
+// colourless when it is dark (Y < kDarkBelow: centre luma <= kColourlessMaxLuma) or when its
+// chroma centre is the nearest to grey (U >> 3 and V >> 3 both 15 or 16: centre chroma 4)
+// and it is bright enough that 30 * 4 < centre luma (Y >= kGreyFrom); any other chroma cell
+// has centre chroma >= 12 and 30 * 12 > 255. Checked over every cell at compile time.
+constexpr int kDarkBelow = 24;
+constexpr int kGreyFrom = 120;
+constexpr int kGreyLo = 15 << kChromaShift;  // U, V in [120, 136): cells 15 and 16
+constexpr bool byte_rule_is_colourless_cell() {
+  for (int yq = 0; yq < 32; ++yq)
+    for (int uq = 0; uq < 32; ++uq)
+      for (int vq = 0; vq < 32; ++vq) {
+        const int y = yq << kLumaShift;
+        const bool grey = uq >= 15 && uq <= 16 && vq >= 15 && vq <= 16;
+        const bool fast = y < kDarkBelow || (grey && y >= kGreyFrom);
+        if (fast != colourless_cell(yq, (uq << 5) | vq)) return false;
+      }
+  return true;
+}
+static_assert(byte_rule_is_colourless_cell(), "recheck kDarkBelow, kGreyFrom for new thresholds");
+
+// Code bits: 15..11 luma bin (Y & 0xF8 in the high byte), 10 colourless, 9..5 U >> 3, 4..0
+// V >> 3; uint8 lanes the compiler vectorises, no table look-up.
+GE_INLINE void code_row(const std::uint8_t* __restrict yr, const std::uint8_t* __restrict ur,
+                        const std::uint8_t* __restrict vr, std::uint16_t* __restrict out,
+                        int n) noexcept {
+  for (int i = 0; i < n; ++i) {
+    const std::uint8_t yv = yr[i];
+    const std::uint8_t uv = ur[i];
+    const std::uint8_t vv = vr[i];
+    const bool grey = static_cast<std::uint8_t>(uv - kGreyLo) < 16 &&
+                      static_cast<std::uint8_t>(vv - kGreyLo) < 16;
+    const bool colourless = yv < kDarkBelow || (grey && yv >= kGreyFrom);
+    const std::uint8_t hi = static_cast<std::uint8_t>((yv & 0xF8) | (colourless ? 4 : uv >> 6));
+    const std::uint8_t lo =
+        colourless ? std::uint8_t{0} : static_cast<std::uint8_t>(((uv << 2) & 0xE0) | (vv >> 3));
+    out[i] = static_cast<std::uint16_t>((hi << 8) | lo);
+  }
+}
+
+// The samples of a histogram pass: every step-th pixel of every step-th row whose weight is
+// not zero, as (row, x) to code_at(row, x). Indices of a block's non-zero samples are
+// gathered without branches; whole blocks of zero weight (most of a seed plane) are skipped
+// by a vectorised OR.
+template <typename CodeAt>
+GE_INLINE void accumulate_impl(int width, int height, const ConstPlaneView& seed_weight,
+                               FloorHistogram& hist, int step, CodeAt code_at) noexcept {
   std::uint32_t chroma[kCopies][kChromaBins];
   std::uint32_t luma[kCopies][kLumaBins];
   std::memset(chroma, 0, sizeof chroma);
   std::memset(luma, 0, sizeof luma);
-  const int width = y.width;
-  const int height = y.height;
   const std::size_t st = static_cast<std::size_t>(std::max(step, 1));
-  // Indices of this block's non-zero samples, gathered without branches; whole blocks of
-  // zero weight (most of a seed plane) are skipped by a vectorised OR.
   std::uint16_t idx[kBlock];
   std::uint32_t rot = 0;
+  const std::size_t w = static_cast<std::size_t>(width);
   for (int row = 0; row < height; row += static_cast<int>(st)) {
-    const std::uint8_t* yr = y.row(row);
-    const std::uint8_t* ur = u.row(row);
-    const std::uint8_t* vr = v.row(row);
     const std::uint8_t* wr = seed_weight.row(row);
-    const std::size_t w = static_cast<std::size_t>(width);
     for (std::size_t x0 = 0; x0 < w; x0 += kBlock * st) {
       const std::size_t x_end = std::min(w, x0 + kBlock * st);
       std::uint8_t any = 0;
-      for (std::size_t x = x0; x < x_end; ++x) any |= wr[x];
+      std::uint8_t all = 255;
+      for (std::size_t x = x0; x < x_end; ++x) {
+        any |= wr[x];
+        all = std::min(all, wr[x]);
+      }
       if (any == 0) continue;
+      if (all != 0) {  // every sample weighs: no gathering (the inside of a final floor)
+        for (std::size_t x = x0; x < x_end; x += st) {
+          const std::uint32_t wt = wr[x];
+          const std::size_t code = code_at(row, x);
+          const std::size_t c = rot++ & (kCopies - 1);
+          chroma[c][code & kChromaMask] += wt;
+          luma[c][code >> kCodeChromaBits] += wt;
+        }
+        continue;
+      }
       std::size_t n = 0;
       for (std::size_t x = x0; x < x_end; x += st) {
-        idx[n] = static_cast<std::uint16_t>(x);
+        idx[n] = static_cast<std::uint16_t>(x - x0);
         n += wr[x] != 0 ? 1 : 0;
       }
       for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t x = idx[k];
+        const std::size_t x = x0 + idx[k];
         const std::uint32_t wt = wr[x];
-        const int cell = cell_index(yr[x], ur[x], vr[x]);
-        const int bin =
-            kColourless.flag[static_cast<std::size_t>(cell)] != 0 ? kColourlessBin : cell & 1023;
+        const std::size_t code = code_at(row, x);
         const std::size_t c = rot++ & (kCopies - 1);
-        chroma[c][static_cast<std::size_t>(bin)] += wt;
-        luma[c][static_cast<std::size_t>(cell >> 10)] += wt;
+        chroma[c][code & kChromaMask] += wt;
+        luma[c][code >> kCodeChromaBits] += wt;
       }
     }
   }
@@ -83,6 +120,31 @@ GE_VECTOR_CLONES void accumulate_floor_histogram(const ConstPlaneView& y, const 
     }
   }
   hist.total += total;
+}
+
+}  // namespace
+
+GE_VECTOR_CLONES void colour_codes(const ConstPlaneView& y, const ConstPlaneView& u,
+                                   const ConstPlaneView& v, const CodePlaneView& codes) noexcept {
+  for (int row = 0; row < y.height; ++row) {
+    code_row(y.row(row), u.row(row), v.row(row), codes.row(row), y.width);
+  }
+}
+
+void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u,
+                                const ConstPlaneView& v, const ConstPlaneView& seed_weight,
+                                FloorHistogram& hist, int step) noexcept {
+  accumulate_impl(y.width, y.height, seed_weight, hist, step, [&](int row, std::size_t x) noexcept {
+    return static_cast<std::size_t>(colour_code(y.row(row)[x], u.row(row)[x], v.row(row)[x]));
+  });
+}
+
+GE_VECTOR_CLONES void accumulate_floor_histogram(const CodePlaneView& codes,
+                                                 const ConstPlaneView& seed_weight,
+                                                 FloorHistogram& hist, int step) noexcept {
+  accumulate_impl(
+      codes.width, codes.height, seed_weight, hist, step,
+      [&](int row, std::size_t x) noexcept { return static_cast<std::size_t>(codes.row(row)[x]); });
 }
 
 namespace {
@@ -119,18 +181,18 @@ void scores_q8(const std::array<std::uint32_t, N>& smoothed,
   }
 }
 
-// The per-pixel table: min(chroma score of the cell's bin, luma score of its luma level).
-GE_VECTOR_CLONES void build_cell_scores(const std::uint8_t* __restrict chroma_score,
+// The per-pixel table: min(chroma score of the code's chroma bin, luma score of its luma
+// bin). Codes whose chroma part is a colourless cell's (U, V) never occur (colour_code()
+// gives those the colourless bin), nor do parts above the colourless bin: their entries
+// are unused.
+GE_VECTOR_CLONES void build_code_scores(const std::uint8_t* __restrict chroma_score,
                                         const std::uint8_t* __restrict luma_score,
                                         std::uint8_t* __restrict out) noexcept {
-  const std::uint8_t colourless_score = chroma_score[kColourlessBin];
-  for (std::size_t yq = 0; yq < 32; ++yq) {
+  for (std::size_t yq = 0; yq < kLumaBins; ++yq) {
     const std::uint8_t sl = luma_score[yq];
-    const std::uint8_t* flags = kColourless.flag.data() + (yq << 10);
-    std::uint8_t* o = out + (yq << 10);
-    for (std::size_t j = 0; j < 1024; ++j) {
-      const std::uint8_t c = chroma_score[j];
-      const std::uint8_t sc = flags[j] != 0 ? colourless_score : c;
+    std::uint8_t* o = out + (yq << kCodeChromaBits);
+    for (std::size_t j = 0; j < kChromaBins; ++j) {
+      const std::uint8_t sc = chroma_score[j];
       o[j] = sc < sl ? sc : sl;
     }
   }
@@ -206,7 +268,7 @@ void FloorModel::rebuild_scores() noexcept {
   scores_q8(cs, chroma_score_);
   scores_q8(ls, luma_score_);
   // The per-pixel table: one look-up per pixel instead of two plus the colourless test.
-  build_cell_scores(chroma_score_.data(), luma_score_.data(), cell_score_.data());
+  build_code_scores(chroma_score_.data(), luma_score_.data(), code_score_.data());
 }
 
 namespace {
@@ -219,6 +281,35 @@ GE_INLINE void threshold_row(const std::uint8_t* __restrict scores, std::uint8_t
 
 }  // namespace
 
+namespace {
+
+void clear_outputs(int width, int height, const PlaneView& mask,
+                   const PlaneView& confidence) noexcept {
+  for (int row = 0; row < height; ++row) {
+    std::fill_n(mask.row(row), width, std::uint8_t{0});
+    std::fill_n(confidence.row(row), width, std::uint8_t{0});
+  }
+}
+
+// The table look-up of a run of codes straight into the confidence row: a gather, scalar.
+// Eight looked-up bytes are packed into one 64-bit store (little-endian byte order, both
+// targets'): a byte store per pixel was the bottleneck, the loads are not.
+static_assert(std::endian::native == std::endian::little, "look_up_row packs little-endian");
+GE_INLINE void look_up_row(const std::uint8_t* __restrict table,
+                           const std::uint16_t* __restrict codes, std::uint8_t* __restrict out,
+                           int n) noexcept {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w = 0;
+#pragma GCC unroll 8
+    for (int k = 0; k < 8; ++k) w |= std::uint64_t{table[codes[i + k]]} << (8 * k);
+    std::memcpy(out + i, &w, sizeof w);
+  }
+  for (; i < n; ++i) out[i] = table[codes[i]];
+}
+
+}  // namespace
+
 GE_VECTOR_CLONES void classify_floor(const ConstPlaneView& y, const ConstPlaneView& u,
                                      const ConstPlaneView& v, const FloorModel& model,
                                      const FloorModelParams& params, const PlaneView& mask,
@@ -226,36 +317,44 @@ GE_VECTOR_CLONES void classify_floor(const ConstPlaneView& y, const ConstPlaneVi
   const int width = y.width;
   const int height = y.height;
   if (!model.valid()) {
-    for (int row = 0; row < height; ++row) {
-      std::fill_n(mask.row(row), width, std::uint8_t{0});
-      std::fill_n(confidence.row(row), width, std::uint8_t{0});
-    }
+    clear_outputs(width, height, mask, confidence);
     return;
   }
   const std::uint8_t t = params.score_threshold;
-  const std::uint8_t* table = model.cell_scores();
-  // Cell indices (vectorised), then the table look-up straight into the confidence row (a
-  // gather, scalar), then the threshold (vectorised). Rows wider than the buffer go in chunks.
+  const std::uint8_t* table = model.code_scores();
+  // Codes (vectorised), then the look-up, then the threshold (vectorised). Rows wider than
+  // the buffer go in chunks.
   constexpr int kChunk = 512;
-  std::uint16_t cells[kChunk];
+  std::uint16_t codes[kChunk];
   for (int row = 0; row < height; ++row) {
     const std::uint8_t* yr = y.row(row);
     const std::uint8_t* ur = u.row(row);
     const std::uint8_t* vr = v.row(row);
-    std::uint8_t* mr = mask.row(row);
     std::uint8_t* cr = confidence.row(row);
     for (int x0 = 0; x0 < width; x0 += kChunk) {
       const int n = std::min(kChunk, width - x0);
-      for (int i = 0; i < n; ++i) {
-        cells[i] = static_cast<std::uint16_t>(((yr[x0 + i] >> kLumaShift) << 10) |
-                                              ((ur[x0 + i] >> kChromaShift) << 5) |
-                                              (vr[x0 + i] >> kChromaShift));
-      }
-      std::uint8_t* out = cr + x0;
-#pragma GCC unroll 4
-      for (int i = 0; i < n; ++i) out[i] = table[cells[i]];
+      code_row(yr + x0, ur + x0, vr + x0, codes, n);
+      look_up_row(table, codes, cr + x0, n);
     }
-    threshold_row(cr, mr, width, t);
+    threshold_row(cr, mask.row(row), width, t);
+  }
+}
+
+GE_VECTOR_CLONES void classify_floor(const CodePlaneView& codes, const FloorModel& model,
+                                     const FloorModelParams& params, const PlaneView& mask,
+                                     const PlaneView& confidence) noexcept {
+  const int width = codes.width;
+  const int height = codes.height;
+  if (!model.valid()) {
+    clear_outputs(width, height, mask, confidence);
+    return;
+  }
+  const std::uint8_t t = params.score_threshold;
+  const std::uint8_t* table = model.code_scores();
+  for (int row = 0; row < height; ++row) {
+    std::uint8_t* cr = confidence.row(row);
+    look_up_row(table, codes.row(row), cr, width);
+    threshold_row(cr, mask.row(row), width, t);
   }
 }
 

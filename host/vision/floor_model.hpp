@@ -15,6 +15,7 @@
 // Q16 (a distribution sums to 65536), scores are Q8 (255 = the most floor-like colour).
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "host/vision/image.hpp"
@@ -40,7 +41,7 @@ inline constexpr int kColourlessChromaFactor = 30;
 
 // The chroma bin of a pixel. The colourless test is made on the centre of the pixel's
 // (Y, U, V) cell (8 levels wide in each), so the bin depends on Y >> 3, U >> 3, V >> 3 only
-// and the whole rule fits a 32 x 32 x 32 lookup table (FloorModel::score()).
+// and the whole rule fits one lookup table indexed by colour_code() (FloorModel::score()).
 // Chroma magnitude of the centre of chroma cell j = (U >> 3) << 5 | (V >> 3).
 [[nodiscard]] constexpr int cell_chroma(int j) noexcept {
   const int du = abs_diff_128(((j >> 5) << kChromaShift) + 4);
@@ -62,6 +63,37 @@ inline constexpr int kCells = 32 * 32 * 32;
 [[nodiscard]] constexpr int luma_bin(int y) noexcept {
   return y >> kLumaShift;
 }
+
+// The colour code of a pixel: its luma bin and its chroma bin (the colourless test folded
+// in), (luma_bin << 11) | chroma_bin, chroma_bin in 0..1024. Both histogram passes and the
+// classification take their bins from it with a mask and a shift, no look-up, so the
+// segmenter computes it once per frame into a uint16 plane (colour_codes()).
+inline constexpr int kCodeChromaBits = 11;
+inline constexpr int kCodes = kLumaBins << kCodeChromaBits;  // 65536, 1025 of 2048 used per row
+[[nodiscard]] constexpr int colour_code(int y, int u, int v) noexcept {
+  return (luma_bin(y) << kCodeChromaBits) | chroma_bin(y, u, v);
+}
+[[nodiscard]] constexpr int code_chroma_bin(int code) noexcept {
+  return code & ((1 << kCodeChromaBits) - 1);
+}
+[[nodiscard]] constexpr int code_luma_bin(int code) noexcept {
+  return code >> kCodeChromaBits;
+}
+
+// A plane of colour codes, rows of width codes stride codes apart.
+struct CodePlaneView {
+  std::uint16_t* data = nullptr;
+  int width = 0;
+  int height = 0;
+  int stride = 0;  // codes from one row to the next
+  [[nodiscard]] std::uint16_t* row(int y) const noexcept {
+    return data + static_cast<std::ptrdiff_t>(y) * stride;
+  }
+};
+
+// colour_code() of every pixel (vectorised arithmetic, no table).
+void colour_codes(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
+                  const CodePlaneView& codes) noexcept;
 
 // Sums of seed weights per bin, before normalisation.
 struct FloorHistogram {
@@ -91,14 +123,21 @@ struct FloorHistogram {
 void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u,
                                 const ConstPlaneView& v, const ConstPlaneView& seed_weight,
                                 FloorHistogram& hist, int step = 1) noexcept;
+// The same from the frame's colour codes (colour_codes()): the same sums.
+void accumulate_floor_histogram(const CodePlaneView& codes, const ConstPlaneView& seed_weight,
+                                FloorHistogram& hist, int step = 1) noexcept;
 
 struct FloorModelParams {
   std::uint32_t alpha_q8 = 192;              // HMMR eq. 5: alpha = 0.75, current frame's share
   std::uint32_t min_seed_weight = 255 * 12;  // fewer than ~12 full-weight samples: no model
-  // A colour is floor when both its chroma score and its luma score reach this (about 19%
-  // of the density of the most floor-like bin; chosen on `groundeye sim --trials 20 --seed 3`
-  // from 24, 48 and 80: mean Tanimoto 0.816, 0.846, 0.840).
-  std::uint8_t score_threshold = 48;
+  // A colour is floor when both its chroma score and its luma score reach this (about 12.5%
+  // of the density of the most floor-like bin). Chosen with the decal fill and the levelled
+  // base line (floor_segmenter.hpp) on `groundeye sim --trials 20` seeds 3 and 11 from 24,
+  // 32, 40 and 48: mean Tanimoto 0.833/0.908, 0.849/0.910, 0.846/0.903, 0.843/0.896; on the
+  // default world 32 gives 0.945 and 48 0.920. Those stages reject the wrong floor that a
+  // lower threshold lets in at the edges of the floor's distribution (textured floors'
+  // second tone, the far floor under a light gradient), so the rule can be wider.
+  std::uint8_t score_threshold = 32;
 };
 
 class FloorModel {
@@ -115,9 +154,11 @@ class FloorModel {
   // Q8 scores per bin, after smoothing: 255 for the densest bin, proportional below.
   [[nodiscard]] std::uint8_t chroma_score(int bin) const noexcept { return chroma_score_[bin]; }
   [[nodiscard]] std::uint8_t luma_score(int bin) const noexcept { return luma_score_[bin]; }
-  // min(chroma score, luma score) of a (Y, U, V) cell (cell_index()), the per-pixel table.
-  [[nodiscard]] std::uint8_t score(int cell) const noexcept { return cell_score_[cell]; }
-  [[nodiscard]] const std::uint8_t* cell_scores() const noexcept { return cell_score_.data(); }
+  // min(chroma score, luma score) of a colour code (colour_code()), the per-pixel table.
+  [[nodiscard]] std::uint8_t score(int code) const noexcept {
+    return code_score_[static_cast<std::size_t>(code)];
+  }
+  [[nodiscard]] const std::uint8_t* code_scores() const noexcept { return code_score_.data(); }
   [[nodiscard]] const std::array<std::uint32_t, kChromaBins>& chroma_q16() const noexcept {
     return chroma_q16_;
   }
@@ -131,7 +172,7 @@ class FloorModel {
   std::array<std::uint32_t, kLumaBins> luma_q16_{};
   std::array<std::uint8_t, kChromaBins> chroma_score_{};
   std::array<std::uint8_t, kLumaBins> luma_score_{};
-  std::array<std::uint8_t, kCells> cell_score_{};
+  std::array<std::uint8_t, kCodes> code_score_{};  // entries of unused codes stay 0
   bool valid_ = false;
 };
 
@@ -141,6 +182,10 @@ class FloorModel {
 // valid marks nothing.
 void classify_floor(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
                     const FloorModel& model, const FloorModelParams& params, const PlaneView& mask,
+                    const PlaneView& confidence) noexcept;
+// The same from the frame's colour codes (colour_codes()).
+void classify_floor(const CodePlaneView& codes, const FloorModel& model,
+                    const FloorModelParams& params, const PlaneView& mask,
                     const PlaneView& confidence) noexcept;
 
 }  // namespace ge::vision

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "host/vision/decal_fill.hpp"
 #include "host/vision/morphology.hpp"
 #include "host/vision/simd_dispatch.hpp"
 
@@ -23,6 +24,14 @@ GE_VECTOR_CLONES std::uint32_t count_at_least(const ConstPlaneView& p, std::uint
 
 }  // namespace
 
+BaseLine level_base_line(const BaseLine& line) noexcept {
+  BaseLine level = line;
+  const std::int32_t low = std::max(line.a.y_q4, line.b.y_q4);
+  level.a.y_q4 = low;
+  level.b.y_q4 = low;
+  return level;
+}
+
 FloorSegmenter::FloorSegmenter(int width, int height, const SegmenterParams& params)
     : width_(width),
       height_(height),
@@ -31,8 +40,9 @@ FloorSegmenter::FloorSegmenter(int width, int height, const SegmenterParams& par
       model_seeds_(seeds_.size()),
       raw_(seeds_.size()),
       scratch_(seeds_.size()),
-      visited_(seeds_.size()),
-      filler_(width, height) {}
+      codes_(seeds_.size()),
+      filler_(width, height),
+      decals_(width, height) {}
 
 void FloorSegmenter::reset() noexcept {
   model_.reset();
@@ -46,53 +56,66 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   const PlaneView seeds = view(seeds_);
   const PlaneView raw = view(raw_);
 
-  // 1. Seeds: one plane anchors the connected floor, the other weighs the floor model.
+  // 1. Seeds: one plane weighs the floor model, the other anchors the connected floor.
+  // The model comes from the geometric seeds (safe region, sonar base line). Ground points
+  // come from a tracker and can be wrong (a feature on the foot of an obstacle, a stale
+  // point after the robot moved): they anchor the connected floor and start decal fills,
+  // and weigh the model only when the geometric seeds are too few to make one (Gittoes &
+  // Green III.B, where they are the only seed).
   const PlaneView model_seeds = view(model_seeds_);
-  clear_plane(seeds);
-  if (in.safe_region) seed_safe_region(seeds, params_.safe_region);
-  seed_points(seeds, in.ground_points, params_.point_radius_px);
+  clear_plane(model_seeds);
+  if (in.safe_region) seed_safe_region(model_seeds, params_.safe_region);
   const bool line = in.sonar_base_line.has_value();
   const std::int32_t line_scale = std::max<std::int32_t>(1, height_ / params_.line_scale_div);
-  if (line && params_.line_model_gain_q8 < 256) {
-    std::copy(seeds_.begin(), seeds_.end(), model_seeds_.begin());
-    seed_below_line(model_seeds, *in.sonar_base_line, line_scale, params_.line_model_gain_q8);
+  const BaseLine base = line ? level_base_line(*in.sonar_base_line) : BaseLine{};
+  if (line) {
+    seed_below_line(model_seeds, base, line_scale,
+                    std::min<std::uint32_t>(params_.line_model_gain_q8, 256));
   }
-  if (line) seed_below_line(seeds, *in.sonar_base_line, line_scale);
-  const ConstPlaneView hist_seeds =
-      line && params_.line_model_gain_q8 < 256 ? view(model_seeds_) : view(seeds_);
+  std::copy(model_seeds_.begin(), model_seeds_.end(), seeds_.begin());
+  seed_points(seeds, in.ground_points, params_.point_radius_px);
+  if (line && params_.line_model_gain_q8 < 256) seed_below_line(seeds, base, line_scale);
 
   // 2. Model (eq. 4 over the seeds, eq. 5 with the previous frame's floor). Every other
-  // pixel of every other row: the seed regions are hundreds of pixels or more, and a quarter
-  // of them estimates the distribution as well.
+  // pixel of every other row (seed_step): the seed regions are hundreds of pixels or more,
+  // and a quarter of them estimates the distribution as well. The colour codes of the frame
+  // serve both histograms and the classification.
+  const CodePlaneView codes = this->codes();
+  colour_codes(y, u, v, codes);
   current_.clear();
-  accumulate_floor_histogram(y, u, v, hist_seeds, current_, 2);
+  accumulate_floor_histogram(codes, view(model_seeds_), current_, params_.seed_step);
+  if (current_.total < params_.model.min_seed_weight && !in.ground_points.empty()) {
+    seed_points(model_seeds, in.ground_points, params_.point_radius_px);
+    current_.clear();
+    accumulate_floor_histogram(codes, view(model_seeds_), current_, params_.seed_step);
+  }
   result.model_valid =
       model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model);
 
   // 3. Classification.
-  classify_floor(y, u, v, model_, params_.model, raw, confidence);
+  classify_floor(codes, model_, params_.model, raw, confidence);
   if (!result.model_valid) {
     clear_plane(mask);
     have_previous_ = false;
     return result;
   }
 
-  // 4. Flood fill from the ground points over anomalous floor.
-  if (!in.ground_points.empty()) {
-    clear_plane(view(visited_));
-    const std::uint32_t budget = (static_cast<std::uint32_t>(width_) *
-                                  static_cast<std::uint32_t>(height_) * params_.fill_max_q8) >>
-                                 8;
-    for (const ImagePoint& p : in.ground_points) {
-      // Only anomalous floor needs the fill: a point whose colour the model already calls
-      // floor adds nothing the classification has not.
-      if (p.x < 0 || p.y < 0 || p.x >= width_ || p.y >= height_ || raw.row(p.y)[p.x] != 0) continue;
-      filler_.grow_similar(y, u, v, p, params_.fill_tolerance, budget, view(visited_), raw);
-    }
-  }
-
-  // 5. Clean-up, then the floor connected to the seeds.
+  // 4. Clean-up, the decal fill, then the floor connected to the seeds.
   if (params_.morph_radius > 0) morph_open_close(raw, view(scratch_), params_.morph_radius);
+  // Decal fill from the ground points over anomalous floor (Gittoes & Green III.D). On the
+  // cleaned mask: the enclosure test then sees regions rather than speckle, and a thin strip
+  // filled here is not opened away again.
+  if (!in.ground_points.empty()) {
+    decals_.begin_frame();
+    DecalRule rule;
+    rule.tol = params_.fill_tolerance;
+    rule.max_pixels = (static_cast<std::uint32_t>(width_) * static_cast<std::uint32_t>(height_) *
+                       params_.fill_max_q8) >>
+                      8;
+    rule.min_enclosed_q8 = params_.decal_min_enclosed_q8;
+    rule.min_top_enclosed_q8 = params_.decal_min_top_enclosed_q8;
+    for (const ImagePoint& p : in.ground_points) (void)decals_.fill(y, u, v, p, rule, raw);
+  }
   // The rangers' echoes overrule appearance above the obstacle's base (sensor fusion in the
   // spirit of HMMR III: the sonar finds what the camera cannot tell from the floor).
   if (in.obstacle_band) clear_above_band(raw, *in.obstacle_band, params_.band_margin_px);
@@ -100,10 +123,10 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
       filler_.keep_connected(view(raw_), view(seeds_), params_.connect_min_seed, mask);
   result.seed_pixels = count_at_least(view(seeds_), params_.connect_min_seed);
 
-  // The final floor is the recall term of the next frame (eq. 5's F_p). A distribution of
-  // tens of thousands of pixels: every other pixel of every other row is plenty.
+  // The final floor is the recall term of the next frame (eq. 5's F_p), sampled at
+  // recall_step (floor_segmenter.hpp).
   previous_.clear();
-  accumulate_floor_histogram(y, u, v, mask, previous_, 2);
+  accumulate_floor_histogram(codes, mask, previous_, params_.recall_step);
   have_previous_ = true;
   return result;
 }

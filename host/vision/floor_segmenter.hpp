@@ -3,12 +3,13 @@
 //   1. seeds: safe region (Yu et al. Fig. 6), the sonar base line (HMMR eq. 1-2), ground
 //      feature points (Gittoes & Green III.B), as a Q8 weight plane;
 //   2. model: chroma/luma histograms of the seeds (III.C, HMMR eq. 4) blended with the
-//      previous frame's final floor (HMMR eq. 5, alpha = 0.75);
+//      previous frame's final floor (HMMR eq. 5, alpha = 0.75), both from the frame's colour
+//      codes (floor_model.hpp: computed once, shared by both histograms and step 3);
 //   3. classification (III.D, floor_model.hpp states the rule and thresholds);
-//   4. flood fill from each ground feature point, absorbing anomalous floor such as tape
-//      (III.D);
-//   5. clean-up: opening then closing (Yu et al. eqs. 8-9), then only floor connected to a
-//      seed is kept.
+//   4. clean-up: opening then closing (Yu et al. eqs. 8-9);
+//   5. decal fill from each ground feature point, absorbing anomalous floor such as tape
+//      (III.D) when the region it grows is small and enclosed by floor (decal_fill.hpp);
+//   6. the rangers' obstacle band, then only floor connected to a seed is kept.
 // Buffers are allocated in the constructor; segment() allocates nothing.
 
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include <span>
 #include <vector>
 
+#include "host/vision/decal_fill.hpp"
 #include "host/vision/floor_model.hpp"
 #include "host/vision/floor_seeds.hpp"
 #include "host/vision/image.hpp"
@@ -26,9 +28,17 @@ namespace ge::vision {
 struct SegmenterParams {
   FloorModelParams model;
   SafeRegion safe_region;
-  int morph_radius = 1;                 // 3 x 3 structuring element
-  ColourTolerance fill_tolerance;       // flood fill from ground points
-  std::uint32_t fill_max_q8 = 26;       // a fill may add at most ~10% of the image
+  int morph_radius = 1;            // 3 x 3 structuring element
+  ColourTolerance fill_tolerance;  // flood fill from ground points
+  std::uint32_t fill_max_q8 = 26;  // a decal is at most ~10% of the image
+  // Decal enclosure (decal_fill.hpp): the shares of a candidate's border, all round and
+  // directly above it, that must be floor. 3/4: a strip or sheet on the floor is bordered by
+  // floor except where it runs under an obstacle or into the classification's noise, while
+  // a box face whose foot a wrong ground point hit has floor below it only (about half its
+  // border) and the box top or the wall above. On `groundeye sim --trials 20 --seed 3`,
+  // 1/2, 5/8 and 3/4 all round with or without the top rule moved mean Tanimoto by < 0.003.
+  std::uint32_t decal_min_enclosed_q8 = 192;
+  std::uint32_t decal_min_top_enclosed_q8 = 192;
   std::int32_t point_radius_px = 3;     // seed disc around a ground point
   std::uint8_t connect_min_seed = 128;  // seeds this sure anchor the connected floor
   std::int32_t line_scale_div = 24;     // eq. 2's t is in units of height / line_scale_div
@@ -37,9 +47,26 @@ struct SegmenterParams {
   // beside the cones lies below the line too. Its colour is concentrated in a few bins while
   // a textured floor spreads over many, so at full weight it would read as floor. The line
   // still anchors the connected floor at full strength.
+  //
+  // The base line itself is used levelled, through the lower (nearer) of its two points
+  // (level_base_line()): the segment through two echoes' floor points says nothing about
+  // the floor beyond them, and extrapolated over the whole width it cuts through whatever
+  // the cones did not see (a low box under the beams, a second obstacle), painting its
+  // face as seed. Rows below both points are below every measured obstacle base.
   std::uint32_t line_model_gain_q8 = 64;
   std::int32_t band_margin_px = 2;  // obstacle band: floor may reach this far above its line
+  // Sampling step of the seed histogram (every step-th pixel of every step-th row) and of
+  // the recall histogram of the final floor (HMMR eq. 5's F_p). The final floor is tens of
+  // thousands of pixels, a sixteenth of them estimates its distribution as well: recall step
+  // 4 against 2 on `groundeye sim --trials 20 --no-navigation --no-distance`, seed 3: pixel
+  // accuracy 0.90539 -> 0.90538, mean Tanimoto 0.85328 -> 0.85325; seed 11: unchanged
+  // (0.93386, 0.91189); default world: 0.95719 -> 0.95729, 0.94466 -> 0.94479.
+  int seed_step = 2;
+  int recall_step = 4;
 };
+
+// The seed use of a sonar base line: the level line through the lower of its two points.
+[[nodiscard]] BaseLine level_base_line(const BaseLine& line) noexcept;
 
 struct SeedInputs {
   bool safe_region = true;                    // false when a ranger sees an obstacle close by
@@ -79,15 +106,20 @@ class FloorSegmenter {
   [[nodiscard]] ConstPlaneView view(const std::vector<std::uint8_t>& buf) const noexcept {
     return ConstPlaneView(buf.data(), width_, height_, width_);
   }
+  [[nodiscard]] CodePlaneView codes() noexcept {
+    return CodePlaneView{codes_.data(), width_, height_, width_};
+  }
 
   int width_;
   int height_;
   SegmenterParams params_;
-  std::vector<std::uint8_t> seeds_, model_seeds_, raw_, scratch_, visited_;
+  std::vector<std::uint8_t> seeds_, model_seeds_, raw_, scratch_;
+  std::vector<std::uint16_t> codes_;  // colour_code() of every pixel of the frame
   FloorHistogram current_, previous_;
   bool have_previous_ = false;
   FloorModel model_;
   RegionFiller filler_;
+  DecalFiller decals_;
 };
 
 }  // namespace ge::vision

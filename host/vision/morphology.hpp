@@ -4,6 +4,13 @@
 // small false floor islands; closing (eq. 9, dilation then erosion) fills small holes.
 // Outside the image counts as "not set" for dilation and as "set" for erosion, so a region
 // touching the border is not eaten from the border.
+//
+// The mask is packed into bits (64 pixels per word, in the scratch plane's bytes), the boxes
+// are word shifts and ORs/ANDs of neighbouring rows, and the result is unpacked to 0/255.
+// Images too narrow for the scratch plane to hold two bit planes (below ~16 pixels), or a
+// scratch plane with row padding, take a byte-per-pixel path with the same result. Masks
+// must be 0/255: other values are not supported (the bit path reads them as set). r <= 0
+// leaves the mask as it is.
 
 #include "host/vision/image.hpp"
 

@@ -4,17 +4,23 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "host/vision/simd_dispatch.hpp"
+
 namespace ge::vision {
 
 RegionFiller::RegionFiller(int width, int height)
-    // Each pixel row can push at most one span per run of pixels, so w*h/2 + h bounds it;
-    // a row has at most (w + 1) / 2 runs.
-    : stack_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 2 +
+    : width_(width),
+      height_(height),
+      // Each pixel row can push at most one span per run of pixels, so w*h/2 + h bounds it;
+      // a row has at most (w + 1) / 2 runs.
+      stack_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 2 +
              static_cast<std::size_t>(height) + 16),
       runs_(static_cast<std::size_t>((width + 1) / 2) * static_cast<std::size_t>(height) + 1),
       row_start_(static_cast<std::size_t>(height) + 1),
       parent_(runs_.size()),
-      seeded_(runs_.size()) {}
+      seeded_(runs_.size()),
+      match_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height)),
+      row_ready_(static_cast<std::size_t>(height)) {}
 
 std::uint32_t RegionFiller::find(std::uint32_t i) noexcept {
   while (parent_[i] != i) {
@@ -24,12 +30,76 @@ std::uint32_t RegionFiller::find(std::uint32_t i) noexcept {
   return i;
 }
 
-// Span fill: take a span, extend it left and right along the row while inside() holds, mark
-// it, and queue the runs of inside() pixels directly above and below it.
-template <typename Inside, typename Mark>
-std::uint32_t RegionFiller::fill(int sx, int sy, int w, int h, Inside&& inside, Mark&& mark,
+namespace {
+
+// First index >= x in [x, w) whose byte is (set ? non-zero : zero). Uniform stretches are
+// skipped 64 bytes at a time (an OR and an AND over them, which the compiler turns into a
+// few vector instructions), then 8 at a time; the masks' runs are long, so most of a row
+// goes by in a handful of steps. A byte other than 0 or 255 only takes the slower steps.
+int scan(const std::uint8_t* row, int x, int w, bool set) noexcept {
+  while (x + 64 <= w) {
+    std::uint8_t any = 0;
+    std::uint8_t all = 255;
+    for (int k = 0; k < 64; ++k) {
+      any |= row[x + k];
+      all &= row[x + k];
+    }
+    if (set ? any != 0 : all != 255) break;
+    x += 64;
+  }
+  while (x + 8 <= w) {
+    std::uint64_t word;
+    std::memcpy(&word, row + x, 8);
+    if (set ? word != 0 : word != ~std::uint64_t{0}) break;
+    x += 8;
+  }
+  while (x < w && (row[x] != 0) != set) ++x;
+  return x;
+}
+
+// The start of the run of non-zero bytes that ends at x (row[x] non-zero): the smallest
+// l <= x with row[l..x] all non-zero.
+int scan_left(const std::uint8_t* row, int x) noexcept {
+  while (x >= 8) {
+    std::uint64_t word;
+    std::memcpy(&word, row + x - 8, 8);
+    if (word != ~std::uint64_t{0}) break;
+    x -= 8;
+  }
+  while (x > 0 && row[x - 1] != 0) --x;
+  return x;
+}
+
+GE_INLINE std::uint8_t abs_diff(std::uint8_t a, std::uint8_t b) noexcept {
+  return static_cast<std::uint8_t>(a > b ? a - b : b - a);
+}
+
+// 255 where the pixel is not visited and its Y, U and V are each within the tolerance of
+// the seed's, else 0: one row at a time, in a loop the compiler vectorises.
+GE_VECTOR_CLONES void match_row(const std::uint8_t* __restrict yr,
+                                const std::uint8_t* __restrict ur,
+                                const std::uint8_t* __restrict vr,
+                                const std::uint8_t* __restrict visited, int w, std::uint8_t ys,
+                                std::uint8_t us, std::uint8_t vs, ColourTolerance tol,
+                                std::uint8_t* __restrict out) noexcept {
+  // Branch-free (bitwise &, not &&) so that the loop vectorises.
+  for (int x = 0; x < w; ++x) {
+    const int in = (visited[x] == 0) & (abs_diff(yr[x], ys) <= tol.luma) &
+                   (abs_diff(ur[x], us) <= tol.chroma) & (abs_diff(vr[x], vs) <= tol.chroma);
+    out[x] = static_cast<std::uint8_t>(-in);
+  }
+}
+
+}  // namespace
+
+// Span fill: take a span, extend it left and right along the row while the pixels are
+// inside, mark it, and queue the runs of inside pixels directly above and below it.
+// row_of(y) gives row y's inside flags (non-zero: inside), which mark() clears, so every
+// test is a byte look-up and the runs are found with the word-wide scans.
+template <typename RowOf, typename Mark>
+std::uint32_t RegionFiller::fill(int sx, int sy, int w, int h, RowOf&& row_of, Mark&& mark,
                                  std::uint32_t max_pixels) noexcept {
-  if (!inside(sx, sy)) return 0;
+  if (row_of(sy)[sx] == 0) return 0;
   std::size_t top = 0;
   std::uint32_t added = 0;
   stack_[top++] = Span{static_cast<std::int16_t>(sx), static_cast<std::int16_t>(sx),
@@ -37,18 +107,17 @@ std::uint32_t RegionFiller::fill(int sx, int sy, int w, int h, Inside&& inside, 
   while (top > 0) {
     const Span s = stack_[--top];
     int x0 = s.x0;
-    int x1 = s.x1;
+    const int x1 = s.x1;
     const int y = s.y;
-    if (!inside(x0, y)) {
-      // The queued run start may have been taken by another span meanwhile: find the first
-      // pixel still inside within the run.
-      while (x0 <= x1 && !inside(x0, y)) ++x0;
+    std::uint8_t* const m = row_of(y);
+    // The queued run start may have been taken by another span meanwhile: find the first
+    // pixel still inside within the run.
+    if (m[x0] == 0) {
+      x0 = scan(m, x0, x1 + 1, true);
       if (x0 > x1) continue;
     }
-    int l = x0;
-    while (l > 0 && inside(l - 1, y)) --l;
-    int r = x0;
-    while (r + 1 < w && inside(r + 1, y)) ++r;
+    const int l = scan_left(m, x0);
+    const int r = scan(m, x0, w, false) - 1;
     const std::uint32_t n = static_cast<std::uint32_t>(r - l + 1);
     if (added + n > max_pixels) return added;
     mark(l, r, y);
@@ -64,12 +133,13 @@ std::uint32_t RegionFiller::fill(int sx, int sy, int w, int h, Inside&& inside, 
     }
     for (int ny : {y - 1, y + 1}) {
       if (ny < 0 || ny >= h) continue;
+      const std::uint8_t* const mn = row_of(ny);
       int x = l;
       while (x <= r) {
-        while (x <= r && !inside(x, ny)) ++x;
+        x = scan(mn, x, r + 1, true);
         if (x > r) break;
         const int run0 = x;
-        while (x <= r && inside(x, ny)) ++x;
+        x = scan(mn, x, r + 1, false);
         if (top == stack_.size()) {
           overflowed_ = true;
           return added;
@@ -87,44 +157,46 @@ std::uint32_t RegionFiller::grow_similar(const ConstPlaneView& y, const ConstPla
                                          ColourTolerance tol, std::uint32_t max_pixels,
                                          const PlaneView& visited, const PlaneView& out) noexcept {
   overflowed_ = false;
-  if (seed.x < 0 || seed.y < 0 || seed.x >= y.width || seed.y >= y.height) return 0;
-  const int ys = y.row(seed.y)[seed.x];
-  const int us = u.row(seed.y)[seed.x];
-  const int vs = v.row(seed.y)[seed.x];
-  auto inside = [&](int x, int row) {
-    if (visited.row(row)[x] != 0) return false;
-    return std::abs(y.row(row)[x] - ys) <= tol.luma && std::abs(u.row(row)[x] - us) <= tol.chroma &&
-           std::abs(v.row(row)[x] - vs) <= tol.chroma;
+  const int w = y.width;
+  const int h = y.height;
+  if (seed.x < 0 || seed.y < 0 || seed.x >= w || seed.y >= h) return 0;
+  if (w > width_ || h > height_) {
+    overflowed_ = true;
+    return 0;
+  }
+  const std::uint8_t ys = y.row(seed.y)[seed.x];
+  const std::uint8_t us = u.row(seed.y)[seed.x];
+  const std::uint8_t vs = v.row(seed.y)[seed.x];
+  // Each row's inside flags are computed when the fill first reaches it (visited is as the
+  // earlier calls left it: this call marks a row only after reading it).
+  std::fill_n(row_ready_.begin(), h, std::uint8_t{0});
+  auto row_of = [&](int row) {
+    std::uint8_t* m = match_.data() + static_cast<std::ptrdiff_t>(row) * w;
+    if (row_ready_[static_cast<std::size_t>(row)] == 0) {
+      match_row(y.row(row), u.row(row), v.row(row), visited.row(row), w, ys, us, vs, tol, m);
+      row_ready_[static_cast<std::size_t>(row)] = 1;
+    }
+    return m;
   };
   auto mark = [&](int x0, int x1, int row) {
+    std::fill(match_.data() + static_cast<std::ptrdiff_t>(row) * w + x0,
+              match_.data() + static_cast<std::ptrdiff_t>(row) * w + x1 + 1, std::uint8_t{0});
     std::fill(visited.row(row) + x0, visited.row(row) + x1 + 1, std::uint8_t{1});
     std::fill(out.row(row) + x0, out.row(row) + x1 + 1, std::uint8_t{255});
   };
-  return fill(seed.x, seed.y, y.width, y.height, inside, mark, max_pixels);
+  return fill(seed.x, seed.y, w, h, row_of, mark, max_pixels);
 }
-
-namespace {
-
-// First index >= x in [x, w) whose byte is (set ? non-zero : zero), skipping 8 bytes at a
-// time over uniform stretches.
-int scan(const std::uint8_t* row, int x, int w, bool set) noexcept {
-  while (x + 8 <= w) {
-    std::uint64_t word;
-    std::memcpy(&word, row + x, 8);
-    if (set ? word != 0 : word != ~std::uint64_t{0}) break;
-    x += 8;
-  }
-  while (x < w && (row[x] != 0) != set) ++x;
-  return x;
-}
-
-}  // namespace
 
 std::uint32_t RegionFiller::keep_connected(const ConstPlaneView& mask, const ConstPlaneView& seeds,
                                            std::uint8_t min_seed, const PlaneView& out) noexcept {
   overflowed_ = false;
   const int w = mask.width;
   const int h = mask.height;
+  if (w > width_ || h > height_) {
+    for (int y = 0; y < out.height; ++y) std::fill_n(out.row(y), out.width, std::uint8_t{0});
+    overflowed_ = true;
+    return 0;
+  }
   // 1. Runs of each row, and whether a seed lies in them. The mask is 0/255 from the
   //    classifier; any non-zero byte counts as set.
   std::uint32_t n = 0;
@@ -169,17 +241,23 @@ std::uint32_t RegionFiller::keep_connected(const ConstPlaneView& mask, const Con
         ++b;
     }
   }
-  // 3. Write out the seeded components.
+  // 3. Write out the seeded components: each output byte once, the gaps and the runs of
+  //    unseeded components as 0, the seeded runs as 255.
   std::uint32_t kept = 0;
   for (int y = 0; y < h; ++y) {
     std::uint8_t* o = out.row(y);
-    std::fill_n(o, w, std::uint8_t{0});
+    int x = 0;
     for (std::uint32_t i = row_start_[static_cast<std::size_t>(y)];
          i < row_start_[static_cast<std::size_t>(y + 1)]; ++i) {
       if (!seeded_[find(i)]) continue;
-      std::fill(o + runs_[i].x0, o + runs_[i].x1 + 1, std::uint8_t{255});
-      kept += static_cast<std::uint32_t>(runs_[i].x1 - runs_[i].x0 + 1);
+      const int x0 = runs_[i].x0;
+      const int x1 = runs_[i].x1 + 1;
+      std::fill(o + x, o + x0, std::uint8_t{0});
+      std::fill(o + x0, o + x1, std::uint8_t{255});
+      kept += static_cast<std::uint32_t>(x1 - x0);
+      x = x1;
     }
+    std::fill(o + x, o + w, std::uint8_t{0});
   }
   return kept;
 }

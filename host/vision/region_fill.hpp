@@ -38,8 +38,9 @@ class RegionFiller {
                              const PlaneView& out) noexcept;
 
   // out = the pixels of mask (non-zero) 4-connected to a pixel where seeds >= min_seed.
-  // out must not alias mask. Returns the number of pixels kept. Done on runs, not pixels:
-  // each row's runs of floor are found with word-wide scans, runs that overlap between
+  // out must not alias mask. A mask larger than the constructor's size is refused: out is
+  // cleared, overflowed() is set and 0 returned. Returns the number of pixels kept. Done on runs,
+  // not pixels: each row's runs of floor are found with word-wide scans, runs that overlap between
   // neighbouring rows are joined (union-find), and the components holding a seed are
   // written out, so the cost is one pass over the mask plus a little per run.
   std::uint32_t keep_connected(const ConstPlaneView& mask, const ConstPlaneView& seeds,
@@ -52,8 +53,8 @@ class RegionFiller {
   struct Span {
     std::int16_t x0, x1, y;
   };
-  template <typename Inside, typename Mark>
-  std::uint32_t fill(int sx, int sy, int w, int h, Inside&& inside, Mark&& mark,
+  template <typename RowOf, typename Mark>
+  std::uint32_t fill(int sx, int sy, int w, int h, RowOf&& row_of, Mark&& mark,
                      std::uint32_t max_pixels) noexcept;
 
   struct Run {
@@ -61,11 +62,15 @@ class RegionFiller {
   };
   [[nodiscard]] std::uint32_t find(std::uint32_t i) noexcept;
 
+  int width_;
+  int height_;
   std::vector<Span> stack_;
   std::vector<Run> runs_;                 // all runs of the image, row by row
   std::vector<std::uint32_t> row_start_;  // index of each row's first run (+ one past the end)
   std::vector<std::uint32_t> parent_;     // union-find over runs
   std::vector<std::uint8_t> seeded_;      // per root: the component holds a seed
+  std::vector<std::uint8_t> match_;       // grow_similar: per pixel, still inside the fill
+  std::vector<std::uint8_t> row_ready_;   // grow_similar: per row, match_ computed
   bool overflowed_ = false;
 };
 

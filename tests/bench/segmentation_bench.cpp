@@ -2,6 +2,8 @@
 // run (issue 4): cvtColor to HSV, calcHist of the seed region, calcBackProject, threshold,
 // morphologyEx open and close, floodFill from a seed. Both on one thread, at 320x240 and
 // 640x480, on the same synthetic scene (textured floor, wall, box, tape strip).
+// BM_OpenClose_* time the clean-up step alone on the same mask: morph_open_close (bit-packed)
+// against morphologyEx open then close with the same 3x3 rectangle.
 
 #include <benchmark/benchmark.h>
 
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "host/vision/floor_segmenter.hpp"
+#include "host/vision/morphology.hpp"
 
 namespace {
 
@@ -100,10 +103,68 @@ void BM_Segment_OpenCV(benchmark::State& state) {
   }
 }
 
+// The OpenCV pipeline's thresholded back-projection of the scene: the mask both clean-up
+// benchmarks start from (a realistic one: blobs with ragged edges and specks).
+cv::Mat scene_mask(const Scene& s) {
+  cv::Mat hsv, back, mask, hist;
+  cv::Mat seed = cv::Mat::zeros(s.h, s.w, CV_8U);
+  seed(cv::Rect(s.w / 5, s.h * 4 / 5, s.w * 3 / 5, s.h / 5)).setTo(255);
+  const int channels[] = {0, 2};
+  const int bins[] = {30, 32};
+  const float hrange[] = {0, 180}, vrange[] = {0, 256};
+  const float* ranges[] = {hrange, vrange};
+  cv::cvtColor(s.bgr, hsv, cv::COLOR_BGR2HSV);
+  cv::calcHist(&hsv, 1, channels, seed, hist, 2, bins, ranges);
+  cv::normalize(hist, hist, 0, 255, cv::NORM_MINMAX);
+  cv::calcBackProject(&hsv, 1, channels, hist, back, ranges);
+  cv::threshold(back, mask, 24, 255, cv::THRESH_BINARY);
+  return mask;
+}
+
+void BM_OpenClose_Groundeye(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const cv::Mat src = scene_mask(make_scene(w, h));
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h), scratch(mask.size());
+  const ge::vision::PlaneView m{mask.data(), w, h, w}, sc{scratch.data(), w, h, w};
+  // Same work: the result must be OpenCV's (whose default border for morphology is the same
+  // "outside is set for erosion, not set for dilation").
+  {
+    cv::Mat ref;
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
+    cv::morphologyEx(src, ref, cv::MORPH_OPEN, kernel);
+    cv::morphologyEx(ref, ref, cv::MORPH_CLOSE, kernel);
+    std::copy_n(src.data, mask.size(), mask.data());
+    ge::vision::morph_open_close(m, sc, 1);
+    if (!std::equal(mask.begin(), mask.end(), ref.data)) {
+      state.SkipWithError("morph_open_close differs from OpenCV's open + close");
+      return;
+    }
+  }
+  for (auto _ : state) {
+    std::copy_n(src.data, mask.size(), mask.data());
+    ge::vision::morph_open_close(m, sc, 1);
+    benchmark::DoNotOptimize(mask.data());
+  }
+}
+
+void BM_OpenClose_OpenCV(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const cv::Mat src = scene_mask(make_scene(w, h));
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
+  cv::Mat mask;
+  for (auto _ : state) {
+    cv::morphologyEx(src, mask, cv::MORPH_OPEN, kernel);
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
+    benchmark::DoNotOptimize(mask.data);
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_Segment_Groundeye)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Segment_OpenCV)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OpenClose_Groundeye)->Args({320, 240})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OpenClose_OpenCV)->Args({320, 240})->Unit(benchmark::kMicrosecond);
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);

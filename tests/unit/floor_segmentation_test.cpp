@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "host/vision/decal_fill.hpp"
 #include "host/vision/floor_model.hpp"
 #include "host/vision/floor_seeds.hpp"
 #include "host/vision/floor_segmenter.hpp"
@@ -154,6 +155,13 @@ TEST(ClassifyFloor, MatchesTheRuleOnEveryPixel) {
   Plane y(64, 48), u(64, 48), v(64, 48), mask(64, 48), conf(64, 48);
   for (auto* pl : {&y, &u, &v})
     for (auto& b : pl->px) b = static_cast<std::uint8_t>(rng());
+  // Both entry points: from (Y, U, V), and from the frame's colour codes (the segmenter's);
+  // the width leaves a tail after the 8-pixel packed look-ups.
+  std::vector<std::uint16_t> codes(64 * 48);
+  colour_codes(y.cview(), u.cview(), v.cview(), CodePlaneView{codes.data(), 63, 48, 64});
+  Plane mask2(64, 48), conf2(64, 48, 7);
+  classify_floor(CodePlaneView{codes.data(), 63, 48, 64}, m, p,
+                 PlaneView{mask2.px.data(), 63, 48, 64}, PlaneView{conf2.px.data(), 63, 48, 64});
   classify_floor(y.cview(), u.cview(), v.cview(), m, p, mask.view(), conf.view());
   for (int yy = 0; yy < 48; ++yy)
     for (int x = 0; x < 64; ++x) {
@@ -161,7 +169,38 @@ TEST(ClassifyFloor, MatchesTheRuleOnEveryPixel) {
       const int sl = m.luma_score(luma_bin(y.at(x, yy)));
       ASSERT_EQ(mask.at(x, yy) == 255, sc >= p.score_threshold && sl >= p.score_threshold);
       ASSERT_EQ(conf.at(x, yy), std::min(sc, sl));
+      if (x < 63) {
+        ASSERT_EQ(mask2.at(x, yy), mask.at(x, yy)) << x << "," << yy;
+        ASSERT_EQ(conf2.at(x, yy), conf.at(x, yy)) << x << "," << yy;
+      } else {
+        ASSERT_EQ(conf2.at(x, yy), 7) << "wrote past the width";
+      }
     }
+}
+
+TEST(ColourCode, TheVectorisedCodesEqualTheRuleForEveryColour) {
+  // Exhaustive over all 2^24 (Y, U, V), exact: colour_codes() evaluates the colourless rule
+  // in byte arithmetic, colour_code() by its definition (chroma_bin(), colourless_cell()).
+  Plane y(256, 256), u(256, 256), v(256, 256);
+  for (int yy = 0; yy < 256; ++yy)
+    for (int x = 0; x < 256; ++x) {
+      y.at(x, yy) = static_cast<std::uint8_t>(yy);
+      u.at(x, yy) = static_cast<std::uint8_t>(x);
+    }
+  std::vector<std::uint16_t> codes(256 * 256);
+  std::vector<std::uint16_t> ref(256 * 256);
+  for (int vv = 0; vv < 256; ++vv) {
+    std::fill(v.px.begin(), v.px.end(), static_cast<std::uint8_t>(vv));
+    colour_codes(y.cview(), u.cview(), v.cview(), CodePlaneView{codes.data(), 256, 256, 256});
+    for (int yy = 0; yy < 256; ++yy)
+      for (int x = 0; x < 256; ++x)
+        ref[static_cast<std::size_t>(yy * 256 + x)] =
+            static_cast<std::uint16_t>(colour_code(yy, x, vv));
+    ASSERT_EQ(codes, ref) << "V = " << vv;
+  }
+  EXPECT_EQ(code_chroma_bin(colour_code(200, 128, 128)), kColourlessBin);
+  EXPECT_EQ(code_luma_bin(colour_code(200, 128, 128)), 200 >> 3);
+  EXPECT_EQ(code_chroma_bin(colour_code(120, 100, 160)), (100 >> 3) * 32 + (160 >> 3));
 }
 
 TEST(ReciprocalDiv, EqualsIntegerDivisionOverTheModelsRanges) {
@@ -189,7 +228,7 @@ TEST(FloorHistogram, AccumulateMatchesADirectSumOverTheWeights) {
   // Exact: the copies and the skipping of zero-weight blocks must not change any bin.
   std::mt19937 rng(22);
   for (const int w : {1, 7, 64, 129, 300}) {
-    for (const int step : {1, 2, 3}) {
+    for (const int step : {1, 2, 3, 4}) {
       const int h = 9;
       Plane y(w, h), u(w, h), v(w, h), wt(w, h);
       for (auto* pl : {&y, &u, &v})
@@ -197,12 +236,21 @@ TEST(FloorHistogram, AccumulateMatchesADirectSumOverTheWeights) {
       // Sparse weights with whole zero stretches, and a dense uniform patch.
       for (int yy = 0; yy < h; ++yy)
         for (int x = 0; x < w; ++x)
-          if (rng() % 5 == 0 || (yy > 5 && x < w / 3))
+          if (yy == 6 || yy == 8)
+            wt.at(x, yy) = 255;  // whole rows of weight, as in a final floor mask
+          else if (rng() % 5 == 0 || (yy > 5 && x < w / 3))
             wt.at(x, yy) = static_cast<std::uint8_t>(rng());
       FloorHistogram got;
       got.chroma[3] = 11;  // accumulate adds to what is there
       got.total = 11;
       accumulate_floor_histogram(y.cview(), u.cview(), v.cview(), wt.cview(), got, step);
+      FloorHistogram from_codes;
+      from_codes.chroma[3] = 11;
+      from_codes.total = 11;
+      std::vector<std::uint16_t> codes(static_cast<std::size_t>(w * h));
+      const CodePlaneView cp{codes.data(), w, h, w};
+      colour_codes(y.cview(), u.cview(), v.cview(), cp);
+      accumulate_floor_histogram(cp, wt.cview(), from_codes, step);
       FloorHistogram ref;
       ref.chroma[3] = 11;
       ref.total = 11;
@@ -216,6 +264,9 @@ TEST(FloorHistogram, AccumulateMatchesADirectSumOverTheWeights) {
       ASSERT_EQ(got.chroma, ref.chroma) << w << " step " << step;
       ASSERT_EQ(got.luma, ref.luma) << w << " step " << step;
       ASSERT_EQ(got.total, ref.total) << w << " step " << step;
+      ASSERT_EQ(from_codes.chroma, ref.chroma) << w << " step " << step;
+      ASSERT_EQ(from_codes.luma, ref.luma) << w << " step " << step;
+      ASSERT_EQ(from_codes.total, ref.total) << w << " step " << step;
     }
   }
 }
@@ -419,6 +470,204 @@ TEST(RegionFiller, GrowSimilarStopsAtItsPixelBudget) {
   EXPECT_LE(n, 100u);
 }
 
+// ---- decal fill vs brute force ------------------------------------------------------------
+
+// The rule of decal_fill.hpp by breadth-first search: the candidate (4-connected to the seed,
+// not floor in the mask, not judged earlier this frame, Y/U/V within tol of the seed's), its
+// border counted pixel by pixel (every 4-neighbour outside it and inside the image, once per
+// adjacency), then the shares compared in double.
+struct DecalRef {
+  DecalResult res;
+  std::vector<std::pair<int, int>> region;
+};
+DecalRef decal_ref(const Plane& y, const Plane& u, const Plane& v, const Plane& mask,
+                   const Plane& judged, ImagePoint seed, const DecalRule& rule) {
+  DecalRef out;
+  const int w = y.w, h = y.h;
+  if (seed.x < 0 || seed.y < 0 || seed.x >= w || seed.y >= h) return out;
+  if (mask.at(seed.x, seed.y) != 0 || judged.at(seed.x, seed.y) != 0) return out;
+  const int ys = y.at(seed.x, seed.y), us = u.at(seed.x, seed.y), vs = v.at(seed.x, seed.y);
+  auto member_ok = [&](int x, int yy) {
+    return mask.at(x, yy) == 0 && judged.at(x, yy) == 0 &&
+           std::abs(y.at(x, yy) - ys) <= rule.tol.luma &&
+           std::abs(u.at(x, yy) - us) <= rule.tol.chroma &&
+           std::abs(v.at(x, yy) - vs) <= rule.tol.chroma;
+  };
+  Plane in(w, h);
+  std::deque<std::pair<int, int>> q{{seed.x, seed.y}};
+  in.at(seed.x, seed.y) = 1;
+  while (!q.empty()) {
+    auto [x, yy] = q.front();
+    q.pop_front();
+    out.region.emplace_back(x, yy);
+    const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (auto& n : nb) {
+      const int nx = x + n[0], ny = yy + n[1];
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h || in.at(nx, ny) || !member_ok(nx, ny)) continue;
+      in.at(nx, ny) = 1;
+      q.emplace_back(nx, ny);
+    }
+  }
+  out.res.pixels = static_cast<std::uint32_t>(out.region.size());
+  if (out.res.pixels > rule.max_pixels) {
+    out.res.too_large = true;
+    return out;
+  }
+  for (auto [x, yy] : out.region) {
+    const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (auto& n : nb) {
+      const int nx = x + n[0], ny = yy + n[1];
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h || in.at(nx, ny)) continue;
+      const bool floor = mask.at(nx, ny) != 0;
+      ++out.res.border;
+      out.res.border_floor += floor ? 1 : 0;
+      if (n[1] == -1) {
+        ++out.res.top;
+        out.res.top_floor += floor ? 1 : 0;
+      }
+    }
+  }
+  const double all = out.res.border == 0 ? 0.0 : double(out.res.border_floor) / out.res.border;
+  const double top = out.res.top == 0 ? 1.0 : double(out.res.top_floor) / out.res.top;
+  out.res.accepted = out.res.border > 0 && all >= rule.min_enclosed_q8 / 256.0 &&
+                     top >= rule.min_top_enclosed_q8 / 256.0;
+  return out;
+}
+
+TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
+  // Exact, no tolerance: the same candidate, the same border counts, the same decision, the
+  // same mask, over 120 frames of 5 seeds (600 candidates: the label ids wrap twice).
+  std::mt19937 rng(31);
+  const int w = 41, h = 29;
+  DecalFiller f(w, h);
+  DecalRule rule;
+  rule.max_pixels = w * h;  // no early stop here: the next test covers it
+  int accepted = 0, rejected = 0;
+  for (int frame = 0; frame < 120; ++frame) {
+    Plane y(w, h), u(w, h, 128), v(w, h, 128), mask(w, h), judged(w, h);
+    // Blobs of a few colours on a floor mask with holes, so candidates of every shape occur.
+    for (int yy = 0; yy < h; ++yy)
+      for (int x = 0; x < w; ++x) {
+        y.at(x, yy) = static_cast<std::uint8_t>(
+            40 * (((x / 5) ^ (yy / 4) ^ static_cast<int>(rng() % 2)) % 4));
+        mask.at(x, yy) = rng() % 100 < 45 ? 255 : 0;
+      }
+    rule.min_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
+    rule.min_top_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
+    f.begin_frame();
+    Plane got = mask;
+    for (int k = 0; k < 5; ++k) {
+      const ImagePoint p{static_cast<int>(rng() % (w + 2)) - 1, static_cast<int>(rng() % h)};
+      const DecalRef ref = decal_ref(y, u, v, mask, judged, p, rule);
+      const DecalResult r = f.fill(y.cview(), u.cview(), v.cview(), p, rule, got.view());
+      ASSERT_EQ(r.pixels, ref.res.pixels) << "frame " << frame << " seed " << k;
+      ASSERT_EQ(r.border, ref.res.border) << "frame " << frame << " seed " << k;
+      ASSERT_EQ(r.border_floor, ref.res.border_floor);
+      ASSERT_EQ(r.top, ref.res.top);
+      ASSERT_EQ(r.top_floor, ref.res.top_floor);
+      ASSERT_EQ(r.accepted, ref.res.accepted) << "frame " << frame << " seed " << k;
+      for (auto [x, yy] : ref.region) {
+        judged.at(x, yy) = 1;
+        if (ref.res.accepted) mask.at(x, yy) = 255;
+      }
+      ASSERT_EQ(got.px, mask.px) << "frame " << frame << " seed " << k;
+      accepted += r.accepted ? 1 : 0;
+      rejected += r.pixels > 0 && !r.accepted ? 1 : 0;
+    }
+  }
+  EXPECT_GT(accepted, 50);  // both outcomes are exercised
+  EXPECT_GT(rejected, 50);
+}
+
+// Grey floor (mask set) with a dark strip lying on it and a dark box standing against a
+// white wall: the scene both behaviour tests below use.
+struct DecalScene {
+  DecalScene() : y(60, 40, 150), u(60, 40, 128), v(60, 40, 128), mask(60, 40, 255) {
+    for (int yy = 0; yy < 10; ++yy)
+      for (int x = 0; x < 60; ++x) {
+        y.at(x, yy) = 230;  // wall
+        mask.at(x, yy) = 0;
+      }
+    for (int yy = 10; yy < 25; ++yy)
+      for (int x = 35; x < 50; ++x) {
+        y.at(x, yy) = 40;  // box from the wall's foot down to row 24
+        mask.at(x, yy) = 0;
+      }
+    for (int yy = 28; yy < 31; ++yy)
+      for (int x = 5; x < 45; ++x) {
+        y.at(x, yy) = 40;  // strip on the floor, as dark as the box
+        mask.at(x, yy) = 0;
+      }
+  }
+  Plane y, u, v, mask;
+};
+
+TEST(DecalFiller, AcceptsAStripOnTheFloorAndRejectsABoxAgainstTheWall) {
+  DecalScene s;
+  DecalFiller f(60, 40);
+  DecalRule rule;
+  rule.max_pixels = 600;
+  f.begin_frame();
+  const DecalResult strip =
+      f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {20, 29}, rule, s.mask.view());
+  EXPECT_TRUE(strip.accepted);
+  EXPECT_EQ(strip.pixels, 40u * 3u);
+  EXPECT_EQ(s.mask.at(5, 28), 255);
+  EXPECT_EQ(s.mask.at(44, 30), 255);
+  // The box: floor below and beside it, the wall above.
+  const DecalResult box =
+      f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {40, 20}, rule, s.mask.view());
+  EXPECT_FALSE(box.accepted);
+  EXPECT_EQ(box.pixels, 15u * 15u);
+  EXPECT_EQ(box.top_floor, 0u);
+  EXPECT_EQ(s.mask.at(40, 20), 0);
+  // Judged once per frame: a second point on the box grows nothing.
+  EXPECT_EQ(f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {36, 12}, rule, s.mask.view()).pixels,
+            0u);
+}
+
+TEST(DecalFiller, DropsACandidateLargerThanItsBudgetWhole) {
+  DecalScene s;
+  const Plane before = s.mask;
+  DecalFiller f(60, 40);
+  DecalRule rule;
+  rule.max_pixels = 100;  // the strip has 120 pixels
+  f.begin_frame();
+  const DecalResult r =
+      f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {20, 29}, rule, s.mask.view());
+  EXPECT_TRUE(r.too_large);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(s.mask.px, before.px);
+}
+
+TEST(DecalFiller, SteadyStateFramesMakeNoAllocation) {
+  DecalScene s;
+  DecalFiller f(60, 40);
+  DecalRule rule;
+  rule.max_pixels = 600;
+  ge::test::expect_no_allocations(
+      [&] {
+        for (int i = 0; i < ge::test::steady_state_frames(1000); ++i) {
+          Plane& m = s.mask;
+          for (int yy = 28; yy < 31; ++yy)
+            for (int x = 5; x < 45; ++x) m.at(x, yy) = 0;
+          f.begin_frame();
+          (void)f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {20, 29}, rule, m.view());
+          (void)f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {40, 20}, rule, m.view());
+        }
+      },
+      "DecalFiller::fill over 1000 frames");
+}
+
+TEST(LevelBaseLine, RunsThroughTheLowerPointOfTheTwo) {
+  const BaseLine l{{10 * 16, 60 * 16}, {150 * 16, 40 * 16}};
+  const BaseLine level = level_base_line(l);
+  EXPECT_EQ(level.a.y_q4, 60 * 16);
+  EXPECT_EQ(level.b.y_q4, 60 * 16);
+  EXPECT_EQ(level.a.x_q4, 10 * 16);
+  EXPECT_EQ(level.b.x_q4, 150 * 16);
+}
+
 // ---- the composed segmenter on a synthetic scene ------------------------------------------
 
 struct Scene {
@@ -499,6 +748,52 @@ TEST(FloorSegmenter, TapeIsFloorOnlyWithAGroundPointOnIt) {
   EXPECT_EQ(mask.at(20, 75), 255);
   EXPECT_EQ(mask.at(70, 75), 255);  // the fill followed the strip up to the box
   EXPECT_GE(iou(mask, s.truth), 0.95);
+}
+
+TEST(FloorSegmenter, AWrongGroundPointOnABoxAgainstTheWallAddsNoFloor) {
+  // The box reaches up to the wall's foot, so the wall, not floor, is above it; a ground
+  // point on its face (a stale or mistracked feature) must not paint it as floor.
+  Scene s = make_scene(160, 120, 7, false);
+  const int horizon = 120 * 2 / 5;
+  for (int yy = horizon; yy < 90; ++yy)
+    for (int x = 80; x < 120; ++x) {
+      s.y.at(x, yy) = 80;
+      s.u.at(x, yy) = 170;
+      s.v.at(x, yy) = 110;
+      s.truth.at(x, yy) = 0;
+    }
+  FloorSegmenter seg(160, 120);
+  Plane mask(160, 120), conf(160, 120);
+  const ImagePoint on_box[] = {{100, 85}};
+  SeedInputs in;
+  in.ground_points = on_box;
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(100, 85), 0);
+  EXPECT_EQ(mask.at(100, 60), 0);
+  EXPECT_GE(iou(mask, s.truth), 0.95);
+}
+
+TEST(FloorSegmenter, ATiltedBaseLineSeedsOnlyBelowItsLowerPoint) {
+  // The echoes' floor points are at rows 50 (left) and 100 (right); the line through them
+  // runs across the box on the right half, whose foot is at row 100, so a third of the
+  // seeds would be box. Used level through the lower point, the seeds stay below the box.
+  Scene s = make_scene(160, 120, 8, false);
+  for (int yy = 40; yy < 100; ++yy)
+    for (int x = 60; x < 160; ++x) {
+      s.y.at(x, yy) = 60;
+      s.u.at(x, yy) = 100;
+      s.v.at(x, yy) = 100;
+      s.truth.at(x, yy) = 0;
+    }
+  FloorSegmenter seg(160, 120);
+  Plane mask(160, 120), conf(160, 120);
+  SeedInputs in;
+  in.safe_region = false;  // an obstacle is close: the base line is the only seed
+  in.sonar_base_line = BaseLine{{20 * 16, 50 * 16}, {140 * 16, 100 * 16}};
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(110, 95), 0) << "the box below the tilted line is not floor";
+  EXPECT_EQ(mask.at(40, 110), 255);
+  EXPECT_GE(iou(mask, s.truth), 0.9);
 }
 
 TEST(FloorSegmenter, NoSeedsAndNoHistoryMarksNothing) {
@@ -648,6 +943,133 @@ TEST(ObstacleBand, FixedPointRowsMatchTheFloatReference) {
       ASSERT_LE(std::abs(rows_got - rows_ref), on_a_row ? 1 : 0)
           << "trial " << trial << " column " << x << " line row " << line_y;
       for (int y = rows_got; y < h; ++y) ASSERT_EQ(got.at(x, y), 255);
+    }
+  }
+}
+
+// The segmenter as it was before the colour codes (floor_model.hpp), composed from the
+// public kernels with brute-force histograms (chroma_bin(), luma_bin() per sample) and a
+// brute-force classification (min of the chroma and luma scores): the reference for the
+// speed changes, which must give bit-identical masks, confidences and counts.
+class ReferenceSegmenter {
+ public:
+  ReferenceSegmenter(int w, int h, const SegmenterParams& p)
+      : w_(w),
+        h_(h),
+        p_(p),
+        seeds_(w, h),
+        model_seeds_(w, h),
+        raw_(w, h),
+        scratch_(w, h),
+        filler_(w, h),
+        decals_(w, h) {}
+
+  SegmentResult segment(const Plane& y, const Plane& u, const Plane& v, const SeedInputs& in,
+                        Plane& mask, Plane& conf) {
+    SegmentResult r;
+    clear_plane(model_seeds_.view());
+    if (in.safe_region) seed_safe_region(model_seeds_.view(), p_.safe_region);
+    const bool line = in.sonar_base_line.has_value();
+    const std::int32_t scale = std::max<std::int32_t>(1, h_ / p_.line_scale_div);
+    const BaseLine base = line ? level_base_line(*in.sonar_base_line) : BaseLine{};
+    if (line)
+      seed_below_line(model_seeds_.view(), base, scale, std::min(p_.line_model_gain_q8, 256u));
+    seeds_.px = model_seeds_.px;
+    seed_points(seeds_.view(), in.ground_points, p_.point_radius_px);
+    if (line && p_.line_model_gain_q8 < 256) seed_below_line(seeds_.view(), base, scale);
+    FloorHistogram cur = histogram(y, u, v, model_seeds_, p_.seed_step);
+    if (cur.total < p_.model.min_seed_weight && !in.ground_points.empty()) {
+      seed_points(model_seeds_.view(), in.ground_points, p_.point_radius_px);
+      cur = histogram(y, u, v, model_seeds_, p_.seed_step);
+    }
+    r.model_valid = model_.update(cur, have_prev_ ? &prev_ : nullptr, p_.model);
+    for (int yy = 0; yy < h_; ++yy)
+      for (int x = 0; x < w_; ++x) {
+        int sc = 0;
+        if (model_.valid()) {
+          sc = std::min(model_.chroma_score(chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy))),
+                        model_.luma_score(luma_bin(y.at(x, yy))));
+        }
+        conf.at(x, yy) = static_cast<std::uint8_t>(sc);
+        raw_.at(x, yy) = model_.valid() && sc >= p_.model.score_threshold ? 255 : 0;
+      }
+    if (!r.model_valid) {
+      std::fill(mask.px.begin(), mask.px.end(), std::uint8_t{0});
+      have_prev_ = false;
+      return r;
+    }
+    if (p_.morph_radius > 0) morph_open_close(raw_.view(), scratch_.view(), p_.morph_radius);
+    if (!in.ground_points.empty()) {
+      decals_.begin_frame();
+      DecalRule rule;
+      rule.tol = p_.fill_tolerance;
+      rule.max_pixels = (static_cast<std::uint32_t>(w_ * h_) * p_.fill_max_q8) >> 8;
+      rule.min_enclosed_q8 = p_.decal_min_enclosed_q8;
+      rule.min_top_enclosed_q8 = p_.decal_min_top_enclosed_q8;
+      for (const ImagePoint& pt : in.ground_points)
+        (void)decals_.fill(y.cview(), u.cview(), v.cview(), pt, rule, raw_.view());
+    }
+    if (in.obstacle_band) clear_above_band(raw_.view(), *in.obstacle_band, p_.band_margin_px);
+    r.floor_pixels =
+        filler_.keep_connected(raw_.cview(), seeds_.cview(), p_.connect_min_seed, mask.view());
+    r.seed_pixels = static_cast<std::uint32_t>(
+        std::count_if(seeds_.px.begin(), seeds_.px.end(),
+                      [&](std::uint8_t b) { return b >= p_.connect_min_seed; }));
+    prev_ = histogram(y, u, v, mask, p_.recall_step);
+    have_prev_ = true;
+    return r;
+  }
+
+ private:
+  static FloorHistogram histogram(const Plane& y, const Plane& u, const Plane& v, const Plane& wt,
+                                  int step) {
+    FloorHistogram hh;
+    for (int yy = 0; yy < y.h; yy += step)
+      for (int x = 0; x < y.w; x += step) {
+        const std::uint32_t k = wt.at(x, yy);
+        hh.chroma[chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy))] += k;
+        hh.luma[luma_bin(y.at(x, yy))] += k;
+        hh.total += k;
+      }
+    return hh;
+  }
+  int w_, h_;
+  SegmenterParams p_;
+  Plane seeds_, model_seeds_, raw_, scratch_;
+  FloorHistogram prev_;
+  bool have_prev_ = false;
+  FloorModel model_;
+  RegionFiller filler_;
+  DecalFiller decals_;
+};
+
+TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
+  // Exact, no tolerance, at both recall steps (2: the step before it became 4) and over frames
+  // that exercise recall (eq. 5), the ground-point fallback, the base line and the band.
+  for (const int recall_step : {2, 4}) {
+    SegmenterParams p;
+    p.recall_step = recall_step;
+    FloorSegmenter seg(160, 120, p);
+    ReferenceSegmenter ref(160, 120, p);
+    Plane mask(160, 120), conf(160, 120), rmask(160, 120), rconf(160, 120);
+    const ImagePoint pts[] = {{20, 75}, {100, 110}};
+    for (int frame = 0; frame < 6; ++frame) {
+      const Scene s = make_scene(160, 120, 30 + static_cast<unsigned>(frame), frame % 2 == 0);
+      SeedInputs in;
+      if (frame >= 1) in.ground_points = pts;
+      if (frame == 2) in.safe_region = false;  // seeds from the ground points alone
+      if (frame >= 3) in.sonar_base_line = BaseLine{{0, 70 * 16}, {159 * 16, 64 * 16}};
+      if (frame == 4)
+        in.obstacle_band = ObstacleBand{{{0, 50 * 16}, {159 * 16, 50 * 16}}, 0, 80 * 16};
+      const SegmentResult a =
+          seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+      const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
+      ASSERT_TRUE(b.model_valid) << "frame " << frame;
+      EXPECT_EQ(a.model_valid, b.model_valid) << "frame " << frame;
+      EXPECT_EQ(a.floor_pixels, b.floor_pixels) << "frame " << frame;
+      EXPECT_EQ(a.seed_pixels, b.seed_pixels) << "frame " << frame;
+      ASSERT_EQ(mask.px, rmask.px) << "recall step " << recall_step << " frame " << frame;
+      ASSERT_EQ(conf.px, rconf.px) << "recall step " << recall_step << " frame " << frame;
     }
   }
 }

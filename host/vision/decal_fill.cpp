@@ -1,0 +1,152 @@
+#include "host/vision/decal_fill.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace ge::vision {
+
+DecalFiller::DecalFiller(int width, int height)
+    : width_(width),
+      height_(height),
+      label_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height)),
+      // A row holds at most (w + 1) / 2 runs; each run is pushed at most once per
+      // neighbouring row, so w * h / 2 + h bounds the stack and the region alike.
+      stack_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 2 +
+             static_cast<std::size_t>(height) + 16),
+      region_(stack_.size()) {}
+
+void DecalFiller::begin_frame() noexcept {
+  frame_first_ = next_;
+}
+
+DecalResult DecalFiller::fill(const ConstPlaneView& y, const ConstPlaneView& u,
+                              const ConstPlaneView& v, ImagePoint seed, const DecalRule& rule,
+                              const PlaneView& mask) noexcept {
+  DecalResult res;
+  const int w = width_;
+  const int h = height_;
+  if (seed.x < 0 || seed.y < 0 || seed.x >= w || seed.y >= h) return res;
+  if (mask.row(seed.y)[seed.x] != 0) return res;
+  // A seed inside a candidate judged earlier this frame: already decided.
+  if (label_row(seed.y)[seed.x] >= frame_first_) return res;
+  if (next_ == 255) {
+    // Ids are used up: forget every label (accepted candidates are in the mask already; a
+    // rejected one seeded again is judged again, with the same outcome).
+    std::fill(label_.begin(), label_.end(), std::uint8_t{0});
+    frame_first_ = 1;
+    next_ = 1;
+  }
+  const std::uint8_t id = next_++;
+  const std::uint8_t first = frame_first_;
+  const int ys = y.row(seed.y)[seed.x];
+  const int us = u.row(seed.y)[seed.x];
+  const int vs = v.row(seed.y)[seed.x];
+  auto inside = [&](int x, int row) {
+    if (mask.row(row)[x] != 0 || label_row(row)[x] >= first) return false;
+    return std::abs(y.row(row)[x] - ys) <= rule.tol.luma &&
+           std::abs(u.row(row)[x] - us) <= rule.tol.chroma &&
+           std::abs(v.row(row)[x] - vs) <= rule.tol.chroma;
+  };
+
+  // Span fill, as RegionFiller: extend a span along its row, label it, queue the runs of
+  // member pixels above and below. Every labelled span is recorded for the test.
+  std::size_t top = 0;
+  std::size_t spans = 0;
+  std::uint32_t added = 0;
+  stack_[top++] = Span{static_cast<std::int16_t>(seed.x), static_cast<std::int16_t>(seed.x),
+                       static_cast<std::int16_t>(seed.y)};
+  while (top > 0) {
+    const Span s = stack_[--top];
+    int x0 = s.x0;
+    const int x1 = s.x1;
+    const int row = s.y;
+    while (x0 <= x1 && !inside(x0, row)) ++x0;
+    if (x0 > x1) continue;
+    int l = x0;
+    while (l > 0 && inside(l - 1, row)) --l;
+    int r = x0;
+    while (r + 1 < w && inside(r + 1, row)) ++r;
+    added += static_cast<std::uint32_t>(r - l + 1);
+    std::fill(label_row(row) + l, label_row(row) + r + 1, id);
+    if (added > rule.max_pixels || spans == region_.size() || top + 3 > stack_.size()) {
+      // Not a decal (or, impossibly with the bounds above, out of room): judged, dropped.
+      res.pixels = added;
+      res.too_large = true;
+      return res;
+    }
+    region_[spans++] = Span{static_cast<std::int16_t>(l), static_cast<std::int16_t>(r),
+                            static_cast<std::int16_t>(row)};
+    if (x1 > r + 1) {
+      stack_[top++] = Span{static_cast<std::int16_t>(r + 2), static_cast<std::int16_t>(x1),
+                           static_cast<std::int16_t>(row)};
+    }
+    for (const int ny : {row - 1, row + 1}) {
+      if (ny < 0 || ny >= h) continue;
+      int x = l;
+      while (x <= r) {
+        while (x <= r && !inside(x, ny)) ++x;
+        if (x > r) break;
+        const int run0 = x;
+        while (x <= r && inside(x, ny)) ++x;
+        if (top == stack_.size()) {
+          res.pixels = added;
+          res.too_large = true;
+          return res;
+        }
+        stack_[top++] = Span{static_cast<std::int16_t>(run0), static_cast<std::int16_t>(x - 1),
+                             static_cast<std::int16_t>(ny)};
+      }
+    }
+  }
+  res.pixels = added;
+
+  // The border: left and right of each span (never members: a span is a maximal run), and
+  // the non-member pixels above and below it.
+  std::uint32_t border = 0, border_floor = 0, above = 0, above_floor = 0;
+  for (std::size_t k = 0; k < spans; ++k) {
+    const Span s = region_[k];
+    const std::uint8_t* m = mask.row(s.y);
+    if (s.x0 > 0) {
+      ++border;
+      border_floor += m[s.x0 - 1] != 0 ? 1U : 0U;
+    }
+    if (s.x1 + 1 < w) {
+      ++border;
+      border_floor += m[s.x1 + 1] != 0 ? 1U : 0U;
+    }
+    for (const int ny : {s.y - 1, s.y + 1}) {
+      if (ny < 0 || ny >= h) continue;
+      const std::uint8_t* lr = label_row(ny);
+      const std::uint8_t* mr = mask.row(ny);
+      std::uint32_t n = 0, f = 0;
+      for (int x = s.x0; x <= s.x1; ++x) {
+        const bool member = lr[x] == id;
+        n += member ? 0U : 1U;
+        f += !member && mr[x] != 0 ? 1U : 0U;
+      }
+      border += n;
+      border_floor += f;
+      if (ny < s.y) {
+        above += n;
+        above_floor += f;
+      }
+    }
+  }
+  res.border = border;
+  res.border_floor = border_floor;
+  res.top = above;
+  res.top_floor = above_floor;
+  // Both shares in Q8, by cross-multiplication (no division). Nothing counted (the region
+  // fills the view's edge): no evidence of floor around it, so not a decal.
+  const bool enclosed = border > 0 && border_floor * 256 >= rule.min_enclosed_q8 * border;
+  const bool top_enclosed = above == 0 || above_floor * 256 >= rule.min_top_enclosed_q8 * above;
+  if (!enclosed || !top_enclosed) return res;
+  for (std::size_t k = 0; k < spans; ++k) {
+    const Span s = region_[k];
+    std::fill(mask.row(s.y) + s.x0, mask.row(s.y) + s.x1 + 1, std::uint8_t{255});
+  }
+  res.accepted = true;
+  return res;
+}
+
+}  // namespace ge::vision

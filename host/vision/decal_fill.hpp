@@ -1,0 +1,85 @@
+#pragma once
+// Decal fill: Gittoes & Green III.D flood-fill the anomalously coloured floor under a ground
+// feature point (tape, paper, a dark tile) so that it does not read as an obstacle. A ground
+// point can be wrong, though (a feature tracked onto the foot of a box, a stale point after
+// the robot moved), and an unchecked fill then paints a whole obstacle face as floor. So the
+// region grown from the point is a candidate that is kept only if it looks like something
+// lying flat on the floor:
+//   - it is small: at most max_pixels (a larger candidate is dropped whole, not cut off);
+//   - it is enclosed by floor: a flat patch on the floor is seen with floor all round it,
+//     while an obstacle standing on the floor shows, above it in the image, what is behind
+//     it (a wall, another obstacle) rather than floor. Of the pixels that border the region
+//     (4-neighbours outside it, inside the image), at least min_enclosed_q8 / 256 must be
+//     floor in the mask, and of those directly above it at least min_top_enclosed_q8 / 256.
+//     The image border counts neither way (a patch may run out of the view).
+// The region is the pixels 4-connected to the point that are not floor in the mask yet and
+// whose Y, U and V are each within tol of the point's own (as RegionFiller::grow_similar:
+// the seed's colour, not the neighbour's, so the region cannot creep along a gradient).
+//
+// Each candidate is judged once per frame: a later point inside it grows nothing. A dropped
+// oversized candidate is judged as far as it was grown; a point in the part beyond grows the
+// rest anew, and the dropped part then borders it as not floor.
+//
+// Per frame: begin_frame(), then fill() per point. No allocation after construction; the
+// cost is a few operations per candidate pixel, nothing per image pixel (labels carry a
+// candidate id, so no plane is cleared per frame).
+
+#include <cstdint>
+#include <vector>
+
+#include "host/vision/floor_seeds.hpp"
+#include "host/vision/image.hpp"
+#include "host/vision/region_fill.hpp"
+
+namespace ge::vision {
+
+struct DecalRule {
+  ColourTolerance tol;
+  std::uint32_t max_pixels = 0;
+  // Thresholds: see floor_segmenter.hpp (SegmenterParams), where the defaults are chosen.
+  std::uint32_t min_enclosed_q8 = 192;
+  std::uint32_t min_top_enclosed_q8 = 192;
+};
+
+struct DecalResult {
+  std::uint32_t pixels = 0;        // size of the candidate (0: none grown)
+  std::uint32_t border = 0;        // border pixels counted
+  std::uint32_t border_floor = 0;  // of which floor
+  std::uint32_t top = 0;           // border pixels directly above the region
+  std::uint32_t top_floor = 0;     // of which floor
+  bool too_large = false;
+  bool accepted = false;  // the candidate was written into the mask
+};
+
+class DecalFiller {
+ public:
+  // Start-up: sizes the label plane and the span lists for a width x height image.
+  DecalFiller(int width, int height);
+
+  // Starts a frame: candidates of earlier frames are forgotten.
+  void begin_frame() noexcept;
+
+  // Grows the candidate under seed and, if it passes the rule, sets it to 255 in mask. A seed
+  // outside the image, on floor already, or inside a candidate already judged this frame
+  // grows nothing.
+  DecalResult fill(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
+                   ImagePoint seed, const DecalRule& rule, const PlaneView& mask) noexcept;
+
+ private:
+  struct Span {
+    std::int16_t x0, x1, y;
+  };
+  [[nodiscard]] std::uint8_t* label_row(int row) noexcept {
+    return label_.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(width_);
+  }
+
+  int width_;
+  int height_;
+  std::vector<std::uint8_t> label_;  // candidate id per pixel (0: none)
+  std::vector<Span> stack_;
+  std::vector<Span> region_;      // the current candidate's spans
+  std::uint8_t frame_first_ = 1;  // first candidate id of this frame
+  std::uint8_t next_ = 1;         // id of the next candidate
+};
+
+}  // namespace ge::vision
