@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -16,11 +17,15 @@ namespace ge::test {
 // TempDir()/ge_<stem>_<suite>.<test>_<pid>. Nothing is created; the caller removes what it
 // makes there.
 inline std::filesystem::path unique_temp_path(std::string_view stem) {
-  std::string name = "ge_" + std::string(stem);
+  // A stream, not std::string operator+: GCC 12 at -O3 (the cross tiers) warns a false
+  // -Wrestrict inside the inlined concatenation.
+  std::ostringstream n;
+  n << "ge_" << stem;
   if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info()) {
-    name += std::string("_") + info->test_suite_name() + "." + info->name();
+    n << '_' << info->test_suite_name() << '.' << info->name();
   }
-  name += "_" + std::to_string(::getpid());
+  n << '_' << ::getpid();
+  std::string name = n.str();
   for (char& c : name) {
     if (c == '/') c = '_';  // parameterised test names ("Suite/Param.Name/0")
   }
