@@ -1,9 +1,36 @@
 #include "host/vision/decal_fill.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdlib>
 
+#include "host/vision/simd_dispatch.hpp"
+
 namespace ge::vision {
+
+namespace {
+
+GE_INLINE std::uint8_t abs_diff(std::uint8_t a, std::uint8_t b) noexcept {
+  return static_cast<std::uint8_t>(a > b ? a - b : b - a);
+}
+
+// 255 where the pixel is a member candidate (DecalFiller::fill()), else 0: branch-free
+// (bitwise &, not &&) so that the loop vectorises.
+GE_VECTOR_CLONES void match_row(const std::uint8_t* __restrict yr,
+                                const std::uint8_t* __restrict ur,
+                                const std::uint8_t* __restrict vr,
+                                const std::uint8_t* __restrict mask,
+                                const std::uint8_t* __restrict label, int w, std::uint8_t ys,
+                                std::uint8_t us, std::uint8_t vs, ColourTolerance tol,
+                                std::uint8_t first, std::uint8_t* __restrict out) noexcept {
+  for (int x = 0; x < w; ++x) {
+    const int in = (mask[x] == 0) & (label[x] < first) & (abs_diff(yr[x], ys) <= tol.luma) &
+                   (abs_diff(ur[x], us) <= tol.chroma) & (abs_diff(vr[x], vs) <= tol.chroma);
+    out[x] = static_cast<std::uint8_t>(-in);
+  }
+}
+
+}  // namespace
 
 DecalFiller::DecalFiller(int width, int height)
     : width_(width),
@@ -13,7 +40,9 @@ DecalFiller::DecalFiller(int width, int height)
       // neighbouring row, so w * h / 2 + h bounds the stack and the region alike.
       stack_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 2 +
              static_cast<std::size_t>(height) + 16),
-      region_(stack_.size()) {}
+      region_(stack_.size()),
+      match_(label_.size()),
+      row_ready_(static_cast<std::size_t>(height)) {}
 
 void DecalFiller::begin_frame() noexcept {
   frame_first_ = next_;
@@ -41,11 +70,20 @@ DecalResult DecalFiller::fill(const ConstPlaneView& y, const ConstPlaneView& u,
   const int ys = y.row(seed.y)[seed.x];
   const int us = u.row(seed.y)[seed.x];
   const int vs = v.row(seed.y)[seed.x];
-  auto inside = [&](int x, int row) {
-    if (mask.row(row)[x] != 0 || label_row(row)[x] >= first) return false;
-    return std::abs(y.row(row)[x] - ys) <= rule.tol.luma &&
-           std::abs(u.row(row)[x] - us) <= rule.tol.chroma &&
-           std::abs(v.row(row)[x] - vs) <= rule.tol.chroma;
+  // A member candidate is not floor in the mask, not in a candidate judged this frame, and
+  // within tol of the seed's colour. The test is made for a whole row when the fill first
+  // reaches it (a loop the compiler vectorises) and looked up per pixel after that; the
+  // mask does not change during the fill, and labelling a span clears its pixels here.
+  std::fill_n(row_ready_.begin(), h, std::uint8_t{0});
+  auto match_row_of = [&](int row) {
+    std::uint8_t* const m = match_.data() + static_cast<std::ptrdiff_t>(row) * w;
+    if (row_ready_[static_cast<std::size_t>(row)] == 0) {
+      match_row(y.row(row), u.row(row), v.row(row), mask.row(row), label_row(row), w,
+                static_cast<std::uint8_t>(ys), static_cast<std::uint8_t>(us),
+                static_cast<std::uint8_t>(vs), rule.tol, first, m);
+      row_ready_[static_cast<std::size_t>(row)] = 1;
+    }
+    return m;
   };
 
   // Span fill, as RegionFiller: extend a span along its row, label it, queue the runs of
@@ -60,14 +98,16 @@ DecalResult DecalFiller::fill(const ConstPlaneView& y, const ConstPlaneView& u,
     int x0 = s.x0;
     const int x1 = s.x1;
     const int row = s.y;
-    while (x0 <= x1 && !inside(x0, row)) ++x0;
+    std::uint8_t* const m = match_row_of(row);
+    while (x0 <= x1 && m[x0] == 0) ++x0;
     if (x0 > x1) continue;
     int l = x0;
-    while (l > 0 && inside(l - 1, row)) --l;
+    while (l > 0 && m[l - 1] != 0) --l;
     int r = x0;
-    while (r + 1 < w && inside(r + 1, row)) ++r;
+    while (r + 1 < w && m[r + 1] != 0) ++r;
     added += static_cast<std::uint32_t>(r - l + 1);
     std::fill(label_row(row) + l, label_row(row) + r + 1, id);
+    std::fill(m + l, m + r + 1, std::uint8_t{0});
     if (added > rule.max_pixels || spans == region_.size() || top + 3 > stack_.size()) {
       // Not a decal (or, impossibly with the bounds above, out of room): judged, dropped.
       res.pixels = added;
@@ -82,12 +122,13 @@ DecalResult DecalFiller::fill(const ConstPlaneView& y, const ConstPlaneView& u,
     }
     for (const int ny : {row - 1, row + 1}) {
       if (ny < 0 || ny >= h) continue;
+      const std::uint8_t* const mn = match_row_of(ny);
       int x = l;
       while (x <= r) {
-        while (x <= r && !inside(x, ny)) ++x;
+        while (x <= r && mn[x] == 0) ++x;
         if (x > r) break;
         const int run0 = x;
-        while (x <= r && inside(x, ny)) ++x;
+        while (x <= r && mn[x] != 0) ++x;
         if (top == stack_.size()) {
           res.pixels = added;
           res.too_large = true;

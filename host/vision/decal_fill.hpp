@@ -21,8 +21,9 @@
 // rest anew, and the dropped part then borders it as not floor.
 //
 // Per frame: begin_frame(), then fill() per point. No allocation after construction; the
-// cost is a few operations per candidate pixel, nothing per image pixel (labels carry a
-// candidate id, so no plane is cleared per frame).
+// cost is a few operations per candidate pixel and one vectorised membership test of each
+// row the fill reaches, nothing per image pixel (labels carry a candidate id, so no plane is
+// cleared per frame).
 
 #include <cstdint>
 #include <vector>
@@ -77,7 +78,11 @@ class DecalFiller {
   int height_;
   std::vector<std::uint8_t> label_;  // candidate id per pixel (0: none)
   std::vector<Span> stack_;
-  std::vector<Span> region_;      // the current candidate's spans
+  std::vector<Span> region_;  // the current candidate's spans
+  // During a fill(): per pixel, still a member candidate (255) or not (0), computed a row at
+  // a time when the fill first reaches the row (row_ready_), cleared as spans are labelled.
+  std::vector<std::uint8_t> match_;
+  std::vector<std::uint8_t> row_ready_;
   std::uint8_t frame_first_ = 1;  // first candidate id of this frame
   std::uint8_t next_ = 1;         // id of the next candidate
 };

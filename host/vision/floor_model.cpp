@@ -50,8 +50,8 @@ GE_INLINE void code_row(const std::uint8_t* __restrict yr, const std::uint8_t* _
     const std::uint8_t yv = yr[i];
     const std::uint8_t uv = ur[i];
     const std::uint8_t vv = vr[i];
-    const bool grey = static_cast<std::uint8_t>(uv - kGreyLo) < 16 &&
-                      static_cast<std::uint8_t>(vv - kGreyLo) < 16;
+    // Both offsets below 16: their OR is (one compare instead of two).
+    const bool grey = static_cast<std::uint8_t>((uv - kGreyLo) | (vv - kGreyLo)) < 16;
     const bool colourless = yv < kDarkBelow || (grey && yv >= kGreyFrom);
     const std::uint8_t hi = static_cast<std::uint8_t>((yv & 0xF8) | (colourless ? 4 : uv >> 6));
     const std::uint8_t lo =
@@ -73,10 +73,21 @@ GE_INLINE void accumulate_impl(int width, int height, const ConstPlaneView& seed
   std::memset(luma, 0, sizeof luma);
   const std::size_t st = static_cast<std::size_t>(std::max(step, 1));
   std::uint16_t idx[kBlock];
-  std::uint32_t rot = 0;
+  // Samples go to the copies in turn, four at a time with the copy fixed per slot (its
+  // address a constant offset, no rotating index), the remainder to copy 0.
+  static_assert(kCopies == 4);
+  auto add = [&](int c, int row, std::size_t x, std::uint32_t wt) {
+    const std::size_t code = code_at(row, x);
+    chroma[c][code & kChromaMask] += wt;
+    luma[c][code >> kCodeChromaBits] += wt;
+  };
   const std::size_t w = static_cast<std::size_t>(width);
   for (int row = 0; row < height; row += static_cast<int>(st)) {
     const std::uint8_t* wr = seed_weight.row(row);
+    // A row without weight (most rows of a seed plane) in one vectorised OR.
+    std::uint8_t row_any = 0;
+    for (std::size_t x = 0; x < w; ++x) row_any |= wr[x];
+    if (row_any == 0) continue;
     for (std::size_t x0 = 0; x0 < w; x0 += kBlock * st) {
       const std::size_t x_end = std::min(w, x0 + kBlock * st);
       std::uint8_t any = 0;
@@ -87,13 +98,14 @@ GE_INLINE void accumulate_impl(int width, int height, const ConstPlaneView& seed
       }
       if (any == 0) continue;
       if (all != 0) {  // every sample weighs: no gathering (the inside of a final floor)
-        for (std::size_t x = x0; x < x_end; x += st) {
-          const std::uint32_t wt = wr[x];
-          const std::size_t code = code_at(row, x);
-          const std::size_t c = rot++ & (kCopies - 1);
-          chroma[c][code & kChromaMask] += wt;
-          luma[c][code >> kCodeChromaBits] += wt;
+        std::size_t x = x0;
+        for (; x + 3 * st < x_end; x += 4 * st) {
+          add(0, row, x, wr[x]);
+          add(1, row, x + st, wr[x + st]);
+          add(2, row, x + 2 * st, wr[x + 2 * st]);
+          add(3, row, x + 3 * st, wr[x + 3 * st]);
         }
+        for (; x < x_end; x += st) add(0, row, x, wr[x]);
         continue;
       }
       std::size_t n = 0;
@@ -101,14 +113,14 @@ GE_INLINE void accumulate_impl(int width, int height, const ConstPlaneView& seed
         idx[n] = static_cast<std::uint16_t>(x - x0);
         n += wr[x] != 0 ? 1 : 0;
       }
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t x = x0 + idx[k];
-        const std::uint32_t wt = wr[x];
-        const std::size_t code = code_at(row, x);
-        const std::size_t c = rot++ & (kCopies - 1);
-        chroma[c][code & kChromaMask] += wt;
-        luma[c][code >> kCodeChromaBits] += wt;
+      std::size_t k = 0;
+      for (; k + 4 <= n; k += 4) {
+        for (int c = 0; c < 4; ++c) {
+          const std::size_t x = x0 + idx[k + static_cast<std::size_t>(c)];
+          add(c, row, x, wr[x]);
+        }
       }
+      for (; k < n; ++k) add(0, row, x0 + idx[k], wr[x0 + idx[k]]);
     }
   }
   std::uint64_t total = 0;
@@ -149,17 +161,56 @@ GE_VECTOR_CLONES void accumulate_floor_histogram(const CodePlaneView& codes,
 
 namespace {
 
+// reciprocal_div() over an array with its correction steps unrolled and branch-free, so
+// that the loop vectorises: an estimate low by less than kSteps, then kSteps corrections,
+// each adding 1 while (q + 1) d <= n (the while loop's steps, the rest add 0).
+template <int kSteps>
+GE_INLINE void reciprocal_div_n(const std::uint64_t* __restrict n, std::size_t count,
+                                std::uint64_t d, std::uint64_t inv, int shift,
+                                std::uint32_t* __restrict out) noexcept {
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint64_t q = (n[i] * inv) >> shift;
+#pragma GCC unroll 4
+    for (int k = 0; k < kSteps; ++k) q += (q + 1) * d <= n[i] ? 1 : 0;
+    out[i] = static_cast<std::uint32_t>(q);
+  }
+}
+
 // Normalises counts to a Q16 distribution (sums to 65536 up to rounding): floor(counts *
 // 65536 / total), by one reciprocal instead of a division per bin.
+// counts <= total, so n * inv <= 2^63, and the estimate is low by less than
+// 1 + n / 2^47 <= 3 (counts < 2^32): three correction steps (reciprocal_div).
+GE_VECTOR_CLONES void normalise_q16_n(const std::uint32_t* __restrict counts, std::size_t count,
+                                      std::uint64_t total, std::uint32_t* __restrict out) noexcept {
+  const std::uint64_t d = std::max<std::uint64_t>(total, 1);
+  const std::uint64_t inv = (std::uint64_t{1} << 47) / d;
+  constexpr std::size_t kChunk = 128;
+  std::uint64_t n[kChunk];
+  for (std::size_t i0 = 0; i0 < count; i0 += kChunk) {
+    const std::size_t m = std::min(kChunk, count - i0);
+    for (std::size_t i = 0; i < m; ++i) n[i] = static_cast<std::uint64_t>(counts[i0 + i]) << 16;
+    reciprocal_div_n<3>(n, m, d, inv, 47, out + i0);
+  }
+}
+
 template <std::size_t N>
 void normalise_q16(const std::array<std::uint32_t, N>& counts, std::uint64_t total,
                    std::array<std::uint32_t, N>& out) noexcept {
-  const std::uint64_t d = std::max<std::uint64_t>(total, 1);
-  // counts <= total, so n * inv <= 2^63; for counts < 2^31 the estimate is off by less than
-  // 1, one correction step (reciprocal_div).
-  const std::uint64_t inv = (std::uint64_t{1} << 47) / d;
-  for (std::size_t i = 0; i < N; ++i) {
-    out[i] = reciprocal_div(static_cast<std::uint64_t>(counts[i]) << 16, d, inv, 47);
+  normalise_q16_n(counts.data(), N, total, out.data());
+}
+
+GE_VECTOR_CLONES void scores_q8_n(const std::uint32_t* __restrict smoothed, std::size_t count,
+                                  std::uint32_t peak, std::uint64_t inv,
+                                  std::uint8_t* __restrict out) noexcept {
+  constexpr std::size_t kChunk = 128;
+  std::uint64_t n[kChunk];
+  std::uint32_t q[kChunk];
+  for (std::size_t i0 = 0; i0 < count; i0 += kChunk) {
+    const std::size_t m = std::min(kChunk, count - i0);
+    for (std::size_t i = 0; i < m; ++i)
+      n[i] = static_cast<std::uint64_t>(smoothed[i0 + i]) * 255 + peak / 2;
+    reciprocal_div_n<2>(n, m, peak, inv, 40, q);
+    for (std::size_t i = 0; i < m; ++i) out[i0 + i] = static_cast<std::uint8_t>(q[i]);
   }
 }
 
@@ -173,12 +224,9 @@ void scores_q8(const std::array<std::uint32_t, N>& smoothed,
     return;
   }
   // n = s * 255 + peak / 2 <= 256 peak; with inv = 2^40 / peak, n * inv <= 2^48 and the
-  // estimate is low by less than n / 2^40 < 1 (peak < 2^32).
+  // estimate is low by less than 1 + n / 2^40 < 2 (peak < 2^32): two correction steps.
   const std::uint64_t inv = (std::uint64_t{1} << 40) / peak;
-  for (std::size_t i = 0; i < N; ++i) {
-    const std::uint64_t n = static_cast<std::uint64_t>(smoothed[i]) * 255 + peak / 2;
-    out[i] = static_cast<std::uint8_t>(reciprocal_div(n, peak, inv, 40));
-  }
+  scores_q8_n(smoothed.data(), N, peak, inv, out.data());
 }
 
 // The per-pixel table: min(chroma score of the code's chroma bin, luma score of its luma
@@ -295,14 +343,24 @@ void clear_outputs(int width, int height, const PlaneView& mask,
 // Eight looked-up bytes are packed into one 64-bit store (little-endian byte order, both
 // targets'): a byte store per pixel was the bottleneck, the loads are not.
 static_assert(std::endian::native == std::endian::little, "look_up_row packs little-endian");
+// Eight equal codes (a wall, a uniformly lit patch: codes are coarse bins) take one look-up:
+// two 64-bit loads of the codes and a compare, a little against the eight look-ups saved.
 GE_INLINE void look_up_row(const std::uint8_t* __restrict table,
                            const std::uint16_t* __restrict codes, std::uint8_t* __restrict out,
                            int n) noexcept {
   int i = 0;
   for (; i + 8 <= n; i += 8) {
+    std::uint64_t a;
+    std::uint64_t b;
+    std::memcpy(&a, codes + i, sizeof a);
+    std::memcpy(&b, codes + i + 4, sizeof b);
     std::uint64_t w = 0;
+    if (a == b && a == std::rotl(a, 16)) {
+      w = std::uint64_t{table[a & 0xFFFF]} * 0x0101010101010101ULL;
+    } else {
 #pragma GCC unroll 8
-    for (int k = 0; k < 8; ++k) w |= std::uint64_t{table[codes[i + k]]} << (8 * k);
+      for (int k = 0; k < 8; ++k) w |= std::uint64_t{table[codes[i + k]]} << (8 * k);
+    }
     std::memcpy(out + i, &w, sizeof w);
   }
   for (; i < n; ++i) out[i] = table[codes[i]];

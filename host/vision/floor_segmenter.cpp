@@ -1,6 +1,7 @@
 #include "host/vision/floor_segmenter.hpp"
 
 #include <algorithm>
+#include <cstddef>
 
 #include "host/vision/decal_fill.hpp"
 #include "host/vision/morphology.hpp"
@@ -10,14 +11,26 @@ namespace ge::vision {
 
 namespace {
 
-// Pixels with a value >= t, in per-row sums the compiler vectorises.
+// Pixels with a value >= t, in sums the compiler vectorises: byte counters over blocks of
+// kBlock pixels (a 32-bit counter would widen every lane by four; the block is a multiple of
+// every vector width and below 256), then added up. The segmenter's planes have no row
+// padding and are counted as one row.
 GE_VECTOR_CLONES std::uint32_t count_at_least(const ConstPlaneView& p, std::uint8_t t) noexcept {
+  constexpr std::ptrdiff_t kBlock = 192;
+  const bool flat = p.stride == p.width;
+  const std::ptrdiff_t len = flat ? static_cast<std::ptrdiff_t>(p.width) * p.height : p.width;
+  const int rows = flat ? std::min(p.height, 1) : p.height;
   std::uint32_t n = 0;
-  for (int row = 0; row < p.height; ++row) {
-    const std::uint8_t* s = p.row(row);
-    std::uint32_t c = 0;
-    for (int x = 0; x < p.width; ++x) c += s[x] >= t ? 1U : 0U;
-    n += c;
+  for (int row = 0; row < rows; ++row) {
+    const std::uint8_t* __restrict s = p.row(row);
+    std::ptrdiff_t x0 = 0;
+    for (; x0 + kBlock <= len; x0 += kBlock) {
+      std::uint8_t c = 0;
+      for (std::ptrdiff_t k = 0; k < kBlock; ++k)
+        c = static_cast<std::uint8_t>(c + (s[x0 + k] >= t ? 1 : 0));
+      n += c;
+    }
+    for (; x0 < len; ++x0) n += s[x0] >= t ? 1U : 0U;
   }
   return n;
 }

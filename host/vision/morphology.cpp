@@ -236,6 +236,20 @@ constexpr UnpackTable kUnpack{};
 
 GE_INLINE void pack_row(const std::uint8_t* __restrict in, int w, Word* __restrict out) noexcept {
   const int full = w / kWordBits;
+  const int rest = w - full * kWordBits;
+  // A whole row of 0 or of 255 (above the floor, inside it): one vectorised OR/AND.
+  std::uint8_t row_any = 0;
+  std::uint8_t row_all = 255;
+  for (int x = 0; x < w; ++x) {
+    row_any |= in[x];
+    row_all &= in[x];
+  }
+  if (row_any == 0 || row_all == 255) {
+    const Word fill = row_any == 0 ? 0 : kOnes;
+    for (int i = 0; i < full; ++i) out[i] = fill;
+    if (rest > 0) out[full] = fill & ((Word{1} << rest) - 1);
+    return;
+  }
   for (int i = 0; i < full; ++i) {
     const std::uint8_t* p = in + static_cast<std::ptrdiff_t>(i) * kWordBits;
     // Most of a classified mask is uniform over 64 pixels: all 0 or all 255 is one
@@ -256,7 +270,6 @@ GE_INLINE void pack_row(const std::uint8_t* __restrict in, int w, Word* __restri
     for (int g = 0; g < 8; ++g) acc |= pack8(x[g]) << (8 * g);
     out[i] = acc;
   }
-  const int rest = w - full * kWordBits;
   if (rest > 0) {
     const std::uint8_t* p = in + static_cast<std::ptrdiff_t>(full) * kWordBits;
     Word acc = 0;

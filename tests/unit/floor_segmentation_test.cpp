@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <deque>
 #include <random>
 #include <vector>
@@ -117,6 +119,177 @@ TEST(FloorModel, ScoresMatchTheFloatReferenceWithinTwoSteps) {
   for (int i = 0; i < kLumaBins; ++i)
     worst = std::max(worst, static_cast<int>(std::lround(std::abs(ref.ls[i] - m.luma_score(i)))));
   EXPECT_LE(worst, 2);
+}
+
+// ---- session 4 kernels, kept as the references of later pure-speed changes ----------------
+// Copies of the code as it was before the segspeed5 changes (branchy reciprocal divisions in
+// the model, eight look-ups per eight pixels, the decal fill testing every pixel as it
+// went); the current kernels must give bit-identical results.
+namespace session4 {
+
+template <std::size_t N>
+void normalise_q16(const std::array<std::uint32_t, N>& counts, std::uint64_t total,
+                   std::array<std::uint32_t, N>& out) {
+  const std::uint64_t d = std::max<std::uint64_t>(total, 1);
+  const std::uint64_t inv = (std::uint64_t{1} << 47) / d;
+  for (std::size_t i = 0; i < N; ++i)
+    out[i] = reciprocal_div(static_cast<std::uint64_t>(counts[i]) << 16, d, inv, 47);
+}
+
+template <std::size_t N>
+void scores_q8(const std::array<std::uint32_t, N>& smoothed, std::array<std::uint8_t, N>& out) {
+  const std::uint32_t peak = *std::max_element(smoothed.begin(), smoothed.end());
+  if (peak == 0) {
+    out.fill(0);
+    return;
+  }
+  const std::uint64_t inv = (std::uint64_t{1} << 40) / peak;
+  for (std::size_t i = 0; i < N; ++i) {
+    const std::uint64_t n = static_cast<std::uint64_t>(smoothed[i]) * 255 + peak / 2;
+    out[i] = static_cast<std::uint8_t>(reciprocal_div(n, peak, inv, 40));
+  }
+}
+
+struct Model {
+  std::array<std::uint32_t, kChromaBins> chroma_q16{};
+  std::array<std::uint32_t, kLumaBins> luma_q16{};
+  std::array<std::uint8_t, kChromaBins> chroma_score{};
+  std::array<std::uint8_t, kLumaBins> luma_score{};
+};
+
+// FloorModel::update() and rebuild_scores() of session 4, both histograms valid.
+Model update(const FloorHistogram& cur, const FloorHistogram* prev, std::uint32_t a) {
+  Model m;
+  normalise_q16(cur.chroma, cur.total, m.chroma_q16);
+  normalise_q16(cur.luma, cur.total, m.luma_q16);
+  if (prev != nullptr) {
+    std::array<std::uint32_t, kChromaBins> cp;
+    std::array<std::uint32_t, kLumaBins> lp;
+    normalise_q16(prev->chroma, prev->total, cp);
+    normalise_q16(prev->luma, prev->total, lp);
+    for (std::size_t i = 0; i < cp.size(); ++i)
+      m.chroma_q16[i] = (a * m.chroma_q16[i] + (256 - a) * cp[i] + 128) >> 8;
+    for (std::size_t i = 0; i < lp.size(); ++i)
+      m.luma_q16[i] = (a * m.luma_q16[i] + (256 - a) * lp[i] + 128) >> 8;
+  }
+  std::array<std::uint32_t, kChromaBins> cs{};
+  for (int uq = 0; uq < kChromaLevels; ++uq)
+    for (int vq = 0; vq < kChromaLevels; ++vq) {
+      std::uint32_t sum = 0;
+      for (int du = -1; du <= 1; ++du)
+        for (int dv = -1; dv <= 1; ++dv) {
+          const int a2 = uq + du, b2 = vq + dv;
+          if (a2 >= 0 && a2 < kChromaLevels && b2 >= 0 && b2 < kChromaLevels)
+            sum += m.chroma_q16[static_cast<std::size_t>(a2 * kChromaLevels + b2)];
+        }
+      const std::size_t i = static_cast<std::size_t>(uq * kChromaLevels + vq);
+      cs[i] = sum + 8 * m.chroma_q16[i];
+    }
+  cs[kColourlessBin] = 17 * m.chroma_q16[kColourlessBin];
+  std::array<std::uint32_t, kLumaBins> ls{};
+  for (int i = 0; i < kLumaBins; ++i) {
+    const std::uint32_t l = i > 0 ? m.luma_q16[static_cast<std::size_t>(i - 1)] : 0;
+    const std::uint32_t r = i + 1 < kLumaBins ? m.luma_q16[static_cast<std::size_t>(i + 1)] : 0;
+    ls[static_cast<std::size_t>(i)] = l + 2 * m.luma_q16[static_cast<std::size_t>(i)] + r;
+  }
+  scores_q8(cs, m.chroma_score);
+  scores_q8(ls, m.luma_score);
+  return m;
+}
+
+// classify_floor()'s look-up of session 4: eight table look-ups packed into one store.
+void look_up_row(const std::uint8_t* table, const std::uint16_t* codes, std::uint8_t* out, int n) {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w = 0;
+    for (int k = 0; k < 8; ++k) w |= std::uint64_t{table[codes[i + k]]} << (8 * k);
+    std::memcpy(out + i, &w, sizeof w);
+  }
+  for (; i < n; ++i) out[i] = table[codes[i]];
+}
+
+}  // namespace session4
+
+TEST(FloorModel, DistributionsAndScoresEqualTheSession4Arithmetic) {
+  // Exact: the vectorised reciprocal divisions against reciprocal_div()'s loop, over
+  // histograms of every scale (a few samples to weights near 2^32, where the estimate is
+  // furthest off), with and without the previous floor, and the per-code table.
+  std::mt19937_64 rng(77);
+  for (int trial = 0; trial < 40; ++trial) {
+    FloorHistogram h[2];
+    for (FloorHistogram& hh : h) {
+      const int samples = 1 + static_cast<int>(rng() % 4000);
+      const std::uint64_t big = trial % 4 == 3 ? 1000000 : 255;  // totals up to ~2^32
+      for (int i = 0; i < samples && hh.total + big < 0xFFFFFFFFull; ++i) {
+        const std::uint32_t w = static_cast<std::uint32_t>(1 + rng() % big);
+        const int code =
+            colour_code(static_cast<int>(rng() % 256), 100 + static_cast<int>(rng() % 60),
+                        110 + static_cast<int>(rng() % 60));
+        hh.chroma[static_cast<std::size_t>(code_chroma_bin(code))] += w;
+        hh.luma[static_cast<std::size_t>(code_luma_bin(code))] += w;
+        hh.total += w;
+      }
+    }
+    FloorModelParams p;
+    p.min_seed_weight = 1;
+    p.alpha_q8 = static_cast<std::uint32_t>(rng() % 257);
+    const bool with_prev = trial % 2 == 0;
+    FloorModel m;
+    ASSERT_TRUE(m.update(h[0], with_prev ? &h[1] : nullptr, p));
+    const session4::Model ref = session4::update(h[0], with_prev ? &h[1] : nullptr, p.alpha_q8);
+    ASSERT_EQ(m.chroma_q16(), ref.chroma_q16) << "trial " << trial;
+    ASSERT_EQ(m.luma_q16(), ref.luma_q16) << "trial " << trial;
+    for (int i = 0; i < kChromaBins; ++i)
+      ASSERT_EQ(m.chroma_score(i), ref.chroma_score[static_cast<std::size_t>(i)]) << i;
+    for (int i = 0; i < kLumaBins; ++i)
+      ASSERT_EQ(m.luma_score(i), ref.luma_score[static_cast<std::size_t>(i)]) << i;
+    for (int yq = 0; yq < kLumaBins; ++yq)
+      for (int j = 0; j < kChromaBins; ++j)
+        ASSERT_EQ(m.score((yq << kCodeChromaBits) | j),
+                  std::min(ref.chroma_score[static_cast<std::size_t>(j)],
+                           ref.luma_score[static_cast<std::size_t>(yq)]));
+  }
+}
+
+TEST(ClassifyFloor, RunsOfEqualCodesEqualTheSession4LookUp) {
+  // Runs of equal codes (one look-up per eight pixels) mixed with random codes, runs that
+  // start anywhere, at widths leaving every tail; exact.
+  const FloorHistogram h = random_histogram(4);
+  FloorModel m;
+  const FloorModelParams p;
+  ASSERT_TRUE(m.update(h, nullptr, p));
+  std::mt19937 rng(9);
+  for (const int w : {1, 7, 8, 9, 15, 16, 17, 63, 161}) {
+    const int rows = 12;
+    std::vector<std::uint16_t> codes(static_cast<std::size_t>(w * rows));
+    for (int yy = 0; yy < rows; ++yy) {
+      std::uint16_t run = 0;
+      for (int x = 0; x < w; ++x) {
+        if (x % 5 == 0 || rng() % 6 == 0) {
+          run = static_cast<std::uint16_t>(colour_code(static_cast<int>(rng() % 256),
+                                                       100 + static_cast<int>(rng() % 40),
+                                                       120 + static_cast<int>(rng() % 40)));
+        }
+        // Row kinds: random codes, long runs, all equal.
+        const int kind = yy % 3;
+        const std::uint16_t random_code = static_cast<std::uint16_t>(
+            colour_code(static_cast<int>(rng() % 256), static_cast<int>(rng() % 256),
+                        static_cast<int>(rng() % 256)));
+        codes[static_cast<std::size_t>(yy * w + x)] = kind == 0 ? random_code
+                                                      : kind == 1
+                                                          ? run
+                                                          : codes[static_cast<std::size_t>(yy * w)];
+        if (kind == 2 && x == 0) codes[static_cast<std::size_t>(yy * w)] = run;
+      }
+    }
+    Plane mask(w, rows), conf(w, rows), rconf(w, rows);
+    classify_floor(CodePlaneView{codes.data(), w, rows, w}, m, p, mask.view(), conf.view());
+    for (int yy = 0; yy < rows; ++yy)
+      session4::look_up_row(m.code_scores(), codes.data() + yy * w, rconf.px.data() + yy * w, w);
+    ASSERT_EQ(conf.px, rconf.px) << "width " << w;
+    for (std::size_t i = 0; i < mask.px.size(); ++i)
+      ASSERT_EQ(mask.px[i], rconf.px[i] >= p.score_threshold ? 255 : 0) << "width " << w;
+  }
 }
 
 TEST(FloorModel, BlendGivesTheCurrentFrameThreeQuarters) {
@@ -947,6 +1120,166 @@ TEST(ObstacleBand, FixedPointRowsMatchTheFloatReference) {
   }
 }
 
+namespace session4 {
+
+// DecalFiller of session 4: every member test made pixel by pixel as the fill goes.
+class DecalFiller {
+ public:
+  DecalFiller(int width, int height)
+      : width_(width),
+        height_(height),
+        label_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height)),
+        stack_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 2 +
+               static_cast<std::size_t>(height) + 16),
+        region_(stack_.size()) {}
+  void begin_frame() { frame_first_ = next_; }
+  DecalResult fill(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
+                   ImagePoint seed, const DecalRule& rule, const PlaneView& mask) {
+    DecalResult res;
+    const int w = width_;
+    const int h = height_;
+    if (seed.x < 0 || seed.y < 0 || seed.x >= w || seed.y >= h) return res;
+    if (mask.row(seed.y)[seed.x] != 0) return res;
+    // A seed inside a candidate judged earlier this frame: already decided.
+    if (label_row(seed.y)[seed.x] >= frame_first_) return res;
+    if (next_ == 255) {
+      // Ids are used up: forget every label (accepted candidates are in the mask already; a
+      // rejected one seeded again is judged again, with the same outcome).
+      std::fill(label_.begin(), label_.end(), std::uint8_t{0});
+      frame_first_ = 1;
+      next_ = 1;
+    }
+    const std::uint8_t id = next_++;
+    const std::uint8_t first = frame_first_;
+    const int ys = y.row(seed.y)[seed.x];
+    const int us = u.row(seed.y)[seed.x];
+    const int vs = v.row(seed.y)[seed.x];
+    auto inside = [&](int x, int row) {
+      if (mask.row(row)[x] != 0 || label_row(row)[x] >= first) return false;
+      return std::abs(y.row(row)[x] - ys) <= rule.tol.luma &&
+             std::abs(u.row(row)[x] - us) <= rule.tol.chroma &&
+             std::abs(v.row(row)[x] - vs) <= rule.tol.chroma;
+    };
+
+    // Span fill, as RegionFiller: extend a span along its row, label it, queue the runs of
+    // member pixels above and below. Every labelled span is recorded for the test.
+    std::size_t top = 0;
+    std::size_t spans = 0;
+    std::uint32_t added = 0;
+    stack_[top++] = Span{static_cast<std::int16_t>(seed.x), static_cast<std::int16_t>(seed.x),
+                         static_cast<std::int16_t>(seed.y)};
+    while (top > 0) {
+      const Span s = stack_[--top];
+      int x0 = s.x0;
+      const int x1 = s.x1;
+      const int row = s.y;
+      while (x0 <= x1 && !inside(x0, row)) ++x0;
+      if (x0 > x1) continue;
+      int l = x0;
+      while (l > 0 && inside(l - 1, row)) --l;
+      int r = x0;
+      while (r + 1 < w && inside(r + 1, row)) ++r;
+      added += static_cast<std::uint32_t>(r - l + 1);
+      std::fill(label_row(row) + l, label_row(row) + r + 1, id);
+      if (added > rule.max_pixels || spans == region_.size() || top + 3 > stack_.size()) {
+        // Not a decal (or, impossibly with the bounds above, out of room): judged, dropped.
+        res.pixels = added;
+        res.too_large = true;
+        return res;
+      }
+      region_[spans++] = Span{static_cast<std::int16_t>(l), static_cast<std::int16_t>(r),
+                              static_cast<std::int16_t>(row)};
+      if (x1 > r + 1) {
+        stack_[top++] = Span{static_cast<std::int16_t>(r + 2), static_cast<std::int16_t>(x1),
+                             static_cast<std::int16_t>(row)};
+      }
+      for (const int ny : {row - 1, row + 1}) {
+        if (ny < 0 || ny >= h) continue;
+        int x = l;
+        while (x <= r) {
+          while (x <= r && !inside(x, ny)) ++x;
+          if (x > r) break;
+          const int run0 = x;
+          while (x <= r && inside(x, ny)) ++x;
+          if (top == stack_.size()) {
+            res.pixels = added;
+            res.too_large = true;
+            return res;
+          }
+          stack_[top++] = Span{static_cast<std::int16_t>(run0), static_cast<std::int16_t>(x - 1),
+                               static_cast<std::int16_t>(ny)};
+        }
+      }
+    }
+    res.pixels = added;
+
+    // The border: left and right of each span (never members: a span is a maximal run), and
+    // the non-member pixels above and below it.
+    std::uint32_t border = 0, border_floor = 0, above = 0, above_floor = 0;
+    for (std::size_t k = 0; k < spans; ++k) {
+      const Span s = region_[k];
+      const std::uint8_t* m = mask.row(s.y);
+      if (s.x0 > 0) {
+        ++border;
+        border_floor += m[s.x0 - 1] != 0 ? 1U : 0U;
+      }
+      if (s.x1 + 1 < w) {
+        ++border;
+        border_floor += m[s.x1 + 1] != 0 ? 1U : 0U;
+      }
+      for (const int ny : {s.y - 1, s.y + 1}) {
+        if (ny < 0 || ny >= h) continue;
+        const std::uint8_t* lr = label_row(ny);
+        const std::uint8_t* mr = mask.row(ny);
+        std::uint32_t n = 0, f = 0;
+        for (int x = s.x0; x <= s.x1; ++x) {
+          const bool member = lr[x] == id;
+          n += member ? 0U : 1U;
+          f += !member && mr[x] != 0 ? 1U : 0U;
+        }
+        border += n;
+        border_floor += f;
+        if (ny < s.y) {
+          above += n;
+          above_floor += f;
+        }
+      }
+    }
+    res.border = border;
+    res.border_floor = border_floor;
+    res.top = above;
+    res.top_floor = above_floor;
+    // Both shares in Q8, by cross-multiplication (no division). Nothing counted (the region
+    // fills the view's edge): no evidence of floor around it, so not a decal.
+    const bool enclosed = border > 0 && border_floor * 256 >= rule.min_enclosed_q8 * border;
+    const bool top_enclosed = above == 0 || above_floor * 256 >= rule.min_top_enclosed_q8 * above;
+    if (!enclosed || !top_enclosed) return res;
+    for (std::size_t k = 0; k < spans; ++k) {
+      const Span s = region_[k];
+      std::fill(mask.row(s.y) + s.x0, mask.row(s.y) + s.x1 + 1, std::uint8_t{255});
+    }
+    res.accepted = true;
+    return res;
+  }
+
+ private:
+  struct Span {
+    std::int16_t x0, x1, y;
+  };
+  std::uint8_t* label_row(int row) {
+    return label_.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(width_);
+  }
+  int width_;
+  int height_;
+  std::vector<std::uint8_t> label_;
+  std::vector<Span> stack_;
+  std::vector<Span> region_;
+  std::uint8_t frame_first_ = 1;
+  std::uint8_t next_ = 1;
+};
+
+}  // namespace session4
+
 // The segmenter as it was before the colour codes (floor_model.hpp), composed from the
 // public kernels with brute-force histograms (chroma_bin(), luma_bin() per sample) and a
 // brute-force classification (min of the chroma and luma scores): the reference for the
@@ -1040,7 +1373,7 @@ class ReferenceSegmenter {
   bool have_prev_ = false;
   FloorModel model_;
   RegionFiller filler_;
-  DecalFiller decals_;
+  session4::DecalFiller decals_;  // the decal fill of session 4 (before its row tests)
 };
 
 TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
@@ -1070,6 +1403,81 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
       EXPECT_EQ(a.seed_pixels, b.seed_pixels) << "frame " << frame;
       ASSERT_EQ(mask.px, rmask.px) << "recall step " << recall_step << " frame " << frame;
       ASSERT_EQ(conf.px, rconf.px) << "recall step " << recall_step << " frame " << frame;
+    }
+  }
+}
+
+TEST(FloorSegmenter, IsBitIdenticalToTheSession4KernelsAtSeveralSizes) {
+  // Exact: the reference composition (session 4's decal fill, brute-force histograms and
+  // classification) at odd and even sizes, over frames with recall, ground points (decal
+  // fills), the base line and the band; every other frame has its luma quantised to the
+  // luma bins, so that runs of equal colour codes (one look-up per eight pixels) occur.
+  const std::pair<int, int> sizes[] = {{320, 240}, {161, 97}, {77, 53}, {33, 21}};
+  for (const auto& [w, h] : sizes) {
+    const SegmenterParams p;
+    FloorSegmenter seg(w, h, p);
+    ReferenceSegmenter ref(w, h, p);
+    Plane mask(w, h), conf(w, h), rmask(w, h), rconf(w, h);
+    const ImagePoint pts[] = {{w / 8, h * 3 / 5 + 2}, {w * 5 / 8, h * 5 / 8}, {w - 1, h - 1}};
+    for (int frame = 0; frame < 4; ++frame) {
+      Scene s = make_scene(w, h, 50 + static_cast<unsigned>(frame), frame != 2);
+      if (frame % 2 == 1)
+        for (auto& b : s.y.px) b = static_cast<std::uint8_t>(b & 0xF8);
+      SeedInputs in;
+      in.ground_points = pts;
+      if (frame == 2) in.sonar_base_line = BaseLine{{0, (h * 3 / 4) * 16}, {(w - 1) * 16, h * 15}};
+      if (frame == 3)
+        in.obstacle_band =
+            ObstacleBand{{{0, (h / 2) * 16}, {(w - 1) * 16, (h / 2) * 16}}, 0, (w / 2) * 16};
+      const SegmentResult a =
+          seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+      const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
+      ASSERT_TRUE(b.model_valid) << w << "x" << h << " frame " << frame;
+      EXPECT_EQ(a.model_valid, b.model_valid) << w << "x" << h << " frame " << frame;
+      EXPECT_EQ(a.floor_pixels, b.floor_pixels) << w << "x" << h << " frame " << frame;
+      EXPECT_EQ(a.seed_pixels, b.seed_pixels) << w << "x" << h << " frame " << frame;
+      ASSERT_EQ(mask.px, rmask.px) << w << "x" << h << " frame " << frame;
+      ASSERT_EQ(conf.px, rconf.px) << w << "x" << h << " frame " << frame;
+    }
+  }
+}
+
+TEST(DecalFiller, EqualsTheSession4FillOverFramesSizesAndSeeds) {
+  // Exact: every field of the result and the mask, against session 4's pixel-by-pixel fill,
+  // including oversized candidates (a small budget on some frames) and wrapping label ids.
+  std::mt19937 rng(35);
+  for (const auto& [w, h] : {std::pair{41, 29}, std::pair{64, 16}, std::pair{97, 33}}) {
+    DecalFiller f(w, h);
+    session4::DecalFiller g(w, h);
+    for (int frame = 0; frame < 60; ++frame) {
+      Plane y(w, h), u(w, h, 128), v(w, h, 128), mask(w, h);
+      for (int yy = 0; yy < h; ++yy)
+        for (int x = 0; x < w; ++x) {
+          y.at(x, yy) = static_cast<std::uint8_t>(
+              40 * (((x / 5) ^ (yy / 4) ^ static_cast<int>(rng() % 2)) % 4));
+          u.at(x, yy) = static_cast<std::uint8_t>(120 + rng() % 24);
+          mask.at(x, yy) = rng() % 100 < 45 ? 255 : 0;
+        }
+      DecalRule rule;
+      rule.max_pixels = frame % 3 == 0 ? 20 : static_cast<std::uint32_t>(w * h);
+      rule.min_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
+      rule.min_top_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
+      f.begin_frame();
+      g.begin_frame();
+      Plane got = mask, want = mask;
+      for (int k = 0; k < 6; ++k) {
+        const ImagePoint p{static_cast<int>(rng() % (w + 2)) - 1, static_cast<int>(rng() % h)};
+        const DecalResult a = f.fill(y.cview(), u.cview(), v.cview(), p, rule, got.view());
+        const DecalResult b = g.fill(y.cview(), u.cview(), v.cview(), p, rule, want.view());
+        ASSERT_EQ(a.pixels, b.pixels) << "frame " << frame << " seed " << k;
+        ASSERT_EQ(a.border, b.border);
+        ASSERT_EQ(a.border_floor, b.border_floor);
+        ASSERT_EQ(a.top, b.top);
+        ASSERT_EQ(a.top_floor, b.top_floor);
+        ASSERT_EQ(a.too_large, b.too_large);
+        ASSERT_EQ(a.accepted, b.accepted);
+        ASSERT_EQ(got.px, want.px) << "frame " << frame << " seed " << k;
+      }
     }
   }
 }

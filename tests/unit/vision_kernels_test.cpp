@@ -117,6 +117,33 @@ TEST(BitMorphology, OpenCloseEqualsFourBruteForceBoxes) {
   }
 }
 
+TEST(BitMorphology, WholeRowsOfZeroOrSetPixelsEqualBruteForce) {
+  // The packing takes rows that are all 0 or all 255 in one step (a classified mask's rows
+  // above and inside the floor): bands of such rows between random rows, at every shape,
+  // and rows of other non-zero values (set, but not all 255), which must not take it.
+  std::mt19937 rng(47);
+  for (const auto& [w, h] : kShapes) {
+    for (int r = 1; r <= 2; ++r) {
+      Plane m(w, h), scratch(w, h);
+      fill_random(m, rng, true);
+      for (int y = 0; y < h; ++y) {
+        const int kind = (y / 3) % 4;  // random, all 0, all 255, all set with one 7
+        if (kind == 0) continue;
+        for (int x = 0; x < w; ++x) m.at(x, y) = kind == 1 ? 0 : 255;
+        if (kind == 3) m.at(static_cast<int>(rng() % static_cast<unsigned>(w)), y) = 7;
+      }
+      const Plane ref = brute_open_close(m, r);
+      Plane e = m, d = m;
+      erode(e.view(), scratch.view(), r);
+      dilate(d.view(), scratch.view(), r);
+      ASSERT_EQ(e.px, brute_box(m, r, false).px) << w << "x" << h << " r " << r;
+      ASSERT_EQ(d.px, brute_box(m, r, true).px) << w << "x" << h << " r " << r;
+      morph_open_close(m.view(), scratch.view(), r);
+      ASSERT_EQ(m.px, ref.px) << w << "x" << h << " r " << r;
+    }
+  }
+}
+
 TEST(BitMorphology, PaddedAndUnalignedPlanesGiveTheSameResult) {
   // Masks with row padding, scratch planes with and without it (the bit path needs one
   // without), data pointers off by 0..7 bytes: the same pixels out, and the padding bytes of
