@@ -137,7 +137,12 @@ struct FloorModelParams {
   // default world 32 gives 0.945 and 48 0.920. Those stages reject the wrong floor that a
   // lower threshold lets in at the edges of the floor's distribution (textured floors'
   // second tone, the far floor under a light gradient), so the rule can be wider.
-  std::uint8_t score_threshold = 32;
+  // The segmenter applies it to the 3 x 3 mean of the scores (box_threshold.hpp), which
+  // averages out grain, so it can be stricter there: on the same runs, 32, 40, 48 and 56 on
+  // the mean gave mean Tanimoto 0.865/0.927, 0.867/0.926, 0.868/0.924, 0.863/0.923 and
+  // obstacle miss 0.133/0.104, 0.120/0.084, 0.105/0.062, 0.104/0.049; 48 is the first that
+  // lowers the miss rate on both seeds against the per-pixel rule at 32 (0.112/0.090).
+  std::uint8_t score_threshold = 48;
 };
 
 class FloorModel {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "host/vision/box_threshold.hpp"
 #include "host/vision/decal_fill.hpp"
 #include "host/vision/morphology.hpp"
 #include "host/vision/simd_dispatch.hpp"
@@ -41,6 +42,7 @@ FloorSegmenter::FloorSegmenter(int width, int height, const SegmenterParams& par
       raw_(seeds_.size()),
       scratch_(seeds_.size()),
       codes_(seeds_.size()),
+      box_(box_threshold_scratch(width)),
       filler_(width, height),
       decals_(width, height) {}
 
@@ -92,8 +94,13 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   result.model_valid =
       model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model);
 
-  // 3. Classification.
+  // 3. Classification, the threshold on the scores' local mean (box_threshold.hpp) unless
+  // score_box_radius is 0.
   classify_floor(codes, model_, params_.model, raw, confidence);
+  if (params_.score_box_radius > 0 && result.model_valid) {
+    box_mean_threshold(confidence, params_.score_box_radius, params_.model.score_threshold, raw,
+                       box_);
+  }
   if (!result.model_valid) {
     clear_plane(mask);
     have_previous_ = false;

@@ -5,7 +5,8 @@
 //   2. model: chroma/luma histograms of the seeds (III.C, HMMR eq. 4) blended with the
 //      previous frame's final floor (HMMR eq. 5, alpha = 0.75), both from the frame's colour
 //      codes (floor_model.hpp: computed once, shared by both histograms and step 3);
-//   3. classification (III.D, floor_model.hpp states the rule and thresholds);
+//   3. classification (III.D, floor_model.hpp states the rule and thresholds), the
+//      threshold applied to the 3 x 3 mean of the per-pixel scores (box_threshold.hpp);
 //   4. clean-up: opening then closing (Yu et al. eqs. 8-9);
 //   5. decal fill from each ground feature point, absorbing anomalous floor such as tape
 //      (III.D) when the region it grows is small and enclosed by floor (decal_fill.hpp);
@@ -27,6 +28,14 @@ namespace ge::vision {
 
 struct SegmenterParams {
   FloorModelParams model;
+  // The classification's threshold on the mean score over (2r + 1)^2 (box_threshold.hpp);
+  // 0: on each pixel's own score. On `groundeye sim --trials 20 --no-navigation
+  // --no-distance`, seeds 3 / 11, threshold 32: r = 0 (per pixel) mean Tanimoto 0.853 /
+  // 0.912, false obstacle rate 0.085 / 0.056; r = 1: 0.865 / 0.927, 0.062 / 0.037; r = 2:
+  // 0.864 / 0.926, 0.059 / 0.034. r = 1 with the threshold at 48 (floor_model.hpp): 0.868 /
+  // 0.924, false obstacle 0.072 / 0.053, obstacle miss 0.105 / 0.062 (r = 0: 0.112 / 0.090);
+  // r = 2 at 48 gained nothing more (0.867 / 0.926) for twice the window.
+  int score_box_radius = 1;
   SafeRegion safe_region;
   int morph_radius = 1;            // 3 x 3 structuring element
   ColourTolerance fill_tolerance;  // flood fill from ground points
@@ -115,6 +124,7 @@ class FloorSegmenter {
   SegmenterParams params_;
   std::vector<std::uint8_t> seeds_, model_seeds_, raw_, scratch_;
   std::vector<std::uint16_t> codes_;  // colour_code() of every pixel of the frame
+  std::vector<std::uint16_t> box_;    // box_mean_threshold() column sums
   FloorHistogram current_, previous_;
   bool have_previous_ = false;
   FloorModel model_;

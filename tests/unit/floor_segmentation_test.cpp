@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <initializer_list>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "host/vision/decal_fill.hpp"
@@ -993,6 +995,19 @@ class ReferenceSegmenter {
         conf.at(x, yy) = static_cast<std::uint8_t>(sc);
         raw_.at(x, yy) = model_.valid() && sc >= p_.model.score_threshold ? 255 : 0;
       }
+    // The threshold on the mean score of the clamped (2r + 1)^2 window, in double.
+    if (p_.score_box_radius > 0 && model_.valid()) {
+      const int rb = p_.score_box_radius;
+      const double side = 2.0 * rb + 1.0;
+      for (int yy = 0; yy < h_; ++yy)
+        for (int x = 0; x < w_; ++x) {
+          double sum = 0;
+          for (int dy = -rb; dy <= rb; ++dy)
+            for (int dx = -rb; dx <= rb; ++dx)
+              sum += conf.at(std::clamp(x + dx, 0, w_ - 1), std::clamp(yy + dy, 0, h_ - 1));
+          raw_.at(x, yy) = sum / (side * side) >= p_.model.score_threshold ? 255 : 0;
+        }
+    }
     if (!r.model_valid) {
       std::fill(mask.px.begin(), mask.px.end(), std::uint8_t{0});
       have_prev_ = false;
@@ -1045,10 +1060,13 @@ class ReferenceSegmenter {
 
 TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
   // Exact, no tolerance, at both recall steps (2: the step before it became 4) and over frames
-  // that exercise recall (eq. 5), the ground-point fallback, the base line and the band.
-  for (const int recall_step : {2, 4}) {
+  // that exercise recall (eq. 5), the ground-point fallback, the base line and the band;
+  // with the threshold on each pixel's own score (box 0), on the 3 x 3 and the 5 x 5 mean.
+  for (const auto& [recall_step, box] :
+       std::initializer_list<std::pair<int, int>>{{2, 0}, {2, 1}, {4, 0}, {4, 1}, {4, 2}}) {
     SegmenterParams p;
     p.recall_step = recall_step;
+    p.score_box_radius = box;
     FloorSegmenter seg(160, 120, p);
     ReferenceSegmenter ref(160, 120, p);
     Plane mask(160, 120), conf(160, 120), rmask(160, 120), rconf(160, 120);
@@ -1068,10 +1086,47 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
       EXPECT_EQ(a.model_valid, b.model_valid) << "frame " << frame;
       EXPECT_EQ(a.floor_pixels, b.floor_pixels) << "frame " << frame;
       EXPECT_EQ(a.seed_pixels, b.seed_pixels) << "frame " << frame;
-      ASSERT_EQ(mask.px, rmask.px) << "recall step " << recall_step << " frame " << frame;
-      ASSERT_EQ(conf.px, rconf.px) << "recall step " << recall_step << " frame " << frame;
+      ASSERT_EQ(mask.px, rmask.px)
+          << "recall step " << recall_step << " box " << box << " frame " << frame;
+      ASSERT_EQ(conf.px, rconf.px)
+          << "recall step " << recall_step << " box " << box << " frame " << frame;
     }
   }
+}
+
+TEST(FloorSegmenter, TheMeanScoreRuleKeepsAGrainyFloorWhole) {
+  // A floor with grain: a second, darker tone in 2 x 2 flecks over a fifth of it (Y 100
+  // against 130, four luma bins away), rarer in the safe region than elsewhere, so its own
+  // score stays under the threshold. Per pixel, the flecks that touch make holes the 3 x 3
+  // closing cannot mend; on the 3 x 3 mean of the scores they are floor. The box above the
+  // floor (another colour) stays out either way.
+  const int w = 160, h = 120;
+  Scene s = make_scene(w, h, 11, false);
+  std::mt19937 rng(4);
+  std::bernoulli_distribution fleck(0.2);
+  for (int yy = h * 2 / 5; yy < h * 3 / 4; yy += 2)
+    for (int x = 0; x + 1 < w; x += 2) {
+      if (!fleck(rng) || s.truth.at(x, yy) == 0) continue;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx)
+          s.y.at(x + dx, yy + dy) = static_cast<std::uint8_t>(s.y.at(x + dx, yy + dy) - 30);
+    }
+  double got[2] = {0, 0};
+  for (const int box : {0, 1}) {
+    SegmenterParams p;
+    p.score_box_radius = box;
+    FloorSegmenter seg(w, h, p);
+    Plane mask(w, h), conf(w, h);
+    const SegmentResult r =
+        seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+    ASSERT_TRUE(r.model_valid);
+    got[box] = iou(mask, s.truth);
+    for (int yy = h / 2 + 2; yy < h * 3 / 4 - 2; ++yy)
+      for (int x = w / 2 + 2; x < w * 3 / 4 - 2; ++x)
+        ASSERT_EQ(mask.at(x, yy), 0) << "box " << box << " at " << x << "," << yy;
+  }
+  EXPECT_GT(got[1], 0.96) << "per pixel " << got[0];
+  EXPECT_GT(got[1], got[0] + 0.05);
 }
 
 TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
