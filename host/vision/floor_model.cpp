@@ -345,9 +345,30 @@ void clear_outputs(int width, int height, const PlaneView& mask,
 static_assert(std::endian::native == std::endian::little, "look_up_row packs little-endian");
 // Eight equal codes (a wall, a uniformly lit patch: codes are coarse bins) take one look-up:
 // two 64-bit loads of the codes and a compare, a little against the eight look-ups saved.
+// A whole row of one code (a wall, a floor's far end in one light) is one look-up and a
+// fill: the row is compared with its first code in blocks the compiler vectorises, leaving
+// at the first block that differs.
+GE_INLINE bool one_code_row(const std::uint16_t* __restrict codes, int n) noexcept {
+  constexpr int kRowBlock = 64;
+  const std::uint16_t c = codes[0];
+  int x = 0;
+  for (; x + kRowBlock <= n; x += kRowBlock) {
+    std::uint16_t d = 0;
+    for (int k = 0; k < kRowBlock; ++k) d = static_cast<std::uint16_t>(d | (codes[x + k] ^ c));
+    if (d != 0) return false;
+  }
+  std::uint16_t d = 0;
+  for (; x < n; ++x) d = static_cast<std::uint16_t>(d | (codes[x] ^ c));
+  return d == 0;
+}
+
 GE_INLINE void look_up_row(const std::uint8_t* __restrict table,
                            const std::uint16_t* __restrict codes, std::uint8_t* __restrict out,
                            int n) noexcept {
+  if (n > 0 && one_code_row(codes, n)) {
+    std::fill_n(out, n, table[codes[0]]);
+    return;
+  }
   int i = 0;
   for (; i + 8 <= n; i += 8) {
     std::uint64_t a;
@@ -414,6 +435,19 @@ GE_VECTOR_CLONES void classify_floor(const CodePlaneView& codes, const FloorMode
     look_up_row(table, codes.row(row), cr, width);
     threshold_row(cr, mask.row(row), width, t);
   }
+}
+
+GE_VECTOR_CLONES void floor_scores(const CodePlaneView& codes, const FloorModel& model,
+                                   const PlaneView& confidence) noexcept {
+  const int width = codes.width;
+  const int height = codes.height;
+  if (!model.valid()) {
+    for (int row = 0; row < height; ++row) std::fill_n(confidence.row(row), width, std::uint8_t{0});
+    return;
+  }
+  const std::uint8_t* table = model.code_scores();
+  for (int row = 0; row < height; ++row)
+    look_up_row(table, codes.row(row), confidence.row(row), width);
 }
 
 }  // namespace ge::vision

@@ -192,5 +192,9 @@ void classify_floor(const ConstPlaneView& y, const ConstPlaneView& u, const Cons
 void classify_floor(const CodePlaneView& codes, const FloorModel& model,
                     const FloorModelParams& params, const PlaneView& mask,
                     const PlaneView& confidence) noexcept;
+// The confidence alone (the scores classify_floor() writes), for a caller that thresholds
+// them another way (box_threshold.hpp). A model that is not valid gives zeros.
+void floor_scores(const CodePlaneView& codes, const FloorModel& model,
+                  const PlaneView& confidence) noexcept;
 
 }  // namespace ge::vision

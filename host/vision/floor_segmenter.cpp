@@ -109,10 +109,13 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
 
   // 3. Classification, the threshold on the scores' local mean (box_threshold.hpp) unless
   // score_box_radius is 0.
-  classify_floor(codes, model_, params_.model, raw, confidence);
+  // With the box the per-pixel threshold would be overwritten: the scores alone then.
   if (params_.score_box_radius > 0 && result.model_valid) {
+    floor_scores(codes, model_, confidence);
     box_mean_threshold(confidence, params_.score_box_radius, params_.model.score_threshold, raw,
                        box_);
+  } else {
+    classify_floor(codes, model_, params_.model, raw, confidence);
   }
   if (!result.model_valid) {
     clear_plane(mask);

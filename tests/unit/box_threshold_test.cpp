@@ -78,6 +78,48 @@ TEST(BoxMeanThreshold, MatchesTheDoubleReferenceExactly) {
   }
 }
 
+// Rows of one value (a wall's or the sky's score: 0, 255 or any) between textured rows, in
+// runs of every length up to past the window, at the top and the bottom: the kernel fills
+// the output of windows whose rows are each uniform and rebuilds its column sums after them.
+void fill_uniform_runs(Plane& p, std::mt19937& rng) {
+  fill_scores(p, rng);
+  const std::uint8_t values[] = {0, 255, 47, 48, 16, 200};
+  int y = 0;
+  int run = 1;
+  while (y < p.h) {
+    const std::uint8_t v = values[rng() % 6];
+    for (int k = 0; k < run && y < p.h; ++k, ++y)
+      for (int x = 0; x < p.w; ++x) p.at(x, y) = v;
+    y += static_cast<int>(rng() % 4);  // textured rows between (sometimes none)
+    run = run % 11 + 1;
+  }
+  // A row uniform but in its last byte (the tail after the 64-byte blocks).
+  if (p.h > 2)
+    for (int x = 0; x < p.w; ++x) p.at(x, p.h / 2) = x + 1 == p.w && p.w > 1 ? 100 : 0;
+}
+
+TEST(BoxMeanThreshold, UniformRowsMatchTheDoubleReference) {
+  std::mt19937 rng(11);
+  const int sizes[][2] = {{1, 1}, {1, 30}, {3, 2}, {65, 40}, {130, 57}, {64, 9}};
+  for (const auto& sz : sizes) {
+    for (int trial = 0; trial < 3; ++trial) {
+      Plane src(sz[0], sz[1], trial), dst(sz[0], sz[1], trial);
+      fill_uniform_runs(src, rng);
+      std::vector<std::uint16_t> scratch(box_threshold_scratch(sz[0]));
+      for (int r = 0; r <= kBoxMaxRadius; ++r) {
+        for (int t : {0, 16, 47, 48, 200, 255}) {
+          box_mean_threshold(src.cview(), r, static_cast<std::uint8_t>(t), dst.view(), scratch);
+          for (int y = 0; y < sz[1]; ++y)
+            for (int x = 0; x < sz[0]; ++x)
+              ASSERT_EQ(dst.at(x, y), reference_mean(src, x, y, r) >= t ? 255 : 0)
+                  << sz[0] << "x" << sz[1] << " trial " << trial << " r " << r << " t " << t
+                  << " at " << x << "," << y;
+        }
+      }
+    }
+  }
+}
+
 TEST(BoxMeanThreshold, RadiusZeroIsThePlainThreshold) {
   std::mt19937 rng(3);
   Plane src(40, 30), dst(40, 30);

@@ -289,6 +289,10 @@ TEST(ClassifyFloor, RunsOfEqualCodesEqualTheSession4LookUp) {
     for (int yy = 0; yy < rows; ++yy)
       session4::look_up_row(m.code_scores(), codes.data() + yy * w, rconf.px.data() + yy * w, w);
     ASSERT_EQ(conf.px, rconf.px) << "width " << w;
+    // floor_scores() writes the same confidence without the mask.
+    Plane sconf(w, rows);
+    floor_scores(CodePlaneView{codes.data(), w, rows, w}, m, sconf.view());
+    ASSERT_EQ(sconf.px, rconf.px) << "width " << w;
     for (std::size_t i = 0; i < mask.px.size(); ++i)
       ASSERT_EQ(mask.px[i], rconf.px[i] >= p.score_threshold ? 255 : 0) << "width " << w;
   }
@@ -308,6 +312,48 @@ TEST(FloorModel, BlendGivesTheCurrentFrameThreeQuarters) {
   ASSERT_TRUE(m.update(a, &b, FloorModelParams{}));
   EXPECT_NEAR(m.luma_q16()[4], 0.75 * 65536, 2);
   EXPECT_NEAR(m.luma_q16()[20], 0.25 * 65536, 2);
+}
+
+TEST(ClassifyFloor, RowsOfOneCodeButOneEqualTheSession4LookUp) {
+  // A row of one code is one look-up and a fill; a single other code anywhere (in the first
+  // block, a later one, the tail) must take the per-pixel look-up. Exact.
+  const FloorHistogram h = random_histogram(6);
+  FloorModel m;
+  const FloorModelParams p;
+  ASSERT_TRUE(m.update(h, nullptr, p));
+  std::mt19937 rng(13);
+  auto random_code = [&] {
+    return static_cast<std::uint16_t>(colour_code(static_cast<int>(rng() % 256),
+                                                  static_cast<int>(rng() % 256),
+                                                  static_cast<int>(rng() % 256)));
+  };
+  for (const int w : {1, 2, 63, 64, 65, 130, 321}) {
+    const int rows = std::min(w + 1, 40);
+    std::vector<std::uint16_t> codes(static_cast<std::size_t>(w * rows));
+    for (int yy = 0; yy < rows; ++yy) {
+      const std::uint16_t c = random_code();
+      std::uint16_t other = random_code();
+      for (int k = 0; k < 10000 && m.score(other) == m.score(c); ++k) other = random_code();
+      ASSERT_NE(m.score(other), m.score(c)) << "no code of another score";
+      for (int x = 0; x < w; ++x) codes[static_cast<std::size_t>(yy * w + x)] = c;
+      // Row 0 all one code; row yy > 0 differs at x = (yy * 37) % w.
+      if (yy > 0) codes[static_cast<std::size_t>(yy * w + (yy * 37) % w)] = other;
+    }
+    Plane conf(w, rows), rconf(w, rows);
+    floor_scores(CodePlaneView{codes.data(), w, rows, w}, m, conf.view());
+    for (int yy = 0; yy < rows; ++yy)
+      session4::look_up_row(m.code_scores(), codes.data() + yy * w, rconf.px.data() + yy * w, w);
+    ASSERT_EQ(conf.px, rconf.px) << "width " << w;
+  }
+}
+
+TEST(ClassifyFloor, FloorScoresOfAnInvalidModelAreZero) {
+  const FloorModel m;  // never updated: not valid
+  std::vector<std::uint16_t> codes(20 * 3, 5);
+  Plane conf(20, 3);
+  std::fill(conf.px.begin(), conf.px.end(), std::uint8_t{9});
+  floor_scores(CodePlaneView{codes.data(), 20, 3, 20}, m, conf.view());
+  EXPECT_TRUE(std::all_of(conf.px.begin(), conf.px.end(), [](std::uint8_t b) { return b == 0; }));
 }
 
 TEST(FloorModel, TooFewSeedsFallBackToThePreviousFloorOrInvalid) {
