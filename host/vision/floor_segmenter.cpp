@@ -12,6 +12,24 @@ namespace ge::vision {
 
 namespace {
 
+// The box mean lets a pixel whose colour the floor never shows (score 0) become floor when
+// enough of its neighbours are: at an obstacle's edge (3 of 9 floor in a straight edge
+// give a mean of 85) the obstacle lost a row on every side, and the first obstacle row
+// above the floor is what the distance to an obstacle is measured from (one row is 190 mm
+// at 4 m at 320 x 240). Floor needs some score of its own too.
+GE_VECTOR_CLONES void keep_scored(const ConstPlaneView& scores, std::uint8_t min_score,
+                                  const PlaneView& mask) noexcept {
+  for (int y = 0; y < mask.height; ++y) {
+    const std::uint8_t* s = scores.row(y);
+    std::uint8_t* m = mask.row(y);
+    for (int x = 0; x < mask.width; ++x) m[x] = s[x] >= min_score ? m[x] : std::uint8_t{0};
+  }
+}
+
+}  // namespace
+
+namespace {
+
 // Pixels with a value >= t, in sums the compiler vectorises: byte counters over blocks of
 // kBlock pixels (a 32-bit counter would widen every lane by four; the block is a multiple of
 // every vector width and below 256), then added up. The segmenter's planes have no row
@@ -114,6 +132,7 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
     floor_scores(codes, model_, confidence);
     box_mean_threshold(confidence, params_.score_box_radius, params_.model.score_threshold, raw,
                        box_);
+    keep_scored(confidence, params_.min_own_score, raw);
   } else {
     classify_floor(codes, model_, params_.model, raw, confidence);
   }

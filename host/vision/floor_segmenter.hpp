@@ -36,6 +36,12 @@ struct SegmenterParams {
   // 0.924, false obstacle 0.072 / 0.053, obstacle miss 0.105 / 0.062 (r = 0: 0.112 / 0.090);
   // r = 2 at 48 gained nothing more (0.867 / 0.926) for twice the window.
   int score_box_radius = 1;
+  // With the box, a pixel is floor only when its own score reaches this too, so an
+  // obstacle's edge pixels (colours the floor never shows, score 0) stay obstacle. Without
+  // it the box ate an obstacle's bottom row, and the distance to a box 1.6-5 m ahead
+  // (`groundeye sim`, metrics.json distance) was off by a median 3.9% instead of 1.5%;
+  // with it, seeds 3 / 11 give mean Tanimoto 0.865 / 0.922 (0.868 / 0.924 without).
+  std::uint8_t min_own_score = 1;
   SafeRegion safe_region;
   int morph_radius = 1;            // 3 x 3 structuring element
   ColourTolerance fill_tolerance;  // flood fill from ground points

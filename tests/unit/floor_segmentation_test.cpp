@@ -1384,7 +1384,10 @@ class ReferenceSegmenter {
           for (int dy = -rb; dy <= rb; ++dy)
             for (int dx = -rb; dx <= rb; ++dx)
               sum += conf.at(std::clamp(x + dx, 0, w_ - 1), std::clamp(yy + dy, 0, h_ - 1));
-          raw_.at(x, yy) = sum / (side * side) >= p_.model.score_threshold ? 255 : 0;
+          raw_.at(x, yy) =
+              sum / (side * side) >= p_.model.score_threshold && conf.at(x, yy) >= p_.min_own_score
+                  ? 255
+                  : 0;
         }
     }
     if (!r.model_valid) {
@@ -1550,17 +1553,17 @@ TEST(DecalFiller, EqualsTheSession4FillOverFramesSizesAndSeeds) {
 
 TEST(FloorSegmenter, TheMeanScoreRuleKeepsAGrainyFloorWhole) {
   // A floor with grain: a second, darker tone in 2 x 2 flecks over a fifth of it (Y 100
-  // against 130, four luma bins away), rarer in the safe region than elsewhere, so its own
-  // score stays under the threshold. Per pixel, the flecks that touch make holes the 3 x 3
-  // closing cannot mend; on the 3 x 3 mean of the scores they are floor. The box above the
-  // floor (another colour) stays out either way.
+  // against 130, four luma bins away), rarer in the safe region (3%) than elsewhere, so its
+  // own score is above zero (the seeds saw it) but under the threshold. Per pixel, the flecks that
+  // touch make holes the 3 x 3 closing cannot mend; on the 3 x 3 mean of the scores they are floor.
+  // The box above the floor (another colour) stays out either way.
   const int w = 160, h = 120;
   Scene s = make_scene(w, h, 11, false);
   std::mt19937 rng(4);
-  std::bernoulli_distribution fleck(0.2);
-  for (int yy = h * 2 / 5; yy < h * 3 / 4; yy += 2)
+  std::bernoulli_distribution fleck(0.2), rare(0.03);
+  for (int yy = h * 2 / 5; yy + 1 < h; yy += 2)
     for (int x = 0; x + 1 < w; x += 2) {
-      if (!fleck(rng) || s.truth.at(x, yy) == 0) continue;
+      if (!(yy < h * 3 / 4 ? fleck(rng) : rare(rng)) || s.truth.at(x, yy) == 0) continue;
       for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx)
           s.y.at(x + dx, yy + dy) = static_cast<std::uint8_t>(s.y.at(x + dx, yy + dy) - 30);
@@ -1581,6 +1584,32 @@ TEST(FloorSegmenter, TheMeanScoreRuleKeepsAGrainyFloorWhole) {
   }
   EXPECT_GT(got[1], 0.96) << "per pixel " << got[0];
   EXPECT_GT(got[1], got[0] + 0.05);
+}
+
+TEST(FloorSegmenter, TheMeanScoreRuleLeavesAnObstaclesBaseWhereItIs) {
+  // The distance to an obstacle is measured from its lowest row in the mask (the visual
+  // sonar): the 3 x 3 mean must not move it. Without the own-score rule the blue box lost
+  // its bottom row (3 of 9 neighbours floor: mean 85 >= 48), one row nearer the horizon,
+  // 190 mm too far at 4 m.
+  const int w = 160, h = 120;
+  const Scene s = make_scene(w, h, 12, false);
+  SegmenterParams p;
+  FloorSegmenter seg(w, h, p);
+  Plane mask(w, h), conf(w, h);
+  const SegmentResult r =
+      seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+  ASSERT_TRUE(r.model_valid);
+  int checked = 0;
+  for (int x = w / 2 + 3; x < w * 3 / 4 - 3; ++x) {
+    int truth_base = -1, mask_base = -1;
+    for (int yy = h - 1; yy >= h / 2 && (truth_base < 0 || mask_base < 0); --yy) {
+      if (truth_base < 0 && s.truth.at(x, yy) == 0) truth_base = yy;
+      if (mask_base < 0 && mask.at(x, yy) == 0) mask_base = yy;
+    }
+    EXPECT_EQ(mask_base, truth_base) << "column " << x;
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
 }
 
 TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
