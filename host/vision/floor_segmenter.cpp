@@ -19,10 +19,16 @@ namespace {
 // at 4 m at 320 x 240). Floor needs some score of its own too.
 GE_VECTOR_CLONES void keep_scored(const ConstPlaneView& scores, std::uint8_t min_score,
                                   const PlaneView& mask) noexcept {
-  for (int y = 0; y < mask.height; ++y) {
-    const std::uint8_t* s = scores.row(y);
-    std::uint8_t* m = mask.row(y);
-    for (int x = 0; x < mask.width; ++x) m[x] = s[x] >= min_score ? m[x] : std::uint8_t{0};
+  // The sizes in locals: byte stores may alias the views' fields, which would stop the
+  // compiler from vectorising the loop.
+  const int width = mask.width, height = mask.height;
+  const std::uint8_t min = min_score;
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* __restrict s = scores.row(y);
+    std::uint8_t* __restrict m = mask.row(y);
+    for (int x = 0; x < width; ++x) {
+      m[x] = s[x] >= min ? m[x] : std::uint8_t{0};
+    }
   }
 }
 
