@@ -111,6 +111,18 @@ struct Footprint {
   std::int32_t primitive = -1;  // the moving primitive it follows, -1 when static
 };
 
+// The footprint's axis-aligned bounding box: centre and half extents (mm).
+struct FootprintBounds {
+  double cx = 0.0, cy = 0.0, half_x = 0.0, half_y = 0.0;
+};
+[[nodiscard]] inline FootprintBounds bounds(const Footprint& f) noexcept {
+  if (f.circle) return {f.cx, f.cy, f.radius, f.radius};
+  const FloorRect& r = f.rect;
+  const float ax = r.ux < 0 ? -r.ux : r.ux, ay = r.uy < 0 ? -r.uy : r.uy;
+  return {r.cx, r.cy, ax * r.half_length + ay * r.half_width,
+          ay * r.half_length + ax * r.half_width};
+}
+
 struct Hit {
   float t = 0.0f;  // ray parameter; with dir normalised to unit camera-z, the z-depth
   Vec3 normal;

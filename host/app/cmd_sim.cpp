@@ -304,14 +304,9 @@ void write_trajectory(const sim::SimWorld& world, const std::vector<TrajectoryPo
     y1 = std::max(y1, y);
   };
   for (const sim::Footprint& f : world.scene().footprints()) {
-    const sim::FloorRect& r = f.rect;
-    const double ex =
-        f.circle ? f.radius : std::fabs(r.ux) * r.half_length + std::fabs(r.uy) * r.half_width;
-    const double ey =
-        f.circle ? f.radius : std::fabs(r.uy) * r.half_length + std::fabs(r.ux) * r.half_width;
-    const double cx = f.circle ? f.cx : r.cx, cy = f.circle ? f.cy : r.cy;
-    grow(cx - ex, cy - ey);
-    grow(cx + ex, cy + ey);
+    const sim::FootprintBounds b = sim::bounds(f);
+    grow(b.cx - b.half_x, b.cy - b.half_y);
+    grow(b.cx + b.half_x, b.cy + b.half_y);
   }
   for (const TrajectoryPoint& p : path) {
     grow(p.x_mm, p.y_mm);

@@ -67,14 +67,9 @@ TrueMap true_map(const sim::SimWorld& world, double cell_mm) {
   const sim::World& w = world.world();
   grow(w.start.x_mm, w.start.y_mm);
   for (const sim::Footprint& f : world.scene().footprints()) {
-    const sim::FloorRect& q = f.rect;
-    const double ex =
-        f.circle ? f.radius : std::fabs(q.ux) * q.half_length + std::fabs(q.uy) * q.half_width;
-    const double ey =
-        f.circle ? f.radius : std::fabs(q.uy) * q.half_length + std::fabs(q.ux) * q.half_width;
-    const double cx = f.circle ? f.cx : q.cx, cy = f.circle ? f.cy : q.cy;
-    grow(cx - ex, cy - ey);
-    grow(cx + ex, cy + ey);
+    const sim::FootprintBounds b = sim::bounds(f);
+    grow(b.cx - b.half_x, b.cy - b.half_y);
+    grow(b.cx + b.half_x, b.cy + b.half_y);
   }
   if (w.goal) grow(w.goal->x_mm, w.goal->y_mm);
   TrueMap m;

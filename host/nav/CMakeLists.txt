@@ -2,6 +2,7 @@
 # hal/ interfaces only, so it builds in the cross builds too.
 add_library(ge_nav STATIC
   astar.cpp
+  footprint_sweep.cpp
   inflation.cpp
   planner.cpp
   polar_histogram.cpp

@@ -52,6 +52,10 @@ const PlannerConfig& validated(const PlannerConfig& c) {
   require(c.caution_radius_mm >= 0, "caution_radius_mm", c.caution_radius_mm,
           "must be >= 0 (0: circumscribed radius + inflation margin)");
   require(c.caution_weight >= 1, "caution_weight", c.caution_weight, "must be >= 1");
+  require(c.sweep_extra_s >= 0, "sweep_extra_s", c.sweep_extra_s, "must be >= 0 (0: no sweep)");
+  require(c.sweep_margin_mm >= 0, "sweep_margin_mm", c.sweep_margin_mm, "must be >= 0");
+  require(c.reverse_speed_mm_s >= 0 && c.reverse_speed_mm_s <= c.max_speed_mm_s,
+          "reverse_speed_mm_s", c.reverse_speed_mm_s, "must be in [0, max_speed_mm_s]");
   require(c.heading_gain > 0, "heading_gain", c.heading_gain, "must be > 0");
   require(c.turn_in_place_rad > 0 && c.turn_in_place_rad <= kPi, "turn_in_place_rad",
           c.turn_in_place_rad, "must be in (0, pi]");
@@ -91,6 +95,24 @@ ReactiveConfig reactive_of(const PlannerConfig& c) {
   return r;
 }
 
+// The sweep's reach: the footprint's corners plus the longest stopping run at full speed.
+double sweep_reach_mm(const PlannerConfig& c) {
+  const double stop_s = c.latency_ms / 1e3 + c.max_speed_mm_s / c.max_decel_mm_s2 + c.sweep_extra_s;
+  return std::hypot(c.robot_length_mm, c.robot_width_mm) / 2 + c.sweep_margin_mm + c.cell_mm +
+         c.max_speed_mm_s * stop_s;
+}
+
+SweepConfig sweep_of(const PlannerConfig& c) {
+  SweepConfig s;
+  s.half_length_mm = c.robot_length_mm / 2;
+  s.half_width_mm = c.robot_width_mm / 2;
+  s.margin_mm = c.sweep_margin_mm;
+  s.occupied_percent = c.occupied_percent;
+  const double side = 2 * sweep_reach_mm(c) / c.cell_mm + 2;
+  s.max_points = static_cast<std::size_t>(side * side);
+  return s;
+}
+
 SlipEstimatorConfig slip_of(const PlannerConfig& c) {
   SlipEstimatorConfig s;
   s.track_width_mm = c.track_width_mm;
@@ -121,6 +143,7 @@ Planner::Planner(const PlannerConfig& config)
       inflator_(inflation_of(config)),
       astar_(astar_of(config)),
       histogram_(reactive_of(config)),
+      sweep_(sweep_of(config)),
       slip_(slip_of(config)) {
   path_cells_.assign(config.max_map_cells, Cell{});
   path_.assign(config.max_map_cells, Pose{});
@@ -373,12 +396,44 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       static_cast<double>(std::max<core::Nanos>(in.now_ns - last_step_ns_, 0)) / 1e9;
   v = std::min(v, std::max(u, last_forward_mm_s_) + config_.max_accel_mm_s2 * dt_s);
   const double e = fused.heading_rad;
-  const double omega =
+  double omega =
       std::clamp(config_.heading_gain * e, -config_.max_yaw_rate_rad_s, config_.max_yaw_rate_rad_s);
   if (fused.all_blocked || std::fabs(e) >= config_.turn_in_place_rad) {
     v = 0;
   } else {
     v *= std::cos(std::fabs(e) / config_.turn_in_place_rad * kPi / 2);
+  }
+  // 7. Footprint sweep: the first clear one of the command, straight on, on the spot, on the
+  // spot the other way round, backing out.
+  if (config_.sweep_extra_s > 0) {
+    sweep_.gather(in.map, in.pose, sweep_reach_mm(config_));
+    const auto clear = [&](double speed, double yaw_rate) {
+      const FootprintSweep::Motion m{speed, yaw_rate, latency_s, config_.max_decel_mm_s2,
+                                     config_.sweep_extra_s};
+      return sweep_.first_contact_s(m) == FootprintSweep::kNever;
+    };
+    if (!clear(v, omega)) {
+      ++sweep_overrides_;
+      // A turn on the spot at the rate heading control would use once stopped.
+      const double spin = std::copysign(
+          std::max(std::fabs(omega), 0.5 * config_.max_yaw_rate_rad_s), e == 0 ? 1.0 : e);
+      if (v > 0 && clear(v, 0)) {
+        omega = 0;
+      } else if (clear(0, spin)) {
+        v = 0;
+        omega = spin;
+      } else if (clear(0, -spin)) {
+        v = 0;
+        omega = -spin;
+      } else if (clear(-config_.reverse_speed_mm_s, 0)) {
+        // Back out the way it came (the map remembers what the camera saw on the way in;
+        // the sweep checks the rear against it), then the next cycles turn.
+        v = -config_.reverse_speed_mm_s;
+        omega = 0;
+      } else {
+        return stop(StopReason::kNoSafeMove);
+      }
+    }
   }
   last_forward_mm_s_ = v;
   const TrackSpeeds t = body_to_tracks({v, omega}, tp);

@@ -13,8 +13,11 @@
 //   5. reactive: polar histogram of the map and rangers fused with goal seeking (Lin et al.
 //      V.C), giving heading and speed;
 //   6. speed governor (stop within the free distance ahead given decel and latency), heading
-//      control (turn on the spot beyond turn_in_place_rad), HMMR eq. 11 with the slips
-//      estimated online from the IMU's yaw rate.
+//      control (turn on the spot beyond turn_in_place_rad);
+//   7. footprint sweep: the command's arc over the stopping time must not bring the
+//      footprint onto an occupied cell; else it drives straight, turns on the spot, turns
+//      the other way, backs out, or stops (kNoSafeMove), the first of these that is clear;
+//   8. HMMR eq. 11 with the slips estimated online from the IMU's yaw rate.
 // All buffers are sized at construction; step() does not allocate and does not throw.
 // Doubles are used for the scalar control law and geometry (a handful of operations per
 // cycle); the per-cell kernels (inflation, A*, histogram) are integer.
@@ -29,6 +32,7 @@
 #include "hal/range_sensor.hpp"
 #include "host/core/clock.hpp"
 #include "host/nav/astar.hpp"
+#include "host/nav/footprint_sweep.hpp"
 #include "host/nav/inflation.hpp"
 #include "host/nav/nav_types.hpp"
 #include "host/nav/polar_histogram.hpp"
@@ -76,6 +80,13 @@ struct PlannerConfig {
   double window_mm = 2000;
   double block_distance_mm = 100;
   double density_half_speed = 1e6;
+  // Footprint sweep (footprint_sweep.hpp): the command is checked over the time to stop
+  // (latency + v / max_decel) plus this; 0 turns the check off.
+  double sweep_extra_s = 0.25;
+  double sweep_margin_mm = 10;
+  // When neither the command, driving straight on nor turning either way is clear: back
+  // out straight at this speed if that is clear (0: stop at once, kNoSafeMove).
+  double reverse_speed_mm_s = 150;
   // Heading control.
   double heading_gain = 2.5;       // omega = gain * heading error
   double turn_in_place_rad = 0.8;  // beyond this heading error, turn on the spot
@@ -118,6 +129,8 @@ class Planner {
   [[nodiscard]] const PlannerConfig& config() const noexcept { return config_; }
   [[nodiscard]] const SlipEstimator& slip() const noexcept { return slip_; }
   [[nodiscard]] const PolarHistogram& histogram() const noexcept { return histogram_; }
+  // Cycles whose command the footprint sweep changed (or stopped).
+  [[nodiscard]] std::size_t sweep_overrides() const noexcept { return sweep_overrides_; }
   [[nodiscard]] const CostGrid& inflated() const noexcept { return inflator_.grid(); }
   [[nodiscard]] std::size_t replans() const noexcept { return replans_; }
 
@@ -133,6 +146,7 @@ class Planner {
   Inflator inflator_;
   AStar astar_;
   PolarHistogram histogram_;
+  FootprintSweep sweep_;
   SlipEstimator slip_;
   std::vector<Cell> path_cells_;
   std::vector<Pose> path_;
@@ -153,6 +167,7 @@ class Planner {
   double last_forward_mm_s_ = 0;     // the forward speed last asked for
   std::uint32_t steady_cycles_ = 0;  // cycles the command has been unchanged
   std::size_t replans_ = 0;
+  std::size_t sweep_overrides_ = 0;
 };
 
 }  // namespace ge::nav

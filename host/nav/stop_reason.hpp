@@ -20,6 +20,7 @@ enum class StopReason : std::uint8_t {
   kStartBlocked,          // the robot's own cell is inside an inflated obstacle
   kNoPath,                // A* found no path to the goal
   kGoalBlocked,           // at the nearest point before a goal the map shows in an obstacle
+  kNoSafeMove,            // every move it may make would touch an obstacle (footprint sweep)
 };
 
 [[nodiscard]] constexpr const char* to_string(StopReason r) noexcept {
@@ -38,6 +39,7 @@ enum class StopReason : std::uint8_t {
     case StopReason::kStartBlocked: return "robot inside an inflated obstacle";
     case StopReason::kNoPath: return "no path to the goal";
     case StopReason::kGoalBlocked: return "goal inside an obstacle (stopped before it)";
+    case StopReason::kNoSafeMove: return "no move clear of obstacles (boxed in)";
   }
   return "unknown";
 }

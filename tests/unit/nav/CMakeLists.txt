@@ -3,6 +3,7 @@
 ge_unit_test(ge_nav_tests
   inflation_astar_test.cpp
   reactive_test.cpp
+  footprint_sweep_test.cpp
   kinematics_test.cpp
   planner_test.cpp
   closed_loop_test.cpp

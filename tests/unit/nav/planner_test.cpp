@@ -243,12 +243,47 @@ TEST_F(PlannerTest, RangerEchoNotInTheMapStopsTheRobotShortOfIt) {
   EXPECT_LE(out.command.left_mm_s + out.command.right_mm_s, 300);
 }
 
+TEST_F(PlannerTest, ATurnThatWouldSwingACornerIntoABoxGoesTheOtherWayRound) {
+  // A cell beside the right flank near the rear (centre at (-175, -225); the footprint is
+  // 400 x 350); the goal is straight to the left, so heading control turns on the spot
+  // counter-clockwise, which swings the rear right corner into the cell. The sweep turns
+  // it clockwise instead.
+  box(-180, -230, -170, -220);
+  in.goal = Pose{0, 2000, 0};
+  PlannerConfig off = config;
+  off.sweep_extra_s = 0;
+  const PlannerOutput unchecked = Planner(off).step(in);
+  ASSERT_EQ(unchecked.stop, StopReason::kNone);
+  EXPECT_LT(unchecked.command.left_mm_s, 0) << "without the sweep: counter-clockwise";
+  EXPECT_GT(unchecked.command.right_mm_s, 0);
+  const PlannerOutput out = planner.step(in);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  EXPECT_GT(out.command.left_mm_s, 0) << "clockwise";
+  EXPECT_LT(out.command.right_mm_s, 0);
+  EXPECT_EQ(planner.sweep_overrides(), 1u);
+}
+
+TEST_F(PlannerTest, BoxedInOnThreeSidesItBacksOutAndOnFourItStopsAndSaysSo) {
+  box(-180, -230, -170, -220);  // swings into this one counter-clockwise
+  box(-180, 220, -170, 230);    // and into this one clockwise
+  in.goal = Pose{0, 2000, 0};
+  box(270, -60, 280, 60);  // and 40 mm ahead of the (grown) front edge
+  PlannerOutput out = Planner(config).step(in);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  EXPECT_EQ(out.command.left_mm_s, -150) << "straight back";
+  EXPECT_EQ(out.command.right_mm_s, -150);
+  box(-280, -60, -270, 60);         // and 40 mm behind the rear edge: backing out at 300 mm/s
+  config.reverse_speed_mm_s = 300;  // takes 30 mm of latency and 23 mm of braking
+  out = Planner(config).step(in);
+  expect_stopped(out, StopReason::kNoSafeMove);
+}
+
 TEST(StopReason, EveryReasonHasItsOwnName) {
   std::set<std::string> names;
-  for (int r = 0; r <= static_cast<int>(StopReason::kGoalBlocked); ++r) {
+  for (int r = 0; r <= static_cast<int>(StopReason::kNoSafeMove); ++r) {
     names.insert(to_string(static_cast<StopReason>(r)));
   }
-  EXPECT_EQ(names.size(), static_cast<std::size_t>(StopReason::kGoalBlocked) + 1);
+  EXPECT_EQ(names.size(), static_cast<std::size_t>(StopReason::kNoSafeMove) + 1);
   EXPECT_EQ(names.count("unknown"), 0u);
 }
 

@@ -1,0 +1,72 @@
+#pragma once
+// The command's sweep against the map: before a motor command goes out, the rectangular
+// footprint is driven along the arc that (v, omega) describes over the time it takes to
+// stop, and the first time it would touch an occupied cell is found (the admissible-
+// velocity test of Fox, Burgard and Thrun's dynamic window approach; HMMR's "trajectory
+// feasibility against the floor map"). The inflated grid A* plans on keeps the robot's
+// centre off obstacles by the inscribed radius and the corridor ahead keeps straight
+// travel clear, but neither sees a corner swing into a box while the robot turns on the
+// spot or along an arc: the trials' collisions were corners.
+//
+// gather() collects, once per cycle, the occupied cells near the robot in the robot
+// frame; first_contact_s() then tests a candidate command. A cell touches the footprint
+// when its centre lies within the rectangle grown by half a cell and margin_mm. Cells that
+// touch it already at t = 0 are left out: the robot stands there now (a false obstacle
+// beside it, a cell the footprint clearing missed), and forbidding every move would only
+// freeze it; the other layers lead it out. Doubles for the geometry; a few hundred points
+// a cycle. No allocation: the point buffer is sized at construction.
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "host/nav/nav_types.hpp"
+
+namespace ge::nav {
+
+struct SweepConfig {
+  double half_length_mm = 200, half_width_mm = 175;  // the footprint about the centre
+  double margin_mm = 10;                             // grows the footprint
+  double step_s = 0.05;                              // time step along the arc
+  std::int32_t occupied_percent = 90;                // map cells at or above this are obstacles
+  std::size_t max_points = 4096;                     // capacity of the gathered cells
+};
+
+class FootprintSweep {
+ public:
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+
+  // Start-up: allocates; throws std::invalid_argument on a bad config.
+  explicit FootprintSweep(const SweepConfig& config);
+
+  // The occupied cells of map whose centres lie within reach_mm of pose (robot frame),
+  // without those that touch the footprint already (none when the map is absent). Size
+  // max_points for the square of side 2 * reach_mm + 2 cells; cells past it are left out.
+  void gather(const LocalMap* map, const Pose& pose, double reach_mm) noexcept;
+
+  // How the robot would move from the pose of the last gather() on the command: forward
+  // speed v for latency_s, then braking at decel_mm_s2 to a stop, while it keeps turning at
+  // omega until extra_s after the stop (turning goes on as long as the command holds; the
+  // extra time stands for the next cycle or two).
+  struct Motion {
+    double v_mm_s = 0, omega_rad_s = 0;
+    double latency_s = 0.1, decel_mm_s2 = 1000, extra_s = 0.25;
+  };
+  // The first time at which the footprint so moving touches a gathered cell; kNever if it
+  // does not.
+  [[nodiscard]] double first_contact_s(const Motion& m) const noexcept;
+
+  [[nodiscard]] std::size_t points() const noexcept { return n_; }
+  [[nodiscard]] const SweepConfig& config() const noexcept { return config_; }
+
+ private:
+  [[nodiscard]] bool touches(double x_mm, double y_mm, double grow_mm) const noexcept;
+
+  SweepConfig config_;
+  double grow_mm_ = 0;
+  std::vector<double> x_, y_;  // robot frame at gather() time
+  std::size_t n_ = 0;
+};
+
+}  // namespace ge::nav

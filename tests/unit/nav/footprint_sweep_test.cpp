@@ -1,0 +1,162 @@
+// The footprint sweep (footprint_sweep.hpp) against a reference written independently: the
+// rectangle's corners and edges tested at 1 ms steps of a closed-form motion.
+
+#include "host/nav/footprint_sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "tests/support/alloc_guard.hpp"
+
+namespace ge::nav {
+namespace {
+
+// 2 m x 2 m of 50 mm cells centred on the origin, free.
+struct SweepMap {
+  std::vector<std::int8_t> cells = std::vector<std::int8_t>(40 * 40, 0);
+  LocalMap map{cells, 40, 40, 50, -1000, -1000};
+  void occupy(double x, double y) {
+    const auto cx = static_cast<int>(std::floor((x + 1000) / 50));
+    const auto cy = static_cast<int>(std::floor((y + 1000) / 50));
+    cells[static_cast<std::size_t>(cy * 40 + cx)] = 100;
+  }
+};
+
+// Reference motion: speed v until latency, then braking; heading omega * t throughout.
+// Position by the closed forms of each phase, integrated at 1 ms (the braking phase has no
+// simple closed form with turning).
+double reference_contact(const std::vector<std::array<double, 2>>& pts,
+                         const FootprintSweep::Motion& m, double hl, double hw) {
+  const double horizon = m.latency_s + std::fabs(m.v_mm_s) / m.decel_mm_s2 + m.extra_s;
+  double x = 0, y = 0;
+  const double dt = 1e-3;
+  for (double t = 0; t < horizon; t += dt) {
+    const double u = t < m.latency_s
+                         ? m.v_mm_s
+                         : std::max(0.0, m.v_mm_s - m.decel_mm_s2 * (t + dt / 2 - m.latency_s));
+    const double th = m.omega_rad_s * (t + dt / 2);
+    x += u * std::cos(th) * dt;
+    y += u * std::sin(th) * dt;
+    const double a = m.omega_rad_s * (t + dt);
+    for (const auto& p : pts) {
+      const double dx = p[0] - x, dy = p[1] - y;
+      const double fx = std::cos(a) * dx + std::sin(a) * dy,
+                   fy = -std::sin(a) * dx + std::cos(a) * dy;
+      if (std::fabs(fx) <= hl && std::fabs(fy) <= hw) return t + dt;
+    }
+  }
+  return FootprintSweep::kNever;
+}
+
+TEST(FootprintSweep, FirstContactMatchesTheFineStepReference) {
+  SweepConfig cfg;  // 400 x 350 mm, margin 10 mm
+  FootprintSweep sweep(cfg);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pos(-700, 700), speed(0, 500), turn(-1.5, 1.5);
+  const double grow = 25 + cfg.margin_mm;
+  int contacts = 0, clear = 0, compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    SweepMap m;
+    std::vector<std::array<double, 2>> pts;
+    for (int k = 0; k < 8; ++k) {
+      const double x = pos(rng), y = pos(rng);
+      m.occupy(x, y);
+      const double cx = std::floor((x + 1000) / 50) * 50 - 1000 + 25;
+      const double cy = std::floor((y + 1000) / 50) * 50 - 1000 + 25;
+      if (std::fabs(cx) <= 200 + grow && std::fabs(cy) <= 175 + grow) continue;  // at t = 0
+      bool seen = false;
+      for (const auto& p : pts) seen |= p[0] == cx && p[1] == cy;
+      if (!seen) pts.push_back({cx, cy});
+    }
+    sweep.gather(&m.map, Pose{0, 0, 0}, 1500);
+    ASSERT_EQ(sweep.points(), pts.size());
+    const FootprintSweep::Motion mo{speed(rng), turn(rng), 0.1, 1000, 0.25};
+    const double got = sweep.first_contact_s(mo);
+    const double want = reference_contact(pts, mo, 200 + grow, 175 + grow);
+    ++compared;
+    if (want == FootprintSweep::kNever) {
+      // A graze the 50 ms steps step over is allowed only within a millimetre or two; a
+      // reported contact the reference does not find is not.
+      EXPECT_EQ(got, FootprintSweep::kNever) << "trial " << trial;
+      ++clear;
+    } else {
+      ++contacts;
+      if (got == FootprintSweep::kNever) {
+        // Stepped over: the reference contact must be a graze (shrink the footprint by
+        // 5 mm and it goes away).
+        EXPECT_EQ(reference_contact(pts, mo, 195 + grow, 170 + grow), FootprintSweep::kNever)
+            << "trial " << trial;
+      } else {
+        EXPECT_GE(got, want - 1e-9) << "trial " << trial;
+        EXPECT_LE(got, want + cfg.step_s + 1e-3) << "trial " << trial;
+      }
+    }
+  }
+  EXPECT_GT(contacts, 30);
+  EXPECT_GT(clear, 30);
+  EXPECT_EQ(compared, 200);
+}
+
+TEST(FootprintSweep, ATurnOnTheSpotSwingsARearCornerIntoACellBesideIt) {
+  SweepMap m;
+  m.occupy(-175, -225);  // beside the right flank, near the rear: not touching yet
+  FootprintSweep sweep(SweepConfig{});
+  sweep.gather(&m.map, Pose{0, 0, 0}, 1000);
+  ASSERT_EQ(sweep.points(), 1u);
+  EXPECT_NE(sweep.first_contact_s({0, 1.0, 0.1, 1000, 0.5}), FootprintSweep::kNever)
+      << "counter-clockwise, the rear right corner swings into it";
+  EXPECT_EQ(sweep.first_contact_s({0, -1.0, 0.1, 1000, 0.5}), FootprintSweep::kNever)
+      << "clockwise it swings away";
+  EXPECT_EQ(sweep.first_contact_s({400, 0, 0.1, 1000, 0.25}), FootprintSweep::kNever)
+      << "straight ahead passes it";
+}
+
+TEST(FootprintSweep, CellsTouchingTheFootprintAlreadyAreLeftOut) {
+  SweepMap m;
+  m.occupy(210, 0);  // its centre within half a cell + margin of the front edge
+  FootprintSweep sweep(SweepConfig{});
+  sweep.gather(&m.map, Pose{0, 0, 0}, 1000);
+  EXPECT_EQ(sweep.points(), 0u);
+  sweep.gather(nullptr, Pose{0, 0, 0}, 1000);
+  EXPECT_EQ(sweep.points(), 0u);
+}
+
+TEST(FootprintSweep, TheRobotFrameFollowsThePose) {
+  SweepMap m;
+  m.occupy(0, 350);  // 350 mm to the world's +y
+  FootprintSweep sweep(SweepConfig{});
+  // Facing +y the cell is ahead: from 500 mm/s, 50 mm of latency and 125 mm of braking
+  // take the grown front edge (235 mm) past the cell's centre at 375 mm.
+  sweep.gather(&m.map, Pose{0, 0, 1.5707963}, 1000);
+  EXPECT_NE(sweep.first_contact_s({500, 0, 0.1, 1000, 0.25}), FootprintSweep::kNever);
+  sweep.gather(&m.map, Pose{0, 0, 0}, 1000);  // facing +x: the cell is beside it
+  EXPECT_EQ(sweep.first_contact_s({500, 0, 0.1, 1000, 0.25}), FootprintSweep::kNever);
+}
+
+TEST(FootprintSweep, ABadConfigIsRefused) {
+  SweepConfig c;
+  c.half_width_mm = 0;
+  EXPECT_THROW(FootprintSweep{c}, std::invalid_argument);
+}
+
+TEST(FootprintSweep, GatherAndTestWithoutAllocating) {
+  SweepMap m;
+  for (int k = 0; k < 30; ++k) m.occupy(-900 + 60 * k, 400);
+  FootprintSweep sweep(SweepConfig{});
+  test::expect_no_allocations(
+      [&] {
+        for (int i = 0; i < test::steady_state_frames(1000); ++i) {
+          sweep.gather(&m.map, Pose{0, 0, 0.001 * i}, 1000);
+          (void)sweep.first_contact_s({300, 0.5, 0.1, 1000, 0.25});
+        }
+      },
+      "gather + first_contact_s");
+}
+
+}  // namespace
+}  // namespace ge::nav
