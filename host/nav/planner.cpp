@@ -56,6 +56,7 @@ const PlannerConfig& validated(const PlannerConfig& c) {
   require(c.sweep_margin_mm >= 0, "sweep_margin_mm", c.sweep_margin_mm, "must be >= 0");
   require(c.reverse_speed_mm_s >= 0 && c.reverse_speed_mm_s <= c.max_speed_mm_s,
           "reverse_speed_mm_s", c.reverse_speed_mm_s, "must be in [0, max_speed_mm_s]");
+  require(c.reverse_time_s >= 0, "reverse_time_s", c.reverse_time_s, "must be >= 0");
   require(c.heading_gain > 0, "heading_gain", c.heading_gain, "must be > 0");
   require(c.turn_in_place_rad > 0 && c.turn_in_place_rad <= kPi, "turn_in_place_rad",
           c.turn_in_place_rad, "must be in (0, pi]");
@@ -158,6 +159,8 @@ PlannerOutput Planner::stop(StopReason why) noexcept {
   last_command_ = {};
   last_forward_mm_s_ = 0;
   steady_cycles_ = 0;
+  sweep_spin_ = 0;
+  backing_until_ns_ = 0;
   return out;
 }
 
@@ -412,11 +415,33 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
                                      config_.sweep_extra_s};
       return sweep_.first_contact_s(m) == FootprintSweep::kNever;
     };
-    if (!clear(v, omega)) {
+    // A turn on the spot at the rate heading control would use once stopped.
+    const double spin = std::copysign(std::max(std::fabs(omega), 0.5 * config_.max_yaw_rate_rad_s),
+                                      e == 0 ? 1.0 : e);
+    if (in.now_ns < backing_until_ns_ && clear(-config_.reverse_speed_mm_s, 0)) {
+      // Backing out for reverse_time_s: a cycle's worth freed the turn for a moment only.
       ++sweep_overrides_;
-      // A turn on the spot at the rate heading control would use once stopped.
-      const double spin = std::copysign(
-          std::max(std::fabs(omega), 0.5 * config_.max_yaw_rate_rad_s), e == 0 ? 1.0 : e);
+      v = -config_.reverse_speed_mm_s;
+      omega = 0;
+    } else if (v == 0 && sweep_spin_ != 0) {
+      // Turning the long way round, as chosen before: turning back toward the heading as
+      // soon as the short way is clear for a moment rocked the robot on the spot, back and
+      // forth at the edge of the obstacle, for good (the goal-seeking demo at the bin).
+      // When the long way is blocked too, it backs out.
+      ++sweep_overrides_;
+      if (clear(0, sweep_spin_ * std::fabs(spin))) {
+        omega = sweep_spin_ * std::fabs(spin);
+      } else if (clear(-config_.reverse_speed_mm_s, 0)) {
+        v = -config_.reverse_speed_mm_s;
+        omega = 0;
+        sweep_spin_ = 0;
+        backing_until_ns_ = in.now_ns + static_cast<core::Nanos>(config_.reverse_time_s * 1e9);
+      } else {
+        return stop(StopReason::kNoSafeMove);
+      }
+    } else if (!clear(v, omega)) {
+      ++sweep_overrides_;
+      sweep_spin_ = 0;
       if (v > 0 && clear(v, 0)) {
         omega = 0;
       } else if (clear(0, spin)) {
@@ -425,16 +450,20 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       } else if (clear(0, -spin)) {
         v = 0;
         omega = -spin;
+        sweep_spin_ = static_cast<std::int8_t>(omega > 0 ? 1 : -1);
       } else if (clear(-config_.reverse_speed_mm_s, 0)) {
         // Back out the way it came (the map remembers what the camera saw on the way in;
-        // the sweep checks the rear against it), then the next cycles turn.
+        // the sweep checks the rear against it) until the turn is clear.
         v = -config_.reverse_speed_mm_s;
         omega = 0;
+        backing_until_ns_ = in.now_ns + static_cast<core::Nanos>(config_.reverse_time_s * 1e9);
       } else {
         return stop(StopReason::kNoSafeMove);
       }
     }
   }
+  if (v != 0) sweep_spin_ = 0;  // driving again: the turn is over
+  if (v >= 0) backing_until_ns_ = 0;
   last_forward_mm_s_ = v;
   const TrackSpeeds t = body_to_tracks({v, omega}, tp);
   const hal::MotorCommand cmd{static_cast<std::int32_t>(std::lround(t.left_mm_s)),

@@ -16,7 +16,8 @@
 //      control (turn on the spot beyond turn_in_place_rad);
 //   7. footprint sweep: the command's arc over the stopping time must not bring the
 //      footprint onto an occupied cell; else it drives straight, turns on the spot, turns
-//      the other way, backs out, or stops (kNoSafeMove), the first of these that is clear;
+//      the other way (and keeps turning that way until it drives again), backs out (for
+//      reverse_time_s), or stops (kNoSafeMove), the first of these that is clear;
 //   8. HMMR eq. 11 with the slips estimated online from the IMU's yaw rate.
 // All buffers are sized at construction; step() does not allocate and does not throw.
 // Doubles are used for the scalar control law and geometry (a handful of operations per
@@ -87,6 +88,7 @@ struct PlannerConfig {
   // When neither the command, driving straight on nor turning either way is clear: back
   // out straight at this speed if that is clear (0: stop at once, kNoSafeMove).
   double reverse_speed_mm_s = 150;
+  double reverse_time_s = 1.0;  // once it backs out, for this long while the rear is clear
   // Heading control.
   double heading_gain = 2.5;       // omega = gain * heading error
   double turn_in_place_rad = 0.8;  // beyond this heading error, turn on the spot
@@ -164,8 +166,10 @@ class Planner {
   core::Nanos last_joystick_goal_ns_ = 0;
   hal::MotorCommand last_command_;
   core::Nanos last_step_ns_ = 0;
-  double last_forward_mm_s_ = 0;     // the forward speed last asked for
-  std::uint32_t steady_cycles_ = 0;  // cycles the command has been unchanged
+  double last_forward_mm_s_ = 0;      // the forward speed last asked for
+  std::uint32_t steady_cycles_ = 0;   // cycles the command has been unchanged
+  std::int8_t sweep_spin_ = 0;        // turning the long way round (+1 left), 0 not
+  core::Nanos backing_until_ns_ = 0;  // backing out until then
   std::size_t replans_ = 0;
   std::size_t sweep_overrides_ = 0;
 };

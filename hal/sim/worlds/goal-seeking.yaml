@@ -4,12 +4,14 @@
 # (issue 8): a goal 4.8 m straight ahead, beyond the tape, the floor-coloured box and the
 # blue box. groundeye sim writes the trajectory (the robot's
 # true path, its own pose estimate, the last plan) as trajectory.png, like Lin et al.'s
-# Fig. 7. The run ends once the robot has stood at the goal for half a second.
+# Fig. 7. The run ends once the robot has stood at the goal for half a second; it has 45 s
+# (it reaches the goal in about 40 s: it passes the bin on the wrong side, backs out and
+# goes round).
 world:
   name: goal-seeking
   description: The default room without the ball; the planner drives to a goal 4.8 m ahead.
   seed: 1
-  duration_s: 30
+  duration_s: 45
 
 floor:
   texture: parquet

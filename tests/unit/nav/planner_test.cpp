@@ -261,6 +261,19 @@ TEST_F(PlannerTest, ATurnThatWouldSwingACornerIntoABoxGoesTheOtherWayRound) {
   EXPECT_GT(out.command.left_mm_s, 0) << "clockwise";
   EXPECT_LT(out.command.right_mm_s, 0);
   EXPECT_EQ(planner.sweep_overrides(), 1u);
+  // Turned 0.6 rad clockwise, the short way round is clear again (the cell is now beyond
+  // the corners' reach). A planner that has not been turning the long way turns back;
+  // this one keeps going, or it rocks at the edge of the cell for good.
+  PlannerInput turned = in;
+  turned.pose.yaw_rad = -0.6;
+  turned.now_ns += 100 * kMs;
+  turned.map_stamp_ns = turned.now_ns;
+  const PlannerOutput back = Planner(config).step(turned);
+  EXPECT_LT(back.command.left_mm_s, 0) << "from scratch: the short way, counter-clockwise";
+  const PlannerOutput on = planner.step(turned);
+  ASSERT_EQ(on.stop, StopReason::kNone);
+  EXPECT_GT(on.command.left_mm_s, 0) << "still clockwise";
+  EXPECT_LT(on.command.right_mm_s, 0);
 }
 
 TEST_F(PlannerTest, BoxedInOnThreeSidesItBacksOutAndOnFourItStopsAndSaysSo) {
@@ -272,6 +285,22 @@ TEST_F(PlannerTest, BoxedInOnThreeSidesItBacksOutAndOnFourItStopsAndSaysSo) {
   ASSERT_EQ(out.stop, StopReason::kNone);
   EXPECT_EQ(out.command.left_mm_s, -150) << "straight back";
   EXPECT_EQ(out.command.right_mm_s, -150);
+  // It goes on backing out for reverse_time_s, though the map is clear again at once (a
+  // cycle's worth of backing freed a turn for a moment only, and it rocked on the spot).
+  PlannerInput later = in;
+  later.now_ns += 100 * kMs;
+  later.map_stamp_ns = later.now_ns;
+  Planner backing(config);
+  ASSERT_EQ(backing.step(in).command.left_mm_s, -150);
+  const std::vector<std::int8_t> saved = cells;
+  std::fill(cells.begin(), cells.end(), std::int8_t{0});
+  const PlannerOutput still = backing.step(later);
+  EXPECT_EQ(still.command.left_mm_s, -150) << "still backing";
+  EXPECT_EQ(still.command.right_mm_s, -150);
+  const PlannerOutput fresh = Planner(config).step(later);
+  EXPECT_FALSE(fresh.command.left_mm_s == -150 && fresh.command.right_mm_s == -150)
+      << "a fresh planner turns toward the goal";
+  cells = saved;
   box(-280, -60, -270, 60);         // and 40 mm behind the rear edge: backing out at 300 mm/s
   config.reverse_speed_mm_s = 300;  // takes 30 mm of latency and 23 mm of braking
   out = Planner(config).step(in);
