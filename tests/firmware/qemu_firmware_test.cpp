@@ -191,7 +191,14 @@ TEST_F(QemuFirmwareTest, AgreesTheVersionAndReportsThePeripheralsTheEmulatorLack
   // RCC is not modelled: RCC_CSR reads 0, so no reset flag and the cause is unknown.
   EXPECT_EQ(st->reset_cause, static_cast<std::uint8_t>(proto::ResetCause::kUnknown));
   EXPECT_EQ(st->failsafe, static_cast<std::uint8_t>(proto::FailsafeState::kDisarmed));
-  EXPECT_EQ(frame_errors(*st), 0u);
+  // QEMU connects the pty before the firmware enables its USART, so the host's hellos sent
+  // meanwhile are lost, and the one in flight when reception starts can arrive cut: at
+  // most one frame error at boot (seen on a loaded machine), and none after it.
+  const std::uint32_t boot_errors = frame_errors(*st);
+  EXPECT_LE(boot_errors, 1u);
+  const std::optional<proto::Status> later = next_status();
+  ASSERT_TRUE(later.has_value());
+  EXPECT_EQ(frame_errors(*later), boot_errors) << "frame errors after the handshake";
   // TIM4 (left encoder) is modelled as a plain up-counter at the 1 GHz timer clock, not in
   // encoder mode: the count jumps are implausible, the left encoder faults and both
   // outputs stay 0. TIM8 (right encoder) is absent and reads 0: frozen, but never driven.
@@ -213,6 +220,10 @@ TEST_F(QemuFirmwareTest, AgreesTheVersionAndReportsThePeripheralsTheEmulatorLack
 }
 
 TEST_F(QemuFirmwareTest, FollowsStreamedCommandsWhileHeartbeatsFlow) {
+  // The frame errors at boot (at most one cut hello, see above); streaming adds none.
+  ASSERT_TRUE(service_until([&] { return link_->mcu_status().has_value(); }));
+  const std::uint32_t boot_errors = frame_errors(*link_->mcu_status());
+  EXPECT_LE(boot_errors, 1u);
   enable_and_stream(400);
   const auto ms = link_->mcu_motor_state();
   ASSERT_TRUE(ms.has_value());
@@ -227,7 +238,7 @@ TEST_F(QemuFirmwareTest, FollowsStreamedCommandsWhileHeartbeatsFlow) {
   EXPECT_EQ(st->failsafe, static_cast<std::uint8_t>(proto::FailsafeState::kActive));
   EXPECT_EQ(st->heartbeat_timeouts, 0);
   EXPECT_EQ(st->rejected_commands, 0);
-  EXPECT_EQ(frame_errors(*st), 0u);
+  EXPECT_EQ(frame_errors(*st), boot_errors);
 }
 
 TEST_F(QemuFirmwareTest, FailsafeEngagesWithinTheTimeoutOfNodeTimeWhenHeartbeatsStop) {
