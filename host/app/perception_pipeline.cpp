@@ -50,6 +50,7 @@ pipeline::GridStageConfig grid_stage_config(const RobotConfig& c,
   g.grid.occupied_probability = c.grid.occupied_probability;
   g.grid.obstacle_fraction = c.grid.obstacle_fraction;
   g.grid.trusted_range_mm = static_cast<std::int32_t>(c.grid.trusted_range_mm);
+  g.grid.occlusion_band_mm = static_cast<std::int32_t>(c.grid.occlusion_band_mm);
   g.footprint_half_length_mm = static_cast<std::int32_t>(c.base.length_mm / 2);
   g.footprint_half_width_mm = static_cast<std::int32_t>(c.base.width_mm / 2);
   for (const RangerConfig& r : c.rangers.sensors) {

@@ -877,6 +877,10 @@ constexpr auto visit_grid = [](auto& v, GridSettings& g) {
   v.field("trusted_range_mm", g.trusted_range_mm, Whole{100, 50000}, Presence::kOptional,
           "Cells farther from the camera than this stay unknown (the projection blurs with "
           "distance; Lin et al. report 3% error within 5 m).");
+  v.field("occlusion_band_mm", g.occlusion_band_mm, Whole{0, 5000}, Presence::kOptional,
+          "In each image column, pixels above an obstacle's base count as obstacle while their "
+          "floor projection lies within this far beyond the base; what is above is unseen. "
+          "Deeper obstacles than this are drawn only as deep as it.");
 };
 
 constexpr auto visit_joystick = [](auto& v, JoystickConfig& j) {

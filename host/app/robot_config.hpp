@@ -189,6 +189,7 @@ struct GridSettings {
   double occupied_probability = 0.9;      // the planner reads a cell as occupied above this
   double obstacle_fraction = 0.25;        // a seen cell is an obstacle above this pixel fraction
   std::uint32_t trusted_range_mm = 3000;  // camera cells farther than this stay unknown
+  std::uint32_t occlusion_band_mm = 100;  // obstacle pixels count this far beyond the base
   [[nodiscard]] std::uint32_t cells_per_side() const noexcept {
     return cell_mm == 0 ? 0 : size_mm / cell_mm;
   }

@@ -670,17 +670,20 @@ TEST(RobotConfigGrid, DefaultsAreTheIssuesValues) {
   EXPECT_DOUBLE_EQ(c.grid.occupied_probability, 0.9);
   EXPECT_DOUBLE_EQ(c.grid.obstacle_fraction, 0.25);
   EXPECT_EQ(c.grid.trusted_range_mm, 3000u);
+  EXPECT_EQ(c.grid.occlusion_band_mm, 100u);
   EXPECT_EQ(c.grid, default_robot_config().grid) << "demo.yaml writes the defaults out";
 }
 
 TEST(RobotConfigGrid, GivenValuesAreRead) {
   const RobotConfig c =
       load(with_extra("grid:\n  size_mm: 6000\n  cell_mm: 100\n  occupied_probability: 0.8\n"
-                      "  obstacle_fraction: 0.4\n  trusted_range_mm: 2500\n"));
+                      "  obstacle_fraction: 0.4\n  trusted_range_mm: 2500\n"
+                      "  occlusion_band_mm: 250\n"));
   EXPECT_EQ(c.grid.cells_per_side(), 60u);
   EXPECT_DOUBLE_EQ(c.grid.occupied_probability, 0.8);
   EXPECT_DOUBLE_EQ(c.grid.obstacle_fraction, 0.4);
   EXPECT_EQ(c.grid.trusted_range_mm, 2500u);
+  EXPECT_EQ(c.grid.occlusion_band_mm, 250u);
 }
 
 TEST(RobotConfigGrid, CellMustDivideTheSizeAndTheFixIsOffered) {

@@ -20,6 +20,23 @@ namespace {
 
 namespace sim = hal::sim;
 
+TEST(SimGrid, TheRobotFilesGridKeysReachTheGridStage) {
+  RobotConfig config = default_robot_config();
+  config.grid.size_mm = 6000;
+  config.grid.cell_mm = 100;
+  config.grid.occupied_probability = 0.8;
+  config.grid.obstacle_fraction = 0.4;
+  config.grid.trusted_range_mm = 2500;
+  config.grid.occlusion_band_mm = 250;
+  const pipeline::GridStageConfig g = grid_stage_config(config, vision::CameraGeometry{});
+  EXPECT_EQ(g.grid.size_cells, 60);
+  EXPECT_EQ(g.grid.cell_mm, 100);
+  EXPECT_DOUBLE_EQ(g.grid.occupied_probability, 0.8);
+  EXPECT_DOUBLE_EQ(g.grid.obstacle_fraction, 0.4);
+  EXPECT_EQ(g.grid.trusted_range_mm, 2500);
+  EXPECT_EQ(g.grid.occlusion_band_mm, 250);
+}
+
 TEST(SimGrid, ABoxIsMappedWhereItStandsAndStaysThereWhileTheRobotDrivesAndTurns) {
   RobotConfig config = default_robot_config();
   config.camera.driver = config.rangers.driver = config.imu.driver = config.motors.driver = "sim";

@@ -91,6 +91,7 @@ grid:
   occupied_probability: 0.9        # the planner treats a cell as occupied above this
   obstacle_fraction: 0.25          # > 25% obstacle pixels make a seen cell occupied
   trusted_range_mm: 3000           # camera cells farther than this stay unknown
+  occlusion_band_mm: 100           # obstacle pixels this far beyond an obstacle's base count
 
 # Semi-autonomous navigation: the operator's stick sets a goal, the planner drives to it.
 navigation:
