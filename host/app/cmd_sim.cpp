@@ -480,29 +480,6 @@ void write_map_report(const Session& s, const pipeline::GridSnapshot& snap,
   r.images.push_back(prefix + "map.png");
 }
 
-// The seed lane's view of the robot: the camera at working resolution and the rangers.
-pipeline::SeedLaneConfig seed_lane_config(const RobotConfig& c) {
-  pipeline::SeedLaneConfig lc;
-  const sim::CameraModel m = sim_camera_model(c);
-  const double f = static_cast<double>(c.decimation());
-  vision::CameraGeometry g;
-  g.fx = m.fx / f;
-  g.fy = m.fy / f;
-  g.cx = (m.cx + 0.5) / f - 0.5;
-  g.cy = (m.cy + 0.5) / f - 0.5;
-  g.x_mm = m.x_mm;
-  g.y_mm = m.y_mm;
-  g.height_mm = m.height_mm;
-  g.pitch_rad = m.pitch_deg * M_PI / 180.0;
-  g.yaw_rad = m.yaw_deg * M_PI / 180.0;
-  lc.camera = g;
-  for (const RangerConfig& r : c.rangers.sensors) {
-    lc.rangers.push_back(
-        {r.x_mm, r.y_mm, r.yaw_deg * M_PI / 180.0, r.max_mm, r.beam_width_deg * M_PI / 180.0});
-  }
-  return lc;
-}
-
 // Stand-in for the motion lane (a later issue): ground feature points are floor pixels of
 // the previous frame's ground truth, taken only where a 9 x 9 neighbourhood is all floor so
 // that a point still lies on the floor after the robot has moved for one frame. Returned at

@@ -53,16 +53,6 @@ sim::World trial_world(double face_mm, std::uint64_t seed) {
   return w;
 }
 
-pipeline::SeedLaneConfig seed_config(const RobotConfig& c, const vision::CameraGeometry& g) {
-  pipeline::SeedLaneConfig lc;
-  lc.camera = g;
-  for (const RangerConfig& r : c.rangers.sensors) {
-    lc.rangers.push_back(
-        {r.x_mm, r.y_mm, r.yaw_deg * M_PI / 180.0, r.max_mm, r.beam_width_deg * M_PI / 180.0});
-  }
-  return lc;
-}
-
 }  // namespace
 
 DistanceReport run_distance_trials(const RobotConfig& robot, std::uint64_t seed,
@@ -76,7 +66,7 @@ DistanceReport run_distance_trials(const RobotConfig& robot, std::uint64_t seed,
   if (!geometry) {
     throw ConfigError(config.source + ": the distance trials need the camera's geometry");
   }
-  const pipeline::SeedLane seed_lane(seed_config(config, *geometry));
+  const pipeline::SeedLane seed_lane(seed_lane_config(config));
   DistanceReport report;
   report.seed = seed;
   report.within_mm = options.within_mm;

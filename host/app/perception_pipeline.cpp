@@ -38,6 +38,7 @@ std::optional<vision::CameraGeometry> working_camera_geometry(const RobotConfig&
   g.height_mm = m.height_mm;
   g.pitch_rad = m.pitch_deg * kDegToRad;
   g.yaw_rad = m.yaw_deg * kDegToRad;
+  g.distortion = m.distortion;
   return g;
 }
 
@@ -58,6 +59,16 @@ pipeline::GridStageConfig grid_stage_config(const RobotConfig& c,
         {r.x_mm, r.y_mm, r.yaw_deg * kDegToRad, r.beam_width_deg * kDegToRad, r.min_mm, r.max_mm});
   }
   return g;
+}
+
+pipeline::SeedLaneConfig seed_lane_config(const RobotConfig& c) {
+  pipeline::SeedLaneConfig lc;
+  lc.camera = working_camera_geometry(c);
+  for (const RangerConfig& r : c.rangers.sensors) {
+    lc.rangers.push_back(
+        {r.x_mm, r.y_mm, r.yaw_deg * kDegToRad, r.max_mm, r.beam_width_deg * kDegToRad});
+  }
+  return lc;
 }
 
 std::unique_ptr<pipeline::GridStage> PerceptionPipeline::make_grid_stage(const RobotConfig& c) {

@@ -32,6 +32,7 @@
 #include "host/pipeline/frame_record.hpp"
 #include "host/pipeline/grid_stage.hpp"
 #include "host/pipeline/preprocess_stage.hpp"
+#include "host/pipeline/seed_lane.hpp"
 #include "host/pipeline/segment_stage.hpp"
 #include "host/pipeline/sink_stage.hpp"
 
@@ -44,6 +45,9 @@ namespace ge::app {
 // The grid stage's configuration from the robot file (grid section, rangers, camera).
 [[nodiscard]] pipeline::GridStageConfig grid_stage_config(const RobotConfig& c,
                                                           const vision::CameraGeometry& camera);
+// The seed lane's view of the robot: the rangers and the camera (as
+// working_camera_geometry(); without it the lane makes no sonar base line).
+[[nodiscard]] pipeline::SeedLaneConfig seed_lane_config(const RobotConfig& c);
 
 struct PipelineOptions {
   std::uint64_t max_frames = 0;  // capture this many frames, then drain; 0: until stopped

@@ -19,8 +19,11 @@ struct FloorPointF {
 [[nodiscard]] inline std::optional<FloorPointF> pixel_to_floor(const vision::CameraGeometry& g,
                                                                double u, double v) noexcept {
   if (g.fx == 0 || g.fy == 0) return std::nullopt;
-  // Ray in the camera frame (x right, y down, z along the optical axis).
-  const double xc = (u - g.cx) / g.fx, yc = (v - g.cy) / g.fy, zc = 1.0;
+  // Ray in the camera frame (x right, y down, z along the optical axis), the lens
+  // distortion undone (ground_projection.hpp).
+  const vision::ImagePointF n =
+      vision::undistort_normalised(g, (u - g.cx) / g.fx, (v - g.cy) / g.fy);
+  const double xc = n.x, yc = n.y, zc = 1.0;
   // Undo the roll (project_floor_point rotates the level frame by +roll).
   const double cr = std::cos(g.roll_rad), sr = std::sin(g.roll_rad);
   const double x_level = cr * xc + sr * yc;

@@ -103,5 +103,53 @@ TEST(SimGrid, ABoxIsMappedWhereItStandsAndStaysThereWhileTheRobotDrivesAndTurns)
   EXPECT_GT(sim_world.base().yaw_rad, 1.0) << "the robot did turn";
 }
 
+// A wide-angle webcam's barrel lens (k1 = -0.35) renders a box near the image's left edge
+// closer to the centre than a pinhole would; the frames are not undistorted, so the camera
+// cells must undo the lens (vision/ground_projection.hpp). The robot stands still; the box's
+// near face is mapped in its cells, and the floor cells between the box and the centre line,
+// where a pinhole model would put the face, stay free.
+TEST(SimGrid, ABoxAtTheImageEdgeIsMappedWhereItStandsThroughABarrelLens) {
+  RobotConfig config = default_robot_config();
+  config.camera.driver = config.rangers.driver = config.imu.driver = config.motors.driver = "sim";
+  config.rangers.driver = "none";  // the camera alone: the sonars would mark the face anyway
+  config.camera.width = 320;
+  config.camera.height = 240;
+  config.pipeline.working_width = 320;
+  config.pipeline.working_height = 240;
+  config.camera.fps = 10;
+  CameraIntrinsics lens;
+  lens.fx = lens.fy = 228.0;  // 70 degrees across
+  lens.cx = 159.5;
+  lens.cy = 119.5;
+  lens.distortion = {-0.35, 0.10, 0.0, 0.0, 0.0};
+  config.camera.intrinsics = lens;
+  sim::World world = test::quiet_world();
+  // Face at x = 1200, from y = 500 to 900: 23 to 37 degrees left of the axis.
+  world.obstacles.push_back(test::box_at(1350, 700, 300, 400, 400));
+  core::ManualClock clock;
+  const core::MonotonicClock timing;
+  sim::SimWorld sim_world(world, sim_base_model(config), clock);
+  Drivers d = make_drivers(config, clock, {.pace_camera = true, .sim_world = &sim_world});
+  ASSERT_TRUE(d.camera->start().ok());
+  PerceptionPipeline pipeline(config, *d.camera, clock, timing, {});
+  ASSERT_TRUE(pipeline.has_grid());
+  int frames = 0;
+  for (int i = 0; i < 12; ++i) {
+    sim_world.step(core::kNanosPerSecond / config.camera.fps);
+    pipeline.pose_channel().publish({{0, 0, 0}, clock.now_ns()});
+    if (pipeline.step_once()) ++frames;
+  }
+  ASSERT_GE(frames, 10);
+  const mapping::OccupancyGrid& grid = pipeline.grid()->grid();
+  int face_cells = 0;
+  for (double y = 575; y <= 825; y += 50) face_cells += grid.occupied_at(1225, y) ? 1 : 0;
+  EXPECT_GE(face_cells, 4) << "of the 6 cells along the box's face";
+  for (double x = 1025; x <= 1175; x += 50) {
+    for (double y = 325; y <= 475; y += 50) {
+      EXPECT_FALSE(grid.occupied_at(x, y)) << "floor cell " << x << ", " << y;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ge::app
