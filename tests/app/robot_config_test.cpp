@@ -126,6 +126,39 @@ TEST(RobotConfigShippedFiles, IncludeTheDemoAndTheTrackedExample) {
             files.end());
 }
 
+// demo.yaml is the file people copy: each driver line's comment lists the drivers there are.
+TEST(RobotConfigShippedFiles, TheDemoFilesDriverCommentsListTheDriversThereAre) {
+  std::ifstream in(kRobotsDir / "demo.yaml");
+  ASSERT_TRUE(in.good());
+  std::vector<std::vector<std::string>> listed;
+  for (std::string line; std::getline(in, line);) {
+    const auto key = line.find("driver:");
+    const auto hash = line.find('#');
+    if (key == std::string::npos || hash == std::string::npos || line.find_first_not_of(' ') != key)
+      continue;
+    std::string names = line.substr(hash + 1);
+    if (const auto colon = names.find("required:"); colon != std::string::npos)
+      names = names.substr(colon + 9);
+    std::vector<std::string> list;
+    std::istringstream words(names);
+    for (std::string w; words >> w;) {
+      if (w != "|") list.push_back(w);
+    }
+    std::sort(list.begin(), list.end());
+    listed.push_back(list);
+  }
+  const auto sorted = [](const auto& names) {
+    std::vector<std::string> v(std::begin(names), std::end(names));
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  // In the file's order: camera, rangers, imu, motors, navigation.joystick.
+  const std::vector<std::vector<std::string>> expected{
+      sorted(kCameraDrivers), sorted(kRangerDrivers), sorted(kImuDrivers), sorted(kMotorDrivers),
+      sorted(kJoystickDrivers)};
+  EXPECT_EQ(listed, expected);
+}
+
 // --- The built-in default --------------------------------------------------------------------
 
 TEST(RobotConfigDefault, IsTheShippedDemoFileByteForByte) {

@@ -19,7 +19,7 @@ base:
   width_mm: 350
 
 camera:
-  driver: mock                     # required. Only mock exists so far (v4l2, sim, replay to come)
+  driver: mock                     # required: mock | sim | v4l2
   device: /dev/video0              # ignored by the mock
   width: 640                       # required: capture resolution (even width)
   height: 480                      # required
@@ -48,7 +48,7 @@ camera:
 # Two forward sonars in the plane of the camera, as on the HMMR: where their echoes meet the
 # floor gives the seed stage a line below which the image is floor.
 rangers:
-  driver: mock                     # none | mock
+  driver: mock                     # none | mock | sim | hcsr04 | mcu
   sensors:
     - name: front_left
       x_mm: 180
@@ -66,10 +66,10 @@ rangers:
       max_mm: 4500
 
 imu:
-  driver: mock                     # none | mock
+  driver: mock                     # none | mock | sim | witmotion | mcu
 
 motors:
-  driver: mock                     # required. Only mock exists so far
+  driver: mock                     # required: mock | sim | odrive_can | zlac_modbus | mcu_serial
   limits:
     max_speed_mm_s: 500
     max_accel_mm_s2: 1000
