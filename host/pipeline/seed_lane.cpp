@@ -6,6 +6,38 @@
 
 namespace ge::pipeline {
 
+namespace {
+
+// Image columns far outside the image carry no information and must fit Q4 in 32 bits.
+std::int32_t column_q4(double x) noexcept {
+  return static_cast<std::int32_t>(std::lround(std::clamp(x, -4096.0, 8192.0) * 16.0));
+}
+
+}  // namespace
+
+std::optional<vision::ObstacleBand> horizon_band(const vision::CameraGeometry& g) noexcept {
+  // The floor 100 m ahead lies 0.8 px below the horizon at fy = 260 px and a 300 mm camera
+  // height (demo.yaml at 320 x 240), within the bands' 2 px margin (band_margin_px): the
+  // band takes no floor that a flat floor can show, except beyond 100 m.
+  constexpr double kFarMm = 100000.0;
+  constexpr double kSideMm = kFarMm / 4;  // +-14 degrees: inside any camera's view
+  const double c = std::cos(g.yaw_rad), s = std::sin(g.yaw_rad);
+  // Two floor points kFarMm ahead of the camera, kSideMm to either side.
+  const auto a =
+      project_floor_point(g, g.x_mm + kFarMm * c - kSideMm * s, g.y_mm + kFarMm * s + kSideMm * c);
+  const auto b =
+      project_floor_point(g, g.x_mm + kFarMm * c + kSideMm * s, g.y_mm + kFarMm * s - kSideMm * c);
+  if (!a || !b || std::abs(a->x - b->x) < 1.0) return std::nullopt;
+  const vision::ImagePointF& left = a->x <= b->x ? *a : *b;
+  const vision::ImagePointF& right = a->x <= b->x ? *b : *a;
+  vision::ObstacleBand band;
+  band.line = vision::BaseLine{vision::ImagePointQ4{column_q4(left.x), column_q4(left.y)},
+                               vision::ImagePointQ4{column_q4(right.x), column_q4(right.y)}};
+  band.x0_q4 = column_q4(-4096.0);
+  band.x1_q4 = column_q4(8192.0);
+  return band;
+}
+
 SeedLane::SeedLane(SeedLaneConfig config) : config_(std::move(config)) {
   std::vector<std::size_t> order(config_.rangers.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
@@ -27,6 +59,17 @@ SeedState SeedLane::compute(std::span<const hal::RangeReading> ranges, const hal
         r.status == hal::RangeStatus::kTooClose) {
       s.obstacle_close = true;
     }
+  }
+  if (config_.camera) {
+    vision::CameraGeometry g = *config_.camera;
+    if (imu != nullptr && imu->attitude_valid) {
+      g.pitch_rad += static_cast<double>(imu->pitch_mrad) / 1000.0;
+      g.roll_rad += static_cast<double>(imu->roll_mrad) / 1000.0;
+    }
+    // The horizon (horizon_band()). On `groundeye sim --trials 20 --no-navigation
+    // --no-distance`, seeds 3 / 11: obstacle miss 0.104 / 0.055 -> 0.095 / 0.039, mean
+    // Tanimoto 0.865 / 0.922 -> 0.868 / 0.927, false obstacle unchanged (0.076 / 0.058).
+    if (const auto band = horizon_band(g)) s.bands[s.band_count++] = *band;
   }
   if (config_.camera && forward_.size() == 2 && ranges.size() >= config_.rangers.size()) {
     vision::CameraGeometry g = *config_.camera;

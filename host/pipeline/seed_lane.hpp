@@ -8,6 +8,9 @@
 //     the eq. 2 base line.
 //   - Where both echoes are real (not "no echo"), the columns their cones cover at the echo
 //     range form an obstacle band: above the base line there, nothing is floor.
+//   - The horizon (horizon_band()): above the image of the floor far ahead, a flat floor
+//     (HMMR eq. 1's assumption) shows nothing, whatever colour is there (walls the floor's
+//     colour, sky, lights). Published as one of SeedState::bands.
 //   - Yu et al. Fig. 6: the safe region in front of the robot is used only while no ranger
 //     sees an obstacle closer than safe_distance_mm.
 // Runs at sensor rate on the sensor lane (or in the simulator's lockstep loop), never on the
@@ -36,6 +39,12 @@ struct SeedLaneConfig {
   std::vector<RangerPlacement> rangers;
   std::uint32_t safe_distance_mm = 600;
 };
+
+// The horizon as a band over every column: above the image of the floor 100 m ahead of the
+// camera nothing is floor (a flat floor, as HMMR eq. 1 assumes). Nothing when the camera
+// looks so far up or rolls so far that the line cannot be formed.
+[[nodiscard]] std::optional<vision::ObstacleBand> horizon_band(
+    const vision::CameraGeometry& g) noexcept;
 
 class SeedLane {
  public:

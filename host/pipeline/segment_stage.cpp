@@ -30,6 +30,8 @@ core::StepResult SegmentStage::step() noexcept {
     in.safe_region = !s.obstacle_close;
     if (s.has_base_line) in.sonar_base_line = s.base_line;
     if (s.has_obstacle_band) in.obstacle_band = s.obstacle_band;
+    in.bands = std::span<const vision::ObstacleBand>(
+        s.bands.data(), std::min<std::size_t>(s.band_count, SeedState::kMaxBands));
     in.ground_points = std::span<const vision::ImagePoint>(
         s.ground_points.data(),
         std::min<std::size_t>(s.ground_point_count, SeedState::kMaxGroundPoints));

@@ -30,6 +30,11 @@ struct SeedState {
   // at the echo range, above the base line there is no floor (the obstacle, or what it hides).
   bool has_obstacle_band = false;
   vision::ObstacleBand obstacle_band{};
+  // More bands, each used like obstacle_band: the horizon over every column (above the
+  // image of the floor 100 m ahead nothing is floor; seed_lane.hpp).
+  static constexpr std::size_t kMaxBands = 8;
+  std::uint32_t band_count = 0;
+  std::array<vision::ObstacleBand, kMaxBands> bands{};
   std::uint32_t ground_point_count = 0;  // ground feature points (motion lane)
   std::array<vision::ImagePoint, kMaxGroundPoints> ground_points{};
   core::Nanos stamp_ns = 0;

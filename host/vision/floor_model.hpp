@@ -145,6 +145,12 @@ struct FloorModelParams {
   std::uint8_t score_threshold = 48;
 };
 
+struct NegativeRule;
+class FloorModel;
+// negative_model.hpp: the second class's veto of codes in the per-pixel table.
+std::uint32_t veto_codes(FloorModel& model, const FloorHistogram& negative,
+                         const NegativeRule& rule) noexcept;
+
 class FloorModel {
  public:
   // HMMR eq. 5: F_n = alpha F_c + (1 - alpha) F_p, where F_c is the distribution of this
@@ -172,6 +178,7 @@ class FloorModel {
   }
 
  private:
+  friend std::uint32_t veto_codes(FloorModel&, const FloorHistogram&, const NegativeRule&) noexcept;
   void rebuild_scores() noexcept;
   std::array<std::uint32_t, kChromaBins> chroma_q16_{};
   std::array<std::uint32_t, kLumaBins> luma_q16_{};

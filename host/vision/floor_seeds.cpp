@@ -121,10 +121,17 @@ void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
   const std::int64_t step = 16 * dy;  // num(x + 1) - num(x)
   const std::int64_t step_q = floor_div(step, den);
   const std::int64_t step_r = step - step_q * den;  // in [0, den)
+  // The rows above the line at both ends (the line is straight: above it everywhere
+  // between) are cleared row by row, the column loop does the rest: a horizon band over
+  // every column is mostly whole rows.
+  const std::int64_t num1 = num0 + static_cast<std::int64_t>(x1 - x0) * step;
+  const int top = static_cast<int>(
+      std::clamp<std::int64_t>(std::min(q, floor_div(num1, den)) - margin_px, 0, mask.height));
+  for (int y = 0; y < top; ++y) std::fill_n(mask.row(y) + x0, x1 - x0 + 1, std::uint8_t{0});
   for (int x = x0; x <= x1; ++x) {
     const std::int64_t rows64 = std::clamp<std::int64_t>(q - margin_px, 0, mask.height);
     const int rows = static_cast<int>(rows64);
-    for (int y = 0; y < rows; ++y) mask.row(y)[x] = 0;
+    for (int y = top; y < rows; ++y) mask.row(y)[x] = 0;
     q += step_q;
     rem += step_r;
     if (rem >= den) {

@@ -130,6 +130,19 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   }
   result.model_valid =
       model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model);
+  // The second class (negative_model.hpp): what lies above the seed lane's bands (the
+  // horizon) is not floor, and a colour it shows far more often than the floor does is
+  // vetoed. Not the rangers' obstacle band: sampling above it too gave on `groundeye sim
+  // --trials 20 --no-navigation --no-distance`, seeds 3 / 11, mean Tanimoto 0.8705 /
+  // 0.9321 and false obstacle 0.0767 / 0.0598, against 0.8707 / 0.9334 and 0.0767 / 0.0586
+  // with the horizon alone (its columns hold whatever stands in front, often the floor's
+  // own colour at another shade).
+  if (params_.negative_model && result.model_valid && !in.bands.empty()) {
+    negative_.clear();
+    for (const ObstacleBand& b : in.bands)
+      accumulate_above_band(codes, b, params_.neg_margin_px, negative_, params_.negative_step);
+    (void)veto_codes(model_, negative_, params_.negative);
+  }
 
   // 3. Classification, the threshold on the scores' local mean (box_threshold.hpp) unless
   // score_box_radius is 0.
@@ -167,6 +180,7 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // The rangers' echoes overrule appearance above the obstacle's base (sensor fusion in the
   // spirit of HMMR III: the sonar finds what the camera cannot tell from the floor).
   if (in.obstacle_band) clear_above_band(raw, *in.obstacle_band, params_.band_margin_px);
+  for (const ObstacleBand& b : in.bands) clear_above_band(raw, b, params_.band_margin_px);
   result.floor_pixels =
       filler_.keep_connected(view(raw_), view(seeds_), params_.connect_min_seed, mask);
   result.seed_pixels = count_at_least(view(seeds_), params_.connect_min_seed);

@@ -4,13 +4,16 @@
 //      feature points (Gittoes & Green III.B), as a Q8 weight plane;
 //   2. model: chroma/luma histograms of the seeds (III.C, HMMR eq. 4) blended with the
 //      previous frame's final floor (HMMR eq. 5, alpha = 0.75), both from the frame's colour
-//      codes (floor_model.hpp: computed once, shared by both histograms and step 3);
+//      codes (floor_model.hpp: computed once, shared by both histograms and step 3); the
+//      colours above SeedInputs::bands (the horizon) veto the codes they show far more
+//      often than the floor (negative_model.hpp);
 //   3. classification (III.D, floor_model.hpp states the rule and thresholds), the
 //      threshold applied to the 3 x 3 mean of the per-pixel scores (box_threshold.hpp);
 //   4. clean-up: opening then closing (Yu et al. eqs. 8-9);
 //   5. decal fill from each ground feature point, absorbing anomalous floor such as tape
 //      (III.D) when the region it grows is small and enclosed by floor (decal_fill.hpp);
-//   6. the rangers' obstacle band, then only floor connected to a seed is kept.
+//   6. the rangers' obstacle band and SeedInputs::bands, then only floor connected to a seed
+//      is kept.
 // Buffers are allocated in the constructor; segment() allocates nothing.
 
 #include <cstdint>
@@ -22,6 +25,7 @@
 #include "host/vision/floor_model.hpp"
 #include "host/vision/floor_seeds.hpp"
 #include "host/vision/image.hpp"
+#include "host/vision/negative_model.hpp"
 #include "host/vision/region_fill.hpp"
 
 namespace ge::vision {
@@ -78,6 +82,16 @@ struct SegmenterParams {
   // (0.93386, 0.91189); default world: 0.95719 -> 0.95729, 0.94466 -> 0.94479.
   int seed_step = 2;
   int recall_step = 4;
+  // The second class (negative_model.hpp): the colours above SeedInputs::bands (the
+  // horizon) veto the codes the floor hardly shows. neg_margin_px: the sample stays this far
+  // above the band lines (8 instead of 4, the obstacle band sampled too: mean Tanimoto 0.8702 /
+  // 0.9317 against 0.8703 / 0.9325 on the runs of negative_model.hpp).
+  bool negative_model = true;
+  NegativeRule negative;
+  std::int32_t neg_margin_px = 4;
+  // Sampling step of the negative sample (as recall_step): 4 against 2 on those runs, mean
+  // Tanimoto 0.8707 / 0.9334 -> 0.8711 / 0.9334, a quarter of the samples.
+  int negative_step = 4;
 };
 
 // The seed use of a sonar base line: the level line through the lower of its two points.
@@ -87,6 +101,7 @@ struct SeedInputs {
   bool safe_region = true;                    // false when a ranger sees an obstacle close by
   std::optional<BaseLine> sonar_base_line;    // from two sonar ranges (ground_projection.hpp)
   std::optional<ObstacleBand> obstacle_band;  // where valid echoes put an obstacle
+  std::span<const ObstacleBand> bands;        // more of them (the seed lane's horizon)
   std::span<const ImagePoint> ground_points;  // from the motion lane, working-resolution pixels
 };
 
@@ -131,7 +146,7 @@ class FloorSegmenter {
   std::vector<std::uint8_t> seeds_, model_seeds_, raw_, scratch_;
   std::vector<std::uint16_t> codes_;  // colour_code() of every pixel of the frame
   std::vector<std::uint16_t> box_;    // box_mean_threshold() column sums
-  FloorHistogram current_, previous_;
+  FloorHistogram current_, previous_, negative_;
   bool have_previous_ = false;
   FloorModel model_;
   RegionFiller filler_;

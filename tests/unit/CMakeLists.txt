@@ -30,6 +30,8 @@ ge_unit_test(ge_vision_kernels_tests vision_kernels_test.cpp)
 target_link_libraries(ge_vision_kernels_tests PRIVATE ge_vision)
 ge_unit_test(ge_box_threshold_tests box_threshold_test.cpp)
 target_link_libraries(ge_box_threshold_tests PRIVATE ge_vision)
+ge_unit_test(ge_negative_model_tests negative_model_test.cpp)
+target_link_libraries(ge_negative_model_tests PRIVATE ge_vision)
 
 ge_unit_test(ge_segment_stage_tests segment_stage_test.cpp)
 target_link_libraries(ge_segment_stage_tests PRIVATE ge_pipeline ge_hal_mock)

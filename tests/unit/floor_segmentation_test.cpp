@@ -1037,6 +1037,9 @@ TEST(FloorSegmenter, SteadyStateFramesMakeNoAllocation) {
   SeedInputs in;
   in.ground_points = pts;
   in.sonar_base_line = BaseLine{{0, 120 * 16}, {319 * 16, 110 * 16}};
+  // A horizon band: the negative model's sample and veto run too (negative_model.hpp).
+  const ObstacleBand horizon[] = {ObstacleBand{{{0, 40 * 16}, {319 * 16, 36 * 16}}, 0, 319 * 16}};
+  in.bands = horizon;
   seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
   ge::test::expect_no_allocations(
       [&] {
@@ -1630,6 +1633,33 @@ TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
   seg.reset();
   seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
   EXPECT_EQ(mask.at(20, 20), 0);
+  EXPECT_EQ(mask.at(20, 100), 255);
+}
+
+TEST(FloorSegmenter, ExtraBandsClearAboveTheirLinesLikeTheObstacleBand) {
+  // The seed lane's horizon band (SeedInputs::bands): over every column, nothing above it.
+  Scene s = make_scene(160, 120, 6, false);
+  for (int yy = 0; yy < 48; ++yy)
+    for (int x = 0; x < 160; ++x) {
+      s.y.at(x, yy) = s.y.at(x, 100);
+      s.u.at(x, yy) = s.u.at(x, 100);
+      s.v.at(x, yy) = s.v.at(x, 100);
+    }
+  Plane mask(160, 120), conf(160, 120);
+  FloorSegmenter seg(160, 120);
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+  ASSERT_EQ(mask.at(150, 20), 255) << "without a band the floor-coloured wall reads as floor";
+  const ObstacleBand bands[] = {
+      ObstacleBand{{{-100 * 16, 30 * 16}, {300 * 16, 30 * 16}}, -4096 * 16, 8192 * 16}};
+  SeedInputs in;
+  in.bands = bands;
+  seg.reset();
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  const int margin = seg.params().band_margin_px;
+  for (int x = 0; x < 160; ++x) {
+    for (int yy = 0; yy < 30 - margin; ++yy) ASSERT_EQ(mask.at(x, yy), 0) << x << "," << yy;
+  }
+  EXPECT_EQ(mask.at(150, 40), 255);  // below the band the wall still reads as floor
   EXPECT_EQ(mask.at(20, 100), 255);
 }
 

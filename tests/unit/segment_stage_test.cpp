@@ -194,5 +194,67 @@ TEST(SeedLane, NoEchoGivesNoObstacleBand) {
   EXPECT_FALSE(s.has_obstacle_band);
 }
 
+// The float reference of the horizon: the image of a floor point 10^9 mm ahead.
+double far_floor_row(const vision::CameraGeometry& g, double side_mm) {
+  const auto p = vision::project_floor_point(g, g.x_mm + 1e9, g.y_mm + side_mm);
+  return p ? p->y : -1e9;
+}
+
+TEST(SeedLane, TheHorizonBandLiesWithinAPixelBelowTheHorizon) {
+  const SeedLaneConfig c = two_front_sonars();
+  const SeedLane lane(c);
+  const hal::RangeReading r[] = {{1500, hal::RangeStatus::kValid, 0},
+                                 {1500, hal::RangeStatus::kValid, 0},
+                                 {4000, hal::RangeStatus::kValid, 0}};
+  const SeedState s = lane.compute(r, nullptr, {}, 0);
+  ASSERT_EQ(s.band_count, 1u);
+  const vision::ObstacleBand& b = s.bands[0];
+  // Every column, the line level (no roll), from 0 to 1 px below the horizon (row
+  // cy - fy tan(pitch) = 29.0 here; the floor 100 m ahead is 0.84 px lower).
+  EXPECT_LE(b.x0_q4, 0);
+  EXPECT_GE(b.x1_q4, 320 * 16);
+  const double horizon = far_floor_row(*c.camera, 0);
+  EXPECT_NEAR(horizon, 120 - 250 * std::tan(20.0 * M_PI / 180.0), 1e-3);
+  for (const vision::ImagePointQ4& p : {b.line.a, b.line.b}) {
+    EXPECT_GE(p.y_q4 / 16.0, horizon);
+    EXPECT_LE(p.y_q4 / 16.0, horizon + 1.0);
+  }
+  EXPECT_LT(b.line.a.x_q4, b.line.b.x_q4);
+}
+
+TEST(SeedLane, TheHorizonBandFollowsTheImuRollAndPitch) {
+  const SeedLaneConfig c = two_front_sonars();
+  const SeedLane lane(c);
+  hal::ImuSample imu;
+  imu.attitude_valid = true;
+  imu.pitch_mrad = -100;  // nose up: the horizon moves down the image
+  imu.roll_mrad = 80;
+  const SeedState s = lane.compute({}, &imu, {}, 0);
+  ASSERT_EQ(s.band_count, 1u);
+  vision::CameraGeometry g = *c.camera;
+  g.pitch_rad -= 0.1;
+  g.roll_rad += 0.08;
+  // Both ends on the float reference's horizon line (within 1 px below it).
+  for (const vision::ImagePointQ4& p : {s.bands[0].line.a, s.bands[0].line.b}) {
+    const double x = p.x_q4 / 16.0, y = p.y_q4 / 16.0;
+    const auto ref_a = vision::project_floor_point(g, g.x_mm + 1e9, g.y_mm + 1e8);
+    const auto ref_b = vision::project_floor_point(g, g.x_mm + 1e9, g.y_mm - 1e8);
+    ASSERT_TRUE(ref_a && ref_b);
+    const double ref_y = ref_a->y + (x - ref_a->x) * (ref_b->y - ref_a->y) / (ref_b->x - ref_a->x);
+    EXPECT_GE(y, ref_y - 0.1);
+    EXPECT_LE(y, ref_y + 1.2);
+  }
+  const double slope = static_cast<double>(s.bands[0].line.b.y_q4 - s.bands[0].line.a.y_q4) /
+                       static_cast<double>(s.bands[0].line.b.x_q4 - s.bands[0].line.a.x_q4);
+  EXPECT_NEAR(std::abs(slope), std::tan(0.08), 0.01);
+}
+
+TEST(SeedLane, WithoutACameraModelThereIsNoHorizonBand) {
+  SeedLaneConfig c = two_front_sonars();
+  c.camera.reset();
+  const SeedLane lane(c);
+  EXPECT_EQ(lane.compute({}, nullptr, {}, 0).band_count, 0u);
+}
+
 }  // namespace
 }  // namespace ge::pipeline
