@@ -66,8 +66,10 @@ GE_INLINE int roll_column_sums(const std::uint8_t* __restrict enter,
 // then the r columns at each edge, where the window is clamped, are redone one at a time.
 // (Pads written with the edge sums before the vector loads would stall those loads: a store
 // forwarded into a wider load, on every row.)
+// own is the window's centre row of src, whose values must reach min_own too.
 template <int Side>
 GE_INLINE void window_threshold(const std::uint16_t* __restrict c, int n, std::uint16_t need,
+                                const std::uint8_t* __restrict own, std::uint8_t min_own,
                                 std::uint8_t* __restrict out) noexcept {
   constexpr int r = Side / 2;
   const std::uint16_t* __restrict w = c - r;
@@ -75,14 +77,14 @@ GE_INLINE void window_threshold(const std::uint16_t* __restrict c, int n, std::u
     std::uint16_t s = 0;
 #pragma GCC unroll 9
     for (int k = 0; k < Side; ++k) s = static_cast<std::uint16_t>(s + w[x + k]);
-    out[x] = s >= need ? 255 : 0;
+    out[x] = (s >= need) & (own[x] >= min_own) ? 255 : 0;
   }
   auto edge = [&](int x) {
     std::uint16_t s = 0;
     for (int k = -r; k <= r; ++k) {
       s = static_cast<std::uint16_t>(s + c[std::clamp(x + k, 0, n - 1)]);
     }
-    out[x] = s >= need ? 255 : 0;
+    out[x] = s >= need && own[x] >= min_own ? 255 : 0;
   };
   const int lo = std::min(r, n);
   const int hi = std::max(lo, n - r);
@@ -96,9 +98,11 @@ GE_INLINE void window_threshold(const std::uint16_t* __restrict c, int n, std::u
 // added, the leaving row subtracted), then the horizontal window and the threshold. A window
 // whose rows are each of one value has a known sum (side x the sum of the row values) and
 // its output row is a fill; the column sums are rebuilt when the next mixed window comes.
+// The own-score test (min_own) reads the centre row in the same loop, so the scores are read
+// once (it was a second pass over scores and mask in the segmenter).
 GE_VECTOR_CLONES void box_mean_threshold(const ConstPlaneView& src, int radius, std::uint8_t t,
-                                         const PlaneView& dst,
-                                         std::span<std::uint16_t> scratch) noexcept {
+                                         const PlaneView& dst, std::span<std::uint16_t> scratch,
+                                         std::uint8_t min_own) noexcept {
   const int r = std::clamp(radius, 0, kBoxMaxRadius);
   const int n = src.width;
   const int h = src.height;
@@ -143,7 +147,8 @@ GE_VECTOR_CLONES void box_mean_threshold(const ConstPlaneView& src, int radius, 
       total += uniform[k];
     }
     if (flat) {
-      std::fill_n(out, n, static_cast<std::uint8_t>(total * side >= need ? 255 : 0));
+      const bool own = uniform[(row + kMaxSide) % side] >= min_own;  // the centre row's value
+      std::fill_n(out, n, static_cast<std::uint8_t>(total * side >= need && own ? 255 : 0));
       sums_valid = false;
       continue;
     }
@@ -152,12 +157,13 @@ GE_VECTOR_CLONES void box_mean_threshold(const ConstPlaneView& src, int radius, 
       sums_valid = true;
     }
     const auto need16 = static_cast<std::uint16_t>(need);
+    const std::uint8_t* own = src.row(row);
     switch (r) {
-      case 0: window_threshold<1>(c, n, need16, out); break;
-      case 1: window_threshold<3>(c, n, need16, out); break;
-      case 2: window_threshold<5>(c, n, need16, out); break;
-      case 3: window_threshold<7>(c, n, need16, out); break;
-      default: window_threshold<9>(c, n, need16, out); break;
+      case 0: window_threshold<1>(c, n, need16, own, min_own, out); break;
+      case 1: window_threshold<3>(c, n, need16, own, min_own, out); break;
+      case 2: window_threshold<5>(c, n, need16, own, min_own, out); break;
+      case 3: window_threshold<7>(c, n, need16, own, min_own, out); break;
+      default: window_threshold<9>(c, n, need16, own, min_own, out); break;
     }
   }
 }

@@ -26,10 +26,12 @@ inline constexpr int kBoxMaxRadius = 4;
   return static_cast<std::size_t>(width) + 2 * kBoxMaxRadius;
 }
 
-// dst = 255 where the mean of src over the clamped (2r + 1)^2 window is >= t, else 0.
-// radius in 0..kBoxMaxRadius (0: a plain threshold). scratch holds at least
+// dst = 255 where the mean of src over the clamped (2r + 1)^2 window is >= t and the pixel's
+// own src value is >= min_own, else 0 (min_own 0: the mean alone; the segmenter's floor
+// needs some score of its own, SegmenterParams::min_own_score, tested here so the scores
+// are read once). radius in 0..kBoxMaxRadius (0: a plain threshold). scratch holds at least
 // box_threshold_scratch(src.width) values. src and dst must not overlap.
 void box_mean_threshold(const ConstPlaneView& src, int radius, std::uint8_t t, const PlaneView& dst,
-                        std::span<std::uint16_t> scratch) noexcept;
+                        std::span<std::uint16_t> scratch, std::uint8_t min_own = 0) noexcept;
 
 }  // namespace ge::vision

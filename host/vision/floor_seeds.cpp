@@ -6,13 +6,23 @@
 namespace ge::vision {
 
 void clear_plane(const PlaneView& p, std::uint8_t value) noexcept {
+  // A plane without row padding (the segmenter's) in one fill: a call per row cost more than
+  // the stores of a 320-pixel row.
+  if (p.stride == p.width && p.height > 0) {
+    std::fill_n(p.data, static_cast<std::ptrdiff_t>(p.width) * p.height, value);
+    return;
+  }
   for (int y = 0; y < p.height; ++y) std::fill_n(p.row(y), p.width, value);
+}
+
+int safe_region_rows(int height, const SafeRegion& region) noexcept {
+  return static_cast<int>((static_cast<std::uint32_t>(height) * region.height_q8 + 128) >> 8);
 }
 
 void seed_safe_region(const PlaneView& weight, const SafeRegion& r) noexcept {
   const int w = weight.width;
   const int h = weight.height;
-  const int rows = static_cast<int>((static_cast<std::uint32_t>(h) * r.height_q8 + 128) >> 8);
+  const int rows = safe_region_rows(h, r);
   for (int i = 0; i < rows; ++i) {
     const int y = h - 1 - i;
     // Width grows linearly from the top of the region to the bottom edge.

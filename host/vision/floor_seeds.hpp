@@ -21,6 +21,8 @@ struct SafeRegion {
   std::uint32_t top_width_q8 = 102;     // 40%
 };
 void seed_safe_region(const PlaneView& weight, const SafeRegion& region) noexcept;
+// The number of rows the region covers from the bottom edge of an image height rows high.
+[[nodiscard]] int safe_region_rows(int height, const SafeRegion& region) noexcept;
 
 // HMMR eq. 2: the confidence map below the line through the two obstacle base points that
 // the sonars give (eq. 1, see ground_projection.hpp): C = max(0, tanh(t)) where t is the

@@ -12,30 +12,6 @@ namespace ge::vision {
 
 namespace {
 
-// The box mean lets a pixel whose colour the floor never shows (score 0) become floor when
-// enough of its neighbours are: at an obstacle's edge (3 of 9 floor in a straight edge
-// give a mean of 85) the obstacle lost a row on every side, and the first obstacle row
-// above the floor is what the distance to an obstacle is measured from (one row is 190 mm
-// at 4 m at 320 x 240). Floor needs some score of its own too.
-GE_VECTOR_CLONES void keep_scored(const ConstPlaneView& scores, std::uint8_t min_score,
-                                  const PlaneView& mask) noexcept {
-  // The sizes in locals: byte stores may alias the views' fields, which would stop the
-  // compiler from vectorising the loop.
-  const int width = mask.width, height = mask.height;
-  const std::uint8_t min = min_score;
-  for (int y = 0; y < height; ++y) {
-    const std::uint8_t* __restrict s = scores.row(y);
-    std::uint8_t* __restrict m = mask.row(y);
-    for (int x = 0; x < width; ++x) {
-      m[x] = s[x] >= min ? m[x] : std::uint8_t{0};
-    }
-  }
-}
-
-}  // namespace
-
-namespace {
-
 // Pixels with a value >= t, in sums the compiler vectorises: byte counters over blocks of
 // kBlock pixels (a 32-bit counter would widen every lane by four; the block is a multiple of
 // every vector width and below 256), then added up. The segmenter's planes have no row
@@ -58,6 +34,39 @@ GE_VECTOR_CLONES std::uint32_t count_at_least(const ConstPlaneView& p, std::uint
     for (; x0 < len; ++x0) n += s[x0] >= t ? 1U : 0U;
   }
   return n;
+}
+
+}  // namespace
+
+namespace {
+
+using Rows = FloorSegmenter::Rows;
+
+// The smallest row range holding both (an empty one holds nothing).
+Rows hull(Rows a, Rows b) noexcept {
+  if (b.lo >= b.hi) return a;
+  if (a.lo >= a.hi) return b;
+  return Rows{std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
+}
+
+// The rows seed_points() writes (the discs' rows inside the image).
+Rows point_rows(std::span<const ImagePoint> points, std::int32_t radius, int height) noexcept {
+  Rows r;
+  for (const ImagePoint& p : points) {
+    r = hull(r, Rows{std::max(0, p.y - radius), std::min(height, p.y + radius + 1)});
+  }
+  return r;
+}
+
+// Rows r of a plane as a plane; lo rounded down to a multiple of step, so that a histogram
+// sampling every step-th row from its first samples the rows the whole plane's would.
+PlaneView rows_of(const PlaneView& p, Rows r, int step = 1) noexcept {
+  const int lo = r.lo - r.lo % std::max(step, 1);
+  return PlaneView{p.row(lo), p.width, std::max(0, r.hi - lo), p.stride};
+}
+CodePlaneView rows_of(const CodePlaneView& p, Rows r, int step) noexcept {
+  const int lo = r.lo - r.lo % std::max(step, 1);
+  return CodePlaneView{p.row(lo), p.width, std::max(0, r.hi - lo), p.stride};
 }
 
 }  // namespace
@@ -101,19 +110,32 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // point after the robot moved): they anchor the connected floor and start decal fills,
   // and weigh the model only when the geometric seeds are too few to make one (Gittoes &
   // Green III.B, where they are the only seed).
+  // Both planes are zero outside their Rows from the last frame (floor_segmenter.hpp): only
+  // those are cleared and copied.
   const PlaneView model_seeds = view(model_seeds_);
-  clear_plane(model_seeds);
-  if (in.safe_region) seed_safe_region(model_seeds, params_.safe_region);
+  clear_plane(rows_of(model_seeds, model_rows_));
+  Rows model_rows;
+  if (in.safe_region) {
+    seed_safe_region(model_seeds, params_.safe_region);
+    const int rows = std::min(height_, safe_region_rows(height_, params_.safe_region));
+    model_rows = hull(model_rows, Rows{height_ - rows, height_});
+  }
   const bool line = in.sonar_base_line.has_value();
   const std::int32_t line_scale = std::max<std::int32_t>(1, height_ / params_.line_scale_div);
   const BaseLine base = line ? level_base_line(*in.sonar_base_line) : BaseLine{};
   if (line) {
     seed_below_line(model_seeds, base, line_scale,
                     std::min<std::uint32_t>(params_.line_model_gain_q8, 256));
+    model_rows = Rows{0, height_};  // any row below the line
   }
-  std::copy(model_seeds_.begin(), model_seeds_.end(), seeds_.begin());
+  // The copy also clears the rows of last frame's seeds that this frame's model seeds miss.
+  const Rows copied = hull(model_rows, seed_rows_);
+  std::copy_n(model_seeds.row(copied.lo), static_cast<std::size_t>(copied.hi - copied.lo) * width_,
+              seeds.row(copied.lo));
   seed_points(seeds, in.ground_points, params_.point_radius_px);
   if (line && params_.line_model_gain_q8 < 256) seed_below_line(seeds, base, line_scale);
+  const Rows points = point_rows(in.ground_points, params_.point_radius_px, height_);
+  seed_rows_ = hull(model_rows, points);
 
   // 2. Model (eq. 4 over the seeds, eq. 5 with the previous frame's floor). Every other
   // pixel of every other row (seed_step): the seed regions are hundreds of pixels or more,
@@ -122,12 +144,18 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   const CodePlaneView codes = this->codes();
   colour_codes(y, u, v, codes);
   current_.clear();
-  accumulate_floor_histogram(codes, view(model_seeds_), current_, params_.seed_step);
+  accumulate_floor_histogram(rows_of(codes, model_rows, params_.seed_step),
+                             rows_of(model_seeds, model_rows, params_.seed_step), current_,
+                             params_.seed_step);
   if (current_.total < params_.model.min_seed_weight && !in.ground_points.empty()) {
     seed_points(model_seeds, in.ground_points, params_.point_radius_px);
+    model_rows = hull(model_rows, points);
     current_.clear();
-    accumulate_floor_histogram(codes, view(model_seeds_), current_, params_.seed_step);
+    accumulate_floor_histogram(rows_of(codes, model_rows, params_.seed_step),
+                               rows_of(model_seeds, model_rows, params_.seed_step), current_,
+                               params_.seed_step);
   }
+  model_rows_ = model_rows;
   result.model_valid =
       model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model);
 
@@ -136,9 +164,13 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // With the box the per-pixel threshold would be overwritten: the scores alone then.
   if (params_.score_box_radius > 0 && result.model_valid) {
     floor_scores(codes, model_, confidence);
+    // Floor needs some score of its own too (min_own_score): the box mean lets a pixel whose
+    // colour the floor never shows (score 0) become floor when enough of its neighbours
+    // are, and at an obstacle's edge (3 of 9 floor in a straight edge give a mean of 85) the
+    // obstacle lost a row on every side; the first obstacle row above the floor is what the
+    // distance to an obstacle is measured from (one row is 190 mm at 4 m at 320 x 240).
     box_mean_threshold(confidence, params_.score_box_radius, params_.model.score_threshold, raw,
-                       box_);
-    keep_scored(confidence, params_.min_own_score, raw);
+                       box_, params_.min_own_score);
   } else {
     classify_floor(codes, model_, params_.model, raw, confidence);
   }
@@ -167,9 +199,9 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // The rangers' echoes overrule appearance above the obstacle's base (sensor fusion in the
   // spirit of HMMR III: the sonar finds what the camera cannot tell from the floor).
   if (in.obstacle_band) clear_above_band(raw, *in.obstacle_band, params_.band_margin_px);
-  result.floor_pixels =
-      filler_.keep_connected(view(raw_), view(seeds_), params_.connect_min_seed, mask);
-  result.seed_pixels = count_at_least(view(seeds_), params_.connect_min_seed);
+  result.floor_pixels = filler_.keep_connected(view(raw_), view(seeds_), params_.connect_min_seed,
+                                               mask, {seed_rows_.lo, seed_rows_.hi});
+  result.seed_pixels = count_at_least(rows_of(seeds, seed_rows_), params_.connect_min_seed);
 
   // The final floor is the recall term of the next frame (eq. 5's F_p), sampled at
   // recall_step (floor_segmenter.hpp).

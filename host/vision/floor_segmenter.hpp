@@ -98,6 +98,11 @@ struct SegmentResult {
 
 class FloorSegmenter {
  public:
+  struct Rows {  // image rows [lo, hi)
+    int lo = 0;
+    int hi = 0;
+  };
+
   FloorSegmenter(int width, int height, const SegmenterParams& params = {});
 
   // mask: 255 floor, 0 not floor; confidence: the model's Q8 floor score of each pixel's
@@ -129,6 +134,10 @@ class FloorSegmenter {
   int height_;
   SegmenterParams params_;
   std::vector<std::uint8_t> seeds_, model_seeds_, raw_, scratch_;
+  // Rows outside which seeds_ and model_seeds_ are all zero (a superset of the rows the
+  // seeds of the last frame wrote): clearing, copying, counting and the seed histogram skip
+  // the rest (most of the image when the seeds are the safe region and a few ground points).
+  Rows seed_rows_, model_rows_;
   std::vector<std::uint16_t> codes_;  // colour_code() of every pixel of the frame
   std::vector<std::uint16_t> box_;    // box_mean_threshold() column sums
   FloorHistogram current_, previous_;

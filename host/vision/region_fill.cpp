@@ -188,7 +188,8 @@ std::uint32_t RegionFiller::grow_similar(const ConstPlaneView& y, const ConstPla
 }
 
 std::uint32_t RegionFiller::keep_connected(const ConstPlaneView& mask, const ConstPlaneView& seeds,
-                                           std::uint8_t min_seed, const PlaneView& out) noexcept {
+                                           std::uint8_t min_seed, const PlaneView& out,
+                                           std::pair<int, int> seed_rows) noexcept {
   overflowed_ = false;
   const int w = mask.width;
   const int h = mask.height;
@@ -204,6 +205,7 @@ std::uint32_t RegionFiller::keep_connected(const ConstPlaneView& mask, const Con
     row_start_[static_cast<std::size_t>(y)] = n;
     const std::uint8_t* m = mask.row(y);
     const std::uint8_t* sd = seeds.row(y);
+    const bool seed_row = y >= seed_rows.first && y < seed_rows.second;
     int x = 0;
     while (x < w) {
       x = scan(m, x, w, true);
@@ -212,8 +214,9 @@ std::uint32_t RegionFiller::keep_connected(const ConstPlaneView& mask, const Con
       runs_[n] = Run{static_cast<std::int16_t>(x), static_cast<std::int16_t>(x1 - 1)};
       parent_[n] = n;
       std::uint8_t best = 0;
-      for (int k = x; k < x1; ++k) best = std::max(best, sd[k]);
-      seeded_[n] = best >= min_seed ? 1 : 0;
+      if (seed_row)
+        for (int k = x; k < x1; ++k) best = std::max(best, sd[k]);
+      seeded_[n] = seed_row && best >= min_seed ? 1 : 0;
       ++n;
       x = x1;
     }

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "host/vision/floor_seeds.hpp"
@@ -43,8 +44,11 @@ class RegionFiller {
   // not pixels: each row's runs of floor are found with word-wide scans, runs that overlap between
   // neighbouring rows are joined (union-find), and the components holding a seed are
   // written out, so the cost is one pass over the mask plus a little per run.
+  // seed_rows: a caller that knows seeds to be zero outside rows [first, last) says so, and
+  // the seeds of the other rows are not read.
   std::uint32_t keep_connected(const ConstPlaneView& mask, const ConstPlaneView& seeds,
-                               std::uint8_t min_seed, const PlaneView& out) noexcept;
+                               std::uint8_t min_seed, const PlaneView& out,
+                               std::pair<int, int> seed_rows = {0, 1 << 30}) noexcept;
 
   // True if the last call ran out of stack (the region was left incomplete, never overrun).
   [[nodiscard]] bool overflowed() const noexcept { return overflowed_; }

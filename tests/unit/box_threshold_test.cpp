@@ -1,7 +1,7 @@
 // box_mean_threshold() (host/vision/box_threshold.hpp) against a double-precision
-// reference: the mean of the clamped (2r + 1)^2 window compared with the threshold.
-// Tolerance: none. The kernel's test sum >= t * (2r + 1)^2 is the reference's
-// mean >= t multiplied out in integers, so every pixel must agree.
+// reference: the mean of the clamped (2r + 1)^2 window compared with the threshold, and the
+// pixel's own value with min_own. Tolerance: none. The kernel's test sum >= t * (2r + 1)^2
+// is the reference's mean >= t multiplied out in integers, so every pixel must agree.
 
 #include "host/vision/box_threshold.hpp"
 
@@ -39,6 +39,10 @@ double reference_mean(const Plane& p, int x, int y, int r) {
   return sum / (side * side);
 }
 
+bool reference_floor(const Plane& p, int x, int y, int r, int t, int min_own) {
+  return reference_mean(p, x, y, r) >= t && p.at(x, y) >= min_own;
+}
+
 // Scores like the classification's: blocks of floor-like and obstacle-like values with
 // noise, so that windows straddle the threshold often.
 void fill_scores(Plane& p, std::mt19937& rng) {
@@ -52,7 +56,8 @@ void fill_scores(Plane& p, std::mt19937& rng) {
 
 TEST(BoxMeanThreshold, MatchesTheDoubleReferenceExactly) {
   std::mt19937 rng(7);
-  const int sizes[][2] = {{1, 1}, {2, 3}, {7, 5}, {33, 17}, {64, 48}, {97, 9}};
+  const int sizes[][2] = {{1, 1},   {2, 3},   {3, 3},  {4, 7}, {7, 5},
+                          {33, 17}, {64, 48}, {97, 9}, {3, 40}};
   for (const auto& sz : sizes) {
     for (int pad : {0, 5}) {
       Plane src(sz[0], sz[1], pad), dst(sz[0], sz[1], pad);
@@ -60,18 +65,20 @@ TEST(BoxMeanThreshold, MatchesTheDoubleReferenceExactly) {
       std::vector<std::uint16_t> scratch(box_threshold_scratch(sz[0]));
       for (int r = 0; r <= kBoxMaxRadius; ++r) {
         for (int t : {0, 1, 48, 100, 255}) {
-          std::fill(dst.px.begin(), dst.px.end(), std::uint8_t{7});
-          box_mean_threshold(src.cview(), r, static_cast<std::uint8_t>(t), dst.view(), scratch);
-          for (int y = 0; y < sz[1]; ++y)
-            for (int x = 0; x < sz[0]; ++x) {
-              const bool floor = reference_mean(src, x, y, r) >= t;
-              ASSERT_EQ(dst.at(x, y), floor ? 255 : 0)
-                  << sz[0] << "x" << sz[1] << " pad " << pad << " r " << r << " t " << t << " at "
-                  << x << "," << y;
-            }
-          // Padding bytes are not written.
-          for (int y = 0; y < sz[1]; ++y)
-            for (int x = sz[0]; x < src.stride; ++x) ASSERT_EQ(dst.at(x, y), 7);
+          for (int own : {0, 1, 100}) {
+            std::fill(dst.px.begin(), dst.px.end(), std::uint8_t{7});
+            box_mean_threshold(src.cview(), r, static_cast<std::uint8_t>(t), dst.view(), scratch,
+                               static_cast<std::uint8_t>(own));
+            for (int y = 0; y < sz[1]; ++y)
+              for (int x = 0; x < sz[0]; ++x) {
+                ASSERT_EQ(dst.at(x, y), reference_floor(src, x, y, r, t, own) ? 255 : 0)
+                    << sz[0] << "x" << sz[1] << " pad " << pad << " r " << r << " t " << t
+                    << " own " << own << " at " << x << "," << y;
+              }
+            // Padding bytes are not written.
+            for (int y = 0; y < sz[1]; ++y)
+              for (int x = sz[0]; x < src.stride; ++x) ASSERT_EQ(dst.at(x, y), 7);
+          }
         }
       }
     }
@@ -108,12 +115,16 @@ TEST(BoxMeanThreshold, UniformRowsMatchTheDoubleReference) {
       std::vector<std::uint16_t> scratch(box_threshold_scratch(sz[0]));
       for (int r = 0; r <= kBoxMaxRadius; ++r) {
         for (int t : {0, 16, 47, 48, 200, 255}) {
-          box_mean_threshold(src.cview(), r, static_cast<std::uint8_t>(t), dst.view(), scratch);
-          for (int y = 0; y < sz[1]; ++y)
-            for (int x = 0; x < sz[0]; ++x)
-              ASSERT_EQ(dst.at(x, y), reference_mean(src, x, y, r) >= t ? 255 : 0)
-                  << sz[0] << "x" << sz[1] << " trial " << trial << " r " << r << " t " << t
-                  << " at " << x << "," << y;
+          // min_own 1 (the segmenter's) and 48: uniform rows of 0, 47 and 48 on both sides.
+          for (int own : {0, 1, 48}) {
+            box_mean_threshold(src.cview(), r, static_cast<std::uint8_t>(t), dst.view(), scratch,
+                               static_cast<std::uint8_t>(own));
+            for (int y = 0; y < sz[1]; ++y)
+              for (int x = 0; x < sz[0]; ++x)
+                ASSERT_EQ(dst.at(x, y), reference_floor(src, x, y, r, t, own) ? 255 : 0)
+                    << sz[0] << "x" << sz[1] << " trial " << trial << " r " << r << " t " << t
+                    << " own " << own << " at " << x << "," << y;
+          }
         }
       }
     }

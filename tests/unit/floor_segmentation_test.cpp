@@ -11,6 +11,7 @@
 #include <deque>
 #include <initializer_list>
 #include <random>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -1508,6 +1509,62 @@ TEST(FloorSegmenter, IsBitIdenticalToTheSession4KernelsAtSeveralSizes) {
       ASSERT_EQ(mask.px, rmask.px) << w << "x" << h << " frame " << frame;
       ASSERT_EQ(conf.px, rconf.px) << w << "x" << h << " frame " << frame;
     }
+  }
+}
+
+TEST(FloorSegmenter, SeedPlanesFollowSeedsThatMoveAppearAndVanish) {
+  // The segmenter clears, copies and counts only the seed rows the last frame wrote
+  // (floor_segmenter.hpp): over frames whose seeds move, grow (the base line), shrink, fall
+  // back to the ground points and go, its seed plane must be the one composed from scratch
+  // with the public kernels, and its results the reference's.
+  const int w = 96, h = 72;
+  const SegmenterParams p;
+  FloorSegmenter seg(w, h, p);
+  ReferenceSegmenter ref(w, h, p);
+  Plane mask(w, h), conf(w, h), rmask(w, h), rconf(w, h), expected(w, h);
+  const ImagePoint high[] = {{20, 30}, {70, 36}};
+  const ImagePoint low[] = {{48, 60}};
+  const ImagePoint outside[] = {{-40, 500}, {10, 2}, {200, 40}};
+  const BaseLine line{{0, 50 * 16}, {95 * 16, 46 * 16}};
+  struct Frame {
+    bool safe;
+    std::span<const ImagePoint> points;
+    bool line;
+  };
+  const Frame frames[] = {{true, high, false}, {true, low, false},   {true, high, true},
+                          {true, {}, false},   {false, high, false}, {true, outside, false},
+                          {false, {}, false},  {true, low, false},   {false, low, true},
+                          {true, high, false}};
+  int i = 0;
+  for (const Frame& f : frames) {
+    const Scene s = make_scene(w, h, 70 + static_cast<unsigned>(i), i % 2 == 0);
+    SeedInputs in;
+    in.safe_region = f.safe;
+    in.ground_points = f.points;
+    if (f.line) in.sonar_base_line = line;
+    const SegmentResult a =
+        seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
+    clear_plane(expected.view());
+    if (f.safe) seed_safe_region(expected.view(), p.safe_region);
+    const std::int32_t scale = std::max<std::int32_t>(1, h / p.line_scale_div);
+    if (f.line) {
+      seed_below_line(expected.view(), level_base_line(line), scale,
+                      std::min(p.line_model_gain_q8, 256u));
+    }
+    seed_points(expected.view(), f.points, p.point_radius_px);
+    if (f.line && p.line_model_gain_q8 < 256)
+      seed_below_line(expected.view(), level_base_line(line), scale);
+    const ConstPlaneView got = seg.seed_weights();
+    for (int yy = 0; yy < h; ++yy)
+      for (int x = 0; x < w; ++x)
+        ASSERT_EQ(got.row(yy)[x], expected.at(x, yy)) << "frame " << i << " at " << x << "," << yy;
+    EXPECT_EQ(a.model_valid, b.model_valid) << "frame " << i;
+    EXPECT_EQ(a.floor_pixels, b.floor_pixels) << "frame " << i;
+    EXPECT_EQ(a.seed_pixels, b.seed_pixels) << "frame " << i;
+    ASSERT_EQ(mask.px, rmask.px) << "frame " << i;
+    ASSERT_EQ(conf.px, rconf.px) << "frame " << i;
+    ++i;
   }
 }
 

@@ -229,6 +229,35 @@ TEST(RunConnectivity, KeepConnectedEqualsBreadthFirstSearchOnOddShapes) {
   }
 }
 
+TEST(RunConnectivity, KeepConnectedReadsSeedsOnlyInTheRowsItIsGiven) {
+  // seed_rows: the rows that hold every seed give the breadth-first search's result; seeds
+  // outside the rows given are not seen (the caller promised zeros there).
+  std::mt19937 rng(61);
+  RegionFiller f(97, 41);
+  for (int trial = 0; trial < 6; ++trial) {
+    Plane mask(97, 41), seeds(97, 41), out(97, 41), inside(97, 41);
+    fill_random(mask, rng, trial % 2 == 0);
+    const int lo = static_cast<int>(rng() % 30);
+    const int hi = lo + 1 + static_cast<int>(rng() % 11);
+    for (int k = 0; k < 4; ++k) {
+      const int x = static_cast<int>(rng() % 97);
+      const int y = lo + static_cast<int>(rng() % static_cast<unsigned>(hi - lo));
+      seeds.at(x, y) = 255;
+      inside.at(x, y) = 255;
+    }
+    const std::uint32_t kept =
+        f.keep_connected(mask.cview(), seeds.cview(), 128, out.view(), {lo, hi});
+    const Plane ref = bfs_connected(mask, inside, 128);
+    ASSERT_EQ(out.px, ref.px) << "trial " << trial;
+    EXPECT_EQ(kept, static_cast<std::uint32_t>(std::count(ref.px.begin(), ref.px.end(), 255)));
+    // A seed outside the rows given is not read.
+    if (hi < 41) seeds.at(50, hi) = 255;
+    if (lo > 0) seeds.at(20, lo - 1) = 255;
+    f.keep_connected(mask.cview(), seeds.cview(), 128, out.view(), {lo, hi});
+    ASSERT_EQ(out.px, ref.px) << "trial " << trial << " with seeds outside the rows";
+  }
+}
+
 TEST(RunConnectivity, KeepConnectedOnAPaddedPlane) {
   std::mt19937 rng(59);
   Plane mask(70, 20, 6, 3), seeds(70, 20, 2, 1), out(70, 20, 4, 5);
