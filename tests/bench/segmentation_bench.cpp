@@ -1,7 +1,8 @@
 // The floor segmentation of one frame against the OpenCV way of the same work, in the same
 // run (issue 4): cvtColor to HSV, calcHist of the seed region, calcBackProject, threshold,
 // morphologyEx open and close, floodFill from a seed. Both on one thread, at 320x240 and
-// 640x480, on the same synthetic scene (textured floor, wall, box, tape strip).
+// 640x480, on the same synthetic scene (textured floor, wall, box, tape strip); groundeye's
+// with the seed lane's horizon band, as the stage runs with a calibrated camera.
 // BM_OpenClose_* time the clean-up step alone on the same mask: morph_open_close (bit-packed)
 // against morphologyEx open then close with the same 3x3 rectangle.
 
@@ -70,8 +71,14 @@ void BM_Segment_Groundeye(benchmark::State& state) {
       v(s.v.data(), w, h, w);
   const ge::vision::PlaneView m{mask.data(), w, h, w}, c{conf.data(), w, h, w};
   const ge::vision::ImagePoint pts[] = {{w / 8, h * 3 / 5 + 2}};
+  // The seed lane's horizon band as the demo camera has it (300 mm up, 20 degrees down, 60
+  // degrees across: row 19 of 240), so the negative model and the band clear run as in use.
+  const std::int32_t horizon_q4 = 16 * h * 19 / 240;
+  const ge::vision::ObstacleBand horizon[] = {
+      {ge::vision::BaseLine{{0, horizon_q4}, {16 * (w - 1), horizon_q4}}, 0, 16 * (w - 1)}};
   ge::vision::SeedInputs in;
   in.ground_points = pts;
+  in.bands = horizon;
   for (auto _ : state) {
     seg.segment(y, u, v, in, m, c);
     benchmark::DoNotOptimize(mask.data());
