@@ -15,8 +15,6 @@ constexpr std::int64_t floor_div(std::int64_t a, std::int64_t b) noexcept {
 
 // Q16 shares of a histogram's bins, floor(count * 65536 / total) up to a unit (one
 // reciprocal, no correction steps: the veto compares products of shares, a unit is noise).
-// Q16 shares of a histogram's bins, floor(count * 65536 / total) up to a unit (one
-// reciprocal, no correction steps: the veto compares products of shares, a unit is noise).
 // Most bins of a negative sample are empty and skipped.
 template <std::size_t N>
 void shares_q16(const std::array<std::uint32_t, N>& counts, std::uint64_t total,
