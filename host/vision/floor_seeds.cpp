@@ -103,15 +103,9 @@ constexpr std::int64_t floor_div(std::int64_t a, std::int64_t b) noexcept {
 
 }  // namespace
 
-void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
-                      std::int32_t margin_px) noexcept {
-  // The line's row at column x in Q4 units: y(x) = ay + (16 x - ax) dy / dx (Q4 points, so
-  // 16 x is column x in Q4). Its pixel row floor(y / 16) = floor(num(x) / den) with
-  // num(x) = ay dx + (16 x - ax) dy and den = 16 dx, made exact in integers by stepping the
-  // quotient and remainder of num / den from one column to the next (a DDA: no division
-  // per column). A vertical line (dx = 0) counts as level through a.
-  std::int64_t dx = band.line.b.x_q4 - band.line.a.x_q4;
-  std::int64_t dy = band.line.b.y_q4 - band.line.a.y_q4;
+BandLineRows::BandLineRows(const BaseLine& line, int x, int stride) noexcept {
+  std::int64_t dx = line.b.x_q4 - line.a.x_q4;
+  std::int64_t dy = line.b.y_q4 - line.a.y_q4;
   if (dx < 0) {
     dx = -dx;
     dy = -dy;
@@ -120,34 +114,39 @@ void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
     dx = 1;
     dy = 0;
   }
-  const std::int64_t den = 16 * dx;
-  const int x0 = std::max(0, band.x0_q4 >> 4);                     // floor(x0 / 16)
-  const int x1 = std::min(mask.width - 1, -((-band.x1_q4) >> 4));  // ceil(x1 / 16)
+  den_ = 16 * dx;
+  num_ = static_cast<std::int64_t>(line.a.y_q4) * dx +
+         (16 * static_cast<std::int64_t>(x) - line.a.x_q4) * dy;
+  q_ = floor_div(num_, den_);
+  rem_ = num_ - q_ * den_;   // in [0, den)
+  step_ = 16 * dy * stride;  // num(x + stride) - num(x)
+  step_q_ = floor_div(step_, den_);
+  step_r_ = step_ - step_q_ * den_;  // in [0, den)
+}
+
+std::int64_t BandLineRows::row_after(std::int64_t k) const noexcept {
+  return floor_div(num_ + k * step_, den_);
+}
+
+BandColumns band_columns(const ObstacleBand& band, int width) noexcept {
+  return {std::max(0, band.x0_q4 >> 4), std::min(width - 1, -((-band.x1_q4) >> 4))};
+}
+
+void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
+                      std::int32_t margin_px) noexcept {
+  const auto [x0, x1] = band_columns(band, mask.width);
   if (x0 > x1) return;
-  const std::int64_t num0 = static_cast<std::int64_t>(band.line.a.y_q4) * dx +
-                            (16 * static_cast<std::int64_t>(x0) - band.line.a.x_q4) * dy;
-  std::int64_t q = floor_div(num0, den);
-  std::int64_t rem = num0 - q * den;  // in [0, den)
-  const std::int64_t step = 16 * dy;  // num(x + 1) - num(x)
-  const std::int64_t step_q = floor_div(step, den);
-  const std::int64_t step_r = step - step_q * den;  // in [0, den)
+  BandLineRows line(band.line, x0);
   // The rows above the line at both ends (the line is straight: above it everywhere
   // between) are cleared row by row, the column loop does the rest: a horizon band over
   // every column is mostly whole rows.
-  const std::int64_t num1 = num0 + static_cast<std::int64_t>(x1 - x0) * step;
-  const int top = static_cast<int>(
-      std::clamp<std::int64_t>(std::min(q, floor_div(num1, den)) - margin_px, 0, mask.height));
+  const int top = static_cast<int>(std::clamp<std::int64_t>(
+      std::min(line.row(), line.row_after(x1 - x0)) - margin_px, 0, mask.height));
   for (int y = 0; y < top; ++y) std::fill_n(mask.row(y) + x0, x1 - x0 + 1, std::uint8_t{0});
-  for (int x = x0; x <= x1; ++x) {
-    const std::int64_t rows64 = std::clamp<std::int64_t>(q - margin_px, 0, mask.height);
-    const int rows = static_cast<int>(rows64);
+  for (int x = x0; x <= x1; ++x, line.next()) {
+    const int rows =
+        static_cast<int>(std::clamp<std::int64_t>(line.row() - margin_px, 0, mask.height));
     for (int y = top; y < rows; ++y) mask.row(y)[x] = 0;
-    q += step_q;
-    rem += step_r;
-    if (rem >= den) {
-      rem -= den;
-      ++q;
-    }
   }
 }
 

@@ -42,6 +42,36 @@ struct ObstacleBand {
   std::int32_t x0_q4 = 0;
   std::int32_t x1_q4 = 0;
 };
+// The pixel row of a band's line column by column, exact in integers. The line's y at
+// column x in Q4 units is y(x) = ay + (16 x - ax) dy / dx (Q4 points, so 16 x is column x in
+// Q4); its row floor(y / 16) = floor(num(x) / den) with num(x) = ay dx + (16 x - ax) dy and
+// den = 16 dx, stepped as quotient and remainder from one column to the next (a DDA: no
+// division per column). A vertical line (dx = 0) counts as level through a.
+class BandLineRows {
+ public:
+  // At column x, moving stride columns per next().
+  BandLineRows(const BaseLine& line, int x, int stride = 1) noexcept;
+  [[nodiscard]] std::int64_t row() const noexcept { return q_; }
+  // The row stride * k columns on (without moving).
+  [[nodiscard]] std::int64_t row_after(std::int64_t k) const noexcept;
+  void next() noexcept {
+    q_ += step_q_;
+    rem_ += step_r_;
+    if (rem_ >= den_) {
+      rem_ -= den_;
+      ++q_;
+    }
+  }
+
+ private:
+  std::int64_t den_ = 1, num_ = 0, q_ = 0, rem_ = 0, step_ = 0, step_q_ = 0, step_r_ = 0;
+};
+// The band's columns clipped to [0, width): floor(x0 / 16) .. ceil(x1 / 16); empty when
+// first > last.
+struct BandColumns {
+  int first = 0, last = -1;
+};
+[[nodiscard]] BandColumns band_columns(const ObstacleBand& band, int width) noexcept;
 // Clears mask above the band's line (by more than margin_px) within its columns.
 void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
                       std::int32_t margin_px) noexcept;

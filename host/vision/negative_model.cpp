@@ -8,11 +8,6 @@ namespace ge::vision {
 
 namespace {
 
-constexpr std::int64_t floor_div(std::int64_t a, std::int64_t b) noexcept {
-  const std::int64_t q = a / b;
-  return q * b > a ? q - 1 : q;
-}
-
 // Q16 shares of a histogram's bins, floor(count * 65536 / total) up to a unit (one
 // reciprocal, no correction steps: the veto compares products of shares, a unit is noise).
 // Most bins of a negative sample are empty and skipped.
@@ -50,68 +45,30 @@ GE_VECTOR_CLONES std::uint32_t veto_row(const std::uint32_t* __restrict nc,
 }  // namespace
 
 int band_row_limit(const ObstacleBand& band, int x, std::int32_t margin_px, int height) noexcept {
-  // As clear_above_band(): the line's row at column x is floor(num(x) / (16 dx)) with
-  // num(x) = ay dx + (16 x - ax) dy, the line oriented left to right, a vertical line level.
-  std::int64_t dx = band.line.b.x_q4 - band.line.a.x_q4;
-  std::int64_t dy = band.line.b.y_q4 - band.line.a.y_q4;
-  if (dx < 0) {
-    dx = -dx;
-    dy = -dy;
-  }
-  if (dx == 0) {
-    dx = 1;
-    dy = 0;
-  }
-  const std::int64_t num = static_cast<std::int64_t>(band.line.a.y_q4) * dx +
-                           (16 * static_cast<std::int64_t>(x) - band.line.a.x_q4) * dy;
-  const std::int64_t q = floor_div(num, 16 * dx);
-  return static_cast<int>(std::clamp<std::int64_t>(q - margin_px, 0, height));
+  // As clear_above_band() (floor_seeds.hpp: BandLineRows).
+  return static_cast<int>(
+      std::clamp<std::int64_t>(BandLineRows(band.line, x).row() - margin_px, 0, height));
 }
 
 void accumulate_above_band(const CodePlaneView& codes, const ObstacleBand& band,
                            std::int32_t margin_px, FloorHistogram& hist, int step) noexcept {
   const int st = std::max(step, 1);
-  const int x0 = std::max(0, band.x0_q4 >> 4);
-  const int x1 = std::min(codes.width - 1, -((-band.x1_q4) >> 4));
+  const auto [x0, x1] = band_columns(band, codes.width);
   // On the step grid of the image (columns and rows multiples of st).
   const int first = ((x0 + st - 1) / st) * st;
   if (first > x1) return;
-  // The line's row from column to column as in clear_above_band(): quotient and remainder
-  // of num(x) / den stepped by st columns (no division per column); band_row_limit() is the
-  // reference.
-  std::int64_t dx = band.line.b.x_q4 - band.line.a.x_q4;
-  std::int64_t dy = band.line.b.y_q4 - band.line.a.y_q4;
-  if (dx < 0) {
-    dx = -dx;
-    dy = -dy;
-  }
-  if (dx == 0) {
-    dx = 1;
-    dy = 0;
-  }
-  const std::int64_t den = 16 * dx;
-  const std::int64_t num0 = static_cast<std::int64_t>(band.line.a.y_q4) * dx +
-                            (16 * static_cast<std::int64_t>(first) - band.line.a.x_q4) * dy;
-  std::int64_t q = floor_div(num0, den);
-  std::int64_t rem = num0 - q * den;
-  const std::int64_t step_num = 16 * dy * st;
-  const std::int64_t step_q = floor_div(step_num, den);
-  const std::int64_t step_r = step_num - step_q * den;
   std::uint64_t added = 0;
+  BandLineRows line(band.line, first, st);
   for (int x = first; x <= x1; x += st) {
-    const int rows = static_cast<int>(std::clamp<std::int64_t>(q - margin_px, 0, codes.height));
+    const int rows =
+        static_cast<int>(std::clamp<std::int64_t>(line.row() - margin_px, 0, codes.height));
     for (int y = 0; y < rows; y += st) {
       const std::uint16_t code = codes.row(y)[x];
       hist.chroma[static_cast<std::size_t>(code_chroma_bin(code))] += 255;
       hist.luma[static_cast<std::size_t>(code_luma_bin(code))] += 255;
       ++added;
     }
-    q += step_q;
-    rem += step_r;
-    if (rem >= den) {
-      rem -= den;
-      ++q;
-    }
+    line.next();
   }
   hist.total += 255 * added;
 }
