@@ -1672,8 +1672,8 @@ TEST(FloorSegmenter, TheMeanScoreRuleLeavesAnObstaclesBaseWhereItIs) {
   EXPECT_GT(checked, 30);
 }
 
-TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
-  // The wall is floor-coloured here: appearance alone calls it floor, the echo does not.
+// A 160 x 120 scene whose wall (rows 0 .. 47) has the floor's colour.
+Scene floor_coloured_wall_scene() {
   Scene s = make_scene(160, 120, 6, false);
   for (int yy = 0; yy < 48; ++yy)
     for (int x = 0; x < 160; ++x) {
@@ -1681,6 +1681,12 @@ TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
       s.u.at(x, yy) = s.u.at(x, 100);
       s.v.at(x, yy) = s.v.at(x, 100);
     }
+  return s;
+}
+
+TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
+  // The wall is floor-coloured here: appearance alone calls it floor, the echo does not.
+  Scene s = floor_coloured_wall_scene();
   Plane mask(160, 120), conf(160, 120);
   FloorSegmenter seg(160, 120);
   seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
@@ -1695,13 +1701,7 @@ TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
 
 TEST(FloorSegmenter, ExtraBandsClearAboveTheirLinesLikeTheObstacleBand) {
   // The seed lane's horizon band (SeedInputs::bands): over every column, nothing above it.
-  Scene s = make_scene(160, 120, 6, false);
-  for (int yy = 0; yy < 48; ++yy)
-    for (int x = 0; x < 160; ++x) {
-      s.y.at(x, yy) = s.y.at(x, 100);
-      s.u.at(x, yy) = s.u.at(x, 100);
-      s.v.at(x, yy) = s.v.at(x, 100);
-    }
+  Scene s = floor_coloured_wall_scene();
   Plane mask(160, 120), conf(160, 120);
   FloorSegmenter seg(160, 120);
   seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
