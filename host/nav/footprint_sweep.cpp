@@ -47,7 +47,16 @@ void FootprintSweep::gather(const LocalMap* map, const Pose& pose, double reach_
       const std::int8_t p =
           map->cells[static_cast<std::size_t>(cy) * static_cast<std::size_t>(map->width) +
                      static_cast<std::size_t>(cx)];
-      if (p < config_.occupied_percent) continue;
+      if (p < config_.occupied_percent) {
+        // An unseen cell beside an occupied one: the hidden body behind an obstacle's face.
+        if (p != -1) continue;
+        const auto at = [&](std::int32_t x, std::int32_t y) {
+          if (x < 0 || y < 0 || x >= map->width || y >= map->height) return false;
+          return map->cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(map->width) +
+                            static_cast<std::size_t>(x)] >= config_.occupied_percent;
+        };
+        if (!at(cx - 1, cy) && !at(cx + 1, cy) && !at(cx, cy - 1) && !at(cx, cy + 1)) continue;
+      }
       const double wx = map->origin_x_mm + (cx + 0.5) * map->cell_mm - pose.x_mm;
       const double wy = map->origin_y_mm + (cy + 0.5) * map->cell_mm - pose.y_mm;
       if (wx * wx + wy * wy > reach2) continue;

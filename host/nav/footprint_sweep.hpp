@@ -9,7 +9,10 @@
 // spot or along an arc: the trials' collisions were corners.
 //
 // gather() collects, once per cycle, the occupied cells near the robot in the robot
-// frame; first_contact_s() then tests a candidate command. A cell touches the footprint
+// frame, and the unknown cells with an occupied 4-neighbour: the camera sees an obstacle's
+// face and leaves the body behind it unknown, and a corner turned into that unseen part
+// (issue 8's trials: seed 7 trial 13, seed 11 trial 6); a lone unknown cell is not an
+// obstacle; first_contact_s() then tests a candidate command. A cell touches the footprint
 // when its centre lies within the rectangle grown by half a cell and margin_mm. Cells that
 // touch it already at t = 0 are left out: the robot stands there now (a false obstacle
 // beside it, a cell the footprint clearing missed), and forbidding every move would only
@@ -40,7 +43,8 @@ class FootprintSweep {
   // Start-up: allocates; throws std::invalid_argument on a bad config.
   explicit FootprintSweep(const SweepConfig& config);
 
-  // The occupied cells of map whose centres lie within reach_mm of pose (robot frame),
+  // The occupied cells of map (and unknown ones beside an occupied one) whose centres lie
+  // within reach_mm of pose (robot frame),
   // without those that touch the footprint already (none when the map is absent). Size
   // max_points for the square of side 2 * reach_mm + 2 cells; cells past it are left out.
   void gather(const LocalMap* map, const Pose& pose, double reach_mm) noexcept;

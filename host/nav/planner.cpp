@@ -141,6 +141,7 @@ double distance(const Pose& a, const Pose& b) noexcept {
 
 Planner::Planner(const PlannerConfig& config)
     : config_(validated(config)),
+      sweep_reach_mm_(sweep_reach_mm(config_)),
       inflator_(inflation_of(config)),
       astar_(astar_of(config)),
       histogram_(reactive_of(config)),
@@ -162,6 +163,11 @@ PlannerOutput Planner::stop(StopReason why) noexcept {
   sweep_spin_ = 0;
   backing_until_ns_ = 0;
   return out;
+}
+
+void Planner::start_backing_out(core::Nanos now_ns) noexcept {
+  sweep_spin_ = 0;  // backing out ends a turn the long way round
+  backing_until_ns_ = now_ns + static_cast<core::Nanos>(config_.reverse_time_s * 1e9);
 }
 
 void Planner::update_slip(const PlannerInput& in) noexcept {
@@ -409,7 +415,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   // 7. Footprint sweep: the first clear one of the command, straight on, on the spot, on the
   // spot the other way round, backing out.
   if (config_.sweep_extra_s > 0) {
-    sweep_.gather(in.map, in.pose, sweep_reach_mm(config_));
+    sweep_.gather(in.map, in.pose, sweep_reach_mm_);
     const auto clear = [&](double speed, double yaw_rate) {
       const FootprintSweep::Motion m{speed, yaw_rate, latency_s, config_.max_decel_mm_s2,
                                      config_.sweep_extra_s};
@@ -434,8 +440,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       } else if (clear(-config_.reverse_speed_mm_s, 0)) {
         v = -config_.reverse_speed_mm_s;
         omega = 0;
-        sweep_spin_ = 0;
-        backing_until_ns_ = in.now_ns + static_cast<core::Nanos>(config_.reverse_time_s * 1e9);
+        start_backing_out(in.now_ns);
       } else {
         return stop(StopReason::kNoSafeMove);
       }
@@ -456,7 +461,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
         // the sweep checks the rear against it) until the turn is clear.
         v = -config_.reverse_speed_mm_s;
         omega = 0;
-        backing_until_ns_ = in.now_ns + static_cast<core::Nanos>(config_.reverse_time_s * 1e9);
+        start_backing_out(in.now_ns);
       } else {
         return stop(StopReason::kNoSafeMove);
       }

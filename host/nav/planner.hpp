@@ -143,8 +143,11 @@ class Planner {
   [[nodiscard]] bool line_of_sight(double x0, double y0, double x1, double y1) const noexcept;
   [[nodiscard]] Pose lookahead_point(const Pose& pose) noexcept;
   void update_slip(const PlannerInput& in) noexcept;
+  // Backs out straight for reverse_time_s from now_ns (while the rear stays clear).
+  void start_backing_out(core::Nanos now_ns) noexcept;
 
   PlannerConfig config_;
+  double sweep_reach_mm_;  // what the footprint sweep gathers around the robot (fixed)
   Inflator inflator_;
   AStar astar_;
   PolarHistogram histogram_;

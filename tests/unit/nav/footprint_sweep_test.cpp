@@ -20,11 +20,12 @@ namespace {
 struct SweepMap {
   std::vector<std::int8_t> cells = std::vector<std::int8_t>(40 * 40, 0);
   LocalMap map{cells, 40, 40, 50, -1000, -1000};
-  void occupy(double x, double y) {
+  void set(double x, double y, std::int8_t v) {
     const auto cx = static_cast<int>(std::floor((x + 1000) / 50));
     const auto cy = static_cast<int>(std::floor((y + 1000) / 50));
-    cells[static_cast<std::size_t>(cy * 40 + cx)] = 100;
+    cells[static_cast<std::size_t>(cy * 40 + cx)] = v;
   }
+  void occupy(double x, double y) { set(x, y, 100); }
 };
 
 // Reference motion: speed v until latency, then braking; heading omega * t throughout.
@@ -114,6 +115,30 @@ TEST(FootprintSweep, ATurnOnTheSpotSwingsARearCornerIntoACellBesideIt) {
       << "clockwise it swings away";
   EXPECT_EQ(sweep.first_contact_s({400, 0, 0.1, 1000, 0.25}), FootprintSweep::kNever)
       << "straight ahead passes it";
+}
+
+TEST(FootprintSweep, AnUnseenCellBesideAnOccupiedOneIsTheObstaclesHiddenBody) {
+  // A box's face seen at (-175, -275), out of the rear right corner's reach (326 mm from
+  // the centre; the grown corner reaches 315 mm); the cell between it and the flank unseen,
+  // as the camera leaves the part of a box behind its face. Issue 8's trials (seed 7 trial
+  // 13, seed 11 trial 6): a corner turned into such a hidden part. It counts as the
+  // obstacle; an unseen cell with nothing occupied beside it does not (unknown is
+  // traversable, inflation.hpp).
+  const FootprintSweep::Motion ccw{0, 1.0, 0.1, 1000, 0.5};
+  FootprintSweep sweep(SweepConfig{});
+  SweepMap m;
+  m.occupy(-175, -275);
+  sweep.gather(&m.map, Pose{0, 0, 0}, 1000);
+  ASSERT_EQ(sweep.points(), 1u);
+  EXPECT_EQ(sweep.first_contact_s(ccw), FootprintSweep::kNever) << "the face: out of reach";
+  m.set(-175, -225, -1);
+  sweep.gather(&m.map, Pose{0, 0, 0}, 1000);
+  ASSERT_EQ(sweep.points(), 2u);
+  EXPECT_NE(sweep.first_contact_s(ccw), FootprintSweep::kNever) << "the body behind it";
+  SweepMap lone;
+  lone.set(-175, -225, -1);
+  sweep.gather(&lone.map, Pose{0, 0, 0}, 1000);
+  EXPECT_EQ(sweep.points(), 0u);
 }
 
 TEST(FootprintSweep, CellsTouchingTheFootprintAlreadyAreLeftOut) {
