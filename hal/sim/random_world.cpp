@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hal/sim/rng.hpp"
+#include "hal/sim/sim_world.hpp"
 
 namespace ge::hal::sim {
 
@@ -40,6 +41,42 @@ FloorMaterial random_material(Rng& rng) {
   }
   m.contrast = rng.uniform(0.05, 0.3);
   return m;
+}
+
+// How close the scripted view path may bring the footprint to an obstacle.
+constexpr double kViewClearanceMm = 100.0;
+
+// Whether driving w.path up to and including segment `last` keeps the robot's footprint
+// kViewClearanceMm clear of every obstacle (the same physics and slip the run will have).
+bool path_clear(const World& w, const BaseModel& robot, std::size_t last) {
+  World probe = w;
+  probe.path.resize(last + 1);
+  double end_s = 0;
+  for (const PathSegment& s : probe.path) end_s += s.duration_s;
+  core::ManualClock clock;
+  SimWorld sim(probe, robot, clock);
+  constexpr core::Nanos kStepNs = 20 * core::kNanosPerMilli;
+  while (sim.time_s() < end_s) {
+    double l = 0, r = 0;
+    path_command(probe.path, sim.time_s(), l, r);
+    sim.command_tracks(l, r);
+    sim.step(kStepNs);
+    const BaseState& b = sim.base();
+    if (sim.collides(b.x_mm, b.y_mm, b.yaw_rad, nullptr, kViewClearanceMm)) return false;
+  }
+  return true;
+}
+
+// The scripted view path never drives the robot into an obstacle: that would score views of
+// a box face against the lens and count a collision no planner made. A driving segment that
+// would is turned into a turn on the spot at the same track speed (no random draw, so the
+// other trials of the seed stay as they were).
+void keep_view_path_clear(World& w, const BaseModel& robot) {
+  for (std::size_t k = 0; k < w.path.size(); ++k) {
+    PathSegment& s = w.path[k];
+    if (s.left_mm_s != s.right_mm_s || path_clear(w, robot, k)) continue;
+    s.left_mm_s = -s.right_mm_s;
+  }
 }
 
 }  // namespace
@@ -203,6 +240,7 @@ World random_world(std::uint64_t seed, std::uint32_t trial, const BaseModel& rob
     w.base.slip_left = rng.uniform(0.02, 0.1);
     w.base.slip_right = rng.uniform(0.02, 0.1);
   }
+  keep_view_path_clear(w, robot);
   return w;
 }
 

@@ -5,7 +5,8 @@
 // texture and colours, tape and paper on the floor, sometimes a glossy patch or a change
 // of covering, boxes, cylinders, chairs, desks, some coloured like the floor, a lighting
 // change in some trials, and a path of short drives and turns. Obstacles never overlap the
-// robot's start footprint (inflated by 100 mm).
+// robot's start footprint (inflated by 100 mm), and the path keeps the footprint 100 mm
+// clear of them (a drive that would not becomes a turn on the spot).
 
 #include <cstdint>
 

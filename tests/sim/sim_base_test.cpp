@@ -165,5 +165,29 @@ TEST(SimRandomWorld, IsAPureFunctionOfSeedAndTrialAndStartsClear) {
   }
 }
 
+// The scripted view path drives and turns without touching anything (a drive that would
+// hit an obstacle becomes a turn on the spot): the views are never of a box face against
+// the lens, and the views count no collision. Seed 3 had two such trials (4 and 13).
+TEST(SimRandomWorld, TheViewPathNeverRunsIntoAnObstacle) {
+  const BaseModel base;
+  int spun = 0;
+  for (const std::uint64_t seed : {3ull, 11ull}) {
+    for (std::uint32_t k = 0; k < 20; ++k) {
+      const World w = random_world(seed, k, base);
+      core::ManualClock clock;
+      SimWorld world(w, base, clock);
+      while (world.time_s() < w.duration_s) {
+        double l = 0, r = 0;
+        path_command(w.path, world.time_s(), l, r);
+        world.command_tracks(l, r);
+        world.step(kSecond / 30);
+      }
+      EXPECT_EQ(world.collision_count(), 0u) << "seed " << seed << " trial " << k;
+      for (const PathSegment& s : w.path) spun += s.left_mm_s == -s.right_mm_s ? 1 : 0;
+    }
+  }
+  EXPECT_GT(spun, 0);
+}
+
 }  // namespace
 }  // namespace ge::hal::sim
