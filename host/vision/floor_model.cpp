@@ -248,8 +248,28 @@ GE_VECTOR_CLONES void build_code_scores(const std::uint8_t* __restrict chroma_sc
 
 }  // namespace
 
+void update_seed_memory(SeedMemory& memory, const FloorHistogram& current, int shift) noexcept {
+  std::array<std::uint32_t, kChromaBins> chroma;
+  std::array<std::uint32_t, kLumaBins> luma;
+  normalise_q16(current.chroma, current.total, chroma);
+  normalise_q16(current.luma, current.total, luma);
+  if (!memory.valid) {
+    memory.chroma = chroma;
+    memory.luma = luma;
+    memory.valid = true;
+    return;
+  }
+  // M + (F - M) / 2^shift in integers, rounded: ((2^shift - 1) M + F + 2^(shift-1)) >> shift.
+  const std::uint32_t keep = (1U << shift) - 1;
+  const std::uint32_t half = shift > 0 ? 1U << (shift - 1) : 0;
+  for (std::size_t i = 0; i < chroma.size(); ++i)
+    memory.chroma[i] = (keep * memory.chroma[i] + chroma[i] + half) >> shift;
+  for (std::size_t i = 0; i < luma.size(); ++i)
+    memory.luma[i] = (keep * memory.luma[i] + luma[i] + half) >> shift;
+}
+
 bool FloorModel::update(const FloorHistogram& current, const FloorHistogram* previous,
-                        const FloorModelParams& params) noexcept {
+                        const FloorModelParams& params, const SeedMemory* memory) noexcept {
   const bool have_current = current.total >= params.min_seed_weight;
   const bool have_previous = previous != nullptr && previous->total >= params.min_seed_weight;
   if (!have_current && !have_previous) {
@@ -273,6 +293,13 @@ bool FloorModel::update(const FloorHistogram& current, const FloorHistogram* pre
     for (std::size_t i = 0; i < luma_q16_.size(); ++i) {
       luma_q16_[i] = (a * luma_q16_[i] + b * luma_p[i] + 128) >> 8;
     }
+  }
+  if (have_current && memory != nullptr && memory->valid) {
+    const std::uint32_t g = std::min<std::uint32_t>(params.memory_gain_q8, 256);
+    for (std::size_t i = 0; i < chroma_q16_.size(); ++i)
+      chroma_q16_[i] = std::max(chroma_q16_[i], (g * memory->chroma[i] + 128) >> 8);
+    for (std::size_t i = 0; i < luma_q16_.size(); ++i)
+      luma_q16_[i] = std::max(luma_q16_[i], (g * memory->luma[i] + 128) >> 8);
   }
   valid_ = true;
   rebuild_scores();

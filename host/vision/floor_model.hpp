@@ -143,7 +143,33 @@ struct FloorModelParams {
   // obstacle miss 0.133/0.104, 0.120/0.084, 0.105/0.062, 0.104/0.049; 48 is the first that
   // lowers the miss rate on both seeds against the per-pixel rule at 32 (0.112/0.090).
   std::uint8_t score_threshold = 48;
+  // The seed memory's weight in the model (Q8): F_n = max(F_n, g M) bin by bin (SeedMemory).
+  // On the runs of SegmenterParams::seed_memory_shift (beta 1/8), seeds 3 / 11, against
+  // obstacle miss 0.0638 / 0.0161 without the memory: g = 1 gave mean Tanimoto 0.8977 /
+  // 0.9442, false obstacle 0.0661 / 0.0486, miss 0.0688 / 0.0165; g = 3/4: 0.8983 / 0.9423,
+  // 0.0660 / 0.0494, miss 0.0683 / 0.0196; g = 1/2: 0.8985 / 0.9400, 0.0672 / 0.0521, miss
+  // 0.0647 / 0.0185. All gain on both seeds; 1/2 raises the miss rate least (+0.0009 /
+  // +0.0024, where the others reach +0.0045-0.0049 on seed 3: lighting change and tiles
+  // let obstacles of the floor's hue in), and keeps the default world unchanged.
+  std::uint32_t memory_gain_q8 = 128;
 };
+
+// The slow seed memory: a decaying average of the distributions of the geometric seeds
+// alone (the safe region and the sonar base line, never the final floor), Q16 per bin like
+// FloorModel's. M = (1 - beta) M + beta F_c per frame, beta = 2^-shift. The recall term of
+// HMMR eq. 5 is the previous FINAL floor, and a floor tone the classification once left
+// out never comes back through it (two-tone tiles: the tone the safe region saw little of
+// stays obstacle); the seeds have no such loop, and as the robot drives the safe region
+// sees each tone within a few frames, so M keeps both.
+struct SeedMemory {
+  std::array<std::uint32_t, kChromaBins> chroma{};
+  std::array<std::uint32_t, kLumaBins> luma{};
+  bool valid = false;
+  void clear() noexcept { valid = false; }
+};
+// Folds this frame's seed histogram into the memory (the first frame sets it). Call only
+// with trusted seeds (current.total >= min_seed_weight).
+void update_seed_memory(SeedMemory& memory, const FloorHistogram& current, int shift) noexcept;
 
 struct NegativeRule;
 class FloorModel;
@@ -157,8 +183,10 @@ class FloorModel {
   // frame's seeds and F_p that of the previous frame's final floor (null: none). When the
   // seeds are too few to be trusted the previous floor alone is used (recall); with neither
   // the model becomes invalid. Returns valid().
+  // memory (null or not valid: none): each bin of the blend is raised to at least the
+  // memory's (F_n = max(F_n, M)), see SeedMemory.
   bool update(const FloorHistogram& current, const FloorHistogram* previous,
-              const FloorModelParams& params) noexcept;
+              const FloorModelParams& params, const SeedMemory* memory = nullptr) noexcept;
   void reset() noexcept { valid_ = false; }
   [[nodiscard]] bool valid() const noexcept { return valid_; }
 

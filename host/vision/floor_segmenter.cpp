@@ -94,6 +94,7 @@ FloorSegmenter::FloorSegmenter(int width, int height, const SegmenterParams& par
 
 void FloorSegmenter::reset() noexcept {
   model_.reset();
+  memory_.clear();
   have_previous_ = false;
 }
 
@@ -147,7 +148,12 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   accumulate_floor_histogram(rows_of(codes, model_rows, params_.seed_step),
                              rows_of(model_seeds, model_rows, params_.seed_step), current_,
                              params_.seed_step);
-  if (current_.total < params_.model.min_seed_weight && !in.ground_points.empty()) {
+  // The seed memory takes the geometric seeds only, and only when they are trusted; it
+  // weighs the model only then too (not over the ground-point fallback).
+  const bool geometric = current_.total >= params_.model.min_seed_weight;
+  if (geometric && params_.seed_memory_shift > 0)
+    update_seed_memory(memory_, current_, params_.seed_memory_shift);
+  if (!geometric && !in.ground_points.empty()) {
     seed_points(model_seeds, in.ground_points, params_.point_radius_px);
     model_rows = hull(model_rows, points);
     current_.clear();
@@ -157,7 +163,8 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   }
   model_rows_ = model_rows;
   result.model_valid =
-      model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model);
+      model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model,
+                    geometric && params_.seed_memory_shift > 0 ? &memory_ : nullptr);
   // The second class (negative_model.hpp): what lies above the seed lane's bands (the
   // horizon) is not floor, and a colour it shows far more often than the floor does is
   // vetoed. Not the rangers' obstacle band: sampling above it too gave on `groundeye sim

@@ -6,7 +6,9 @@
 //      previous frame's final floor (HMMR eq. 5, alpha = 0.75), both from the frame's colour
 //      codes (floor_model.hpp: computed once, shared by both histograms and step 3); the
 //      colours above SeedInputs::bands (the horizon) veto the codes they show far more
-//      often than the floor (negative_model.hpp);
+//      often than the floor (negative_model.hpp); each bin raised to the slow memory of the
+//      geometric seeds (SeedMemory), so a floor tone the safe region saw a few frames ago is
+//      not lost to the recall term's loop;
 //   3. classification (III.D, floor_model.hpp states the rule and thresholds), the
 //      threshold applied to the 3 x 3 mean of the per-pixel scores (box_threshold.hpp);
 //   4. clean-up: opening then closing (Yu et al. eqs. 8-9);
@@ -92,6 +94,18 @@ struct SegmenterParams {
   // Sampling step of the negative sample (as recall_step): 4 against 2 on those runs, mean
   // Tanimoto 0.8707 / 0.9334 -> 0.8711 / 0.9334, a quarter of the samples.
   int negative_step = 4;
+  // The slow seed memory (SeedMemory, floor_model.hpp): beta = 2^-seed_memory_shift of the
+  // geometric seeds' distribution per frame (only frames whose safe region / base line give
+  // a trusted histogram; the ground-point fallback never enters it), the model raised to
+  // it bin by bin (FloorModelParams::memory_gain_q8); 0: off. On `groundeye sim --trials 20
+  // --no-navigation --no-distance`, seeds 3 / 11, gain 1/2 (pixel accuracy / obstacle miss /
+  // false obstacle / mean Tanimoto): off 0.9317 / 0.0638 / 0.0706 / 0.8959 and 0.9536 /
+  // 0.0161 / 0.0586 / 0.9334; shift 3: 0.9337 / 0.0647 / 0.0672 / 0.8985 and 0.9575 /
+  // 0.0185 / 0.0521 / 0.9400; shift 2: Tanimoto 0.8974 / 0.9361; shift 4: 0.8974 / 0.9407.
+  // Default world: 0.9723 / 0.0044 / 0.0349 / 0.9644 off, 0.9724 / 0.0044 / 0.0348 / 0.9645
+  // at shift 3. Seed 5 x 100: false obstacle 0.0789 -> 0.0754, Tanimoto 0.9133 -> 0.9160,
+  // obstacle miss 0.0168 -> 0.0188 (trial 41, two-tone tiles: 0.254 -> 0.181 false obstacle).
+  int seed_memory_shift = 3;
 };
 
 // The seed use of a sonar base line: the level line through the lower of its two points.
@@ -156,6 +170,7 @@ class FloorSegmenter {
   std::vector<std::uint16_t> codes_;  // colour_code() of every pixel of the frame
   std::vector<std::uint16_t> box_;    // box_mean_threshold() column sums
   FloorHistogram current_, previous_, negative_;
+  SeedMemory memory_;
   bool have_previous_ = false;
   FloorModel model_;
   RegionFiller filler_;

@@ -1363,11 +1363,35 @@ class ReferenceSegmenter {
     seed_points(seeds_.view(), in.ground_points, p_.point_radius_px);
     if (line && p_.line_model_gain_q8 < 256) seed_below_line(seeds_.view(), base, scale);
     FloorHistogram cur = histogram(y, u, v, model_seeds_, p_.seed_step);
+    const FloorHistogram geometric_hist = cur;
+    const std::uint64_t geometric_total = cur.total;
     if (cur.total < p_.model.min_seed_weight && !in.ground_points.empty()) {
       seed_points(model_seeds_.view(), in.ground_points, p_.point_radius_px);
       cur = histogram(y, u, v, model_seeds_, p_.seed_step);
     }
-    r.model_valid = model_.update(cur, have_prev_ ? &prev_ : nullptr, p_.model);
+    // The seed memory (floor_model.hpp SeedMemory) of the geometric seeds, written out
+    // per bin with session 4's normalisation.
+    const bool geometric = geometric_total >= p_.model.min_seed_weight;
+    if (geometric && p_.seed_memory_shift > 0) {
+      const int sh = p_.seed_memory_shift;
+      std::array<std::uint32_t, kChromaBins> c;
+      std::array<std::uint32_t, kLumaBins> l;
+      session4::normalise_q16(geometric_hist.chroma, geometric_hist.total, c);
+      session4::normalise_q16(geometric_hist.luma, geometric_hist.total, l);
+      for (std::size_t i = 0; i < c.size(); ++i)
+        mem_.chroma[i] =
+            mem_.valid ? static_cast<std::uint32_t>(
+                             (((1u << sh) - 1) * mem_.chroma[i] + c[i] + (1u << (sh - 1))) >> sh)
+                       : c[i];
+      for (std::size_t i = 0; i < l.size(); ++i)
+        mem_.luma[i] = mem_.valid
+                           ? static_cast<std::uint32_t>(
+                                 (((1u << sh) - 1) * mem_.luma[i] + l[i] + (1u << (sh - 1))) >> sh)
+                           : l[i];
+      mem_.valid = true;
+    }
+    r.model_valid = model_.update(cur, have_prev_ ? &prev_ : nullptr, p_.model,
+                                  geometric && p_.seed_memory_shift > 0 ? &mem_ : nullptr);
     for (int yy = 0; yy < h_; ++yy)
       for (int x = 0; x < w_; ++x) {
         int sc = 0;
@@ -1439,6 +1463,7 @@ class ReferenceSegmenter {
   Plane seeds_, model_seeds_, raw_, scratch_;
   FloorHistogram prev_;
   bool have_prev_ = false;
+  SeedMemory mem_;
   FloorModel model_;
   RegionFiller filler_;
   session4::DecalFiller decals_;  // the decal fill of session 4 (before its row tests)
@@ -1718,6 +1743,129 @@ TEST(FloorSegmenter, ExtraBandsClearAboveTheirLinesLikeTheObstacleBand) {
   }
   EXPECT_EQ(mask.at(150, 40), 255);  // below the band the wall still reads as floor
   EXPECT_EQ(mask.at(20, 100), 255);
+}
+
+// ---- the slow seed memory (floor_model.hpp SeedMemory) --------------------------------
+
+TEST(SeedMemory, IsTheDecayingMeanOfTheSeedDistributionsWithinFiveQ16Steps) {
+  // M = (1 - beta) M + beta F per frame, beta = 1/8, against the same in double. Each step
+  // adds F's flooring (normalise_q16, < 1) times beta and the blend's rounding (<= 1/2), and
+  // the older error decays by 7/8 a frame: |error| < (1/8 + 1/2) * 8 = 5 Q16 steps.
+  SeedMemory mem;
+  std::vector<double> ref_c(kChromaBins), ref_l(kLumaBins);
+  for (unsigned frame = 0; frame < 40; ++frame) {
+    const FloorHistogram h = random_histogram(100 + frame);
+    update_seed_memory(mem, h, 3);
+    for (std::size_t i = 0; i < ref_c.size(); ++i) {
+      const double f = 65536.0 * h.chroma[i] / static_cast<double>(h.total);
+      ref_c[i] = frame == 0 ? f : ref_c[i] + (f - ref_c[i]) / 8;
+    }
+    for (std::size_t i = 0; i < ref_l.size(); ++i) {
+      const double f = 65536.0 * h.luma[i] / static_cast<double>(h.total);
+      ref_l[i] = frame == 0 ? f : ref_l[i] + (f - ref_l[i]) / 8;
+    }
+    ASSERT_TRUE(mem.valid);
+    for (std::size_t i = 0; i < ref_c.size(); ++i)
+      ASSERT_NEAR(mem.chroma[i], ref_c[i], 5.0) << "frame " << frame << " chroma bin " << i;
+    for (std::size_t i = 0; i < ref_l.size(); ++i)
+      ASSERT_NEAR(mem.luma[i], ref_l[i], 5.0) << "frame " << frame << " luma bin " << i;
+  }
+  mem.clear();
+  EXPECT_FALSE(mem.valid);
+}
+
+TEST(SeedMemory, RaisesEachBinOfTheBlendToItsWeightedMemory) {
+  // F_n = max(alpha F_c + (1 - alpha) F_p, g M) bin by bin; the memory never stands in for
+  // untrusted seeds (recall alone then).
+  const FloorHistogram cur = random_histogram(7), prev = random_histogram(8);
+  SeedMemory mem;
+  update_seed_memory(mem, random_histogram(9), 3);
+  FloorModelParams p;
+  FloorModel plain, with;
+  ASSERT_TRUE(plain.update(cur, &prev, p));
+  ASSERT_TRUE(with.update(cur, &prev, p, &mem));
+  int raised = 0;
+  for (std::size_t i = 0; i < kChromaBins; ++i) {
+    const std::uint32_t gm = (p.memory_gain_q8 * mem.chroma[i] + 128) >> 8;
+    ASSERT_EQ(with.chroma_q16()[i], std::max(plain.chroma_q16()[i], gm)) << i;
+    raised += gm > plain.chroma_q16()[i] ? 1 : 0;
+  }
+  for (std::size_t i = 0; i < kLumaBins; ++i) {
+    const std::uint32_t gm = (p.memory_gain_q8 * mem.luma[i] + 128) >> 8;
+    ASSERT_EQ(with.luma_q16()[i], std::max(plain.luma_q16()[i], gm)) << i;
+  }
+  EXPECT_GT(raised, 0) << "the test histograms must differ somewhere";
+  FloorHistogram few;
+  few.total = 1;
+  ASSERT_TRUE(plain.update(few, &prev, p));
+  ASSERT_TRUE(with.update(few, &prev, p, &mem));
+  EXPECT_EQ(with.luma_q16(), plain.luma_q16());
+  EXPECT_EQ(with.chroma_q16(), plain.chroma_q16());
+}
+
+// A floor of square tiles of one hue in two tones (the second darker, as the simulator's
+// tiles floor: the first scaled by 0.55-0.85), whole image; with full_a_bottom the rows of
+// the safe region are tone A only (the robot drove onto a run of A tiles).
+Scene two_tone_floor(int w, int h, int shift, bool full_a_bottom) {
+  Scene s(w, h);
+  std::mt19937 rng(static_cast<unsigned>(shift) + 1);
+  std::uniform_int_distribution<int> n(-3, 3);
+  const int bottom = h - safe_region_rows(h, SafeRegion{});
+  for (int yy = 0; yy < h; ++yy)
+    for (int x = 0; x < w; ++x) {
+      const bool b =
+          !(full_a_bottom && yy >= bottom - 2) && (((x + shift) / 16 + yy / 16) % 2 == 1);
+      s.y.at(x, yy) = static_cast<std::uint8_t>((b ? 96 : 160) + n(rng));
+      s.u.at(x, yy) = static_cast<std::uint8_t>(104 + n(rng) / 3);
+      s.v.at(x, yy) = static_cast<std::uint8_t>(150 + n(rng) / 3);
+      s.truth.at(x, yy) = b ? 255 : 0;  // here: the B tiles
+    }
+  return s;
+}
+
+// Share of the B tiles above the safe region marked floor.
+double b_tiles_floor(const Scene& s, const Plane& mask) {
+  const int bottom = s.h - safe_region_rows(s.h, SafeRegion{}) - 2;
+  std::size_t n = 0, f = 0;
+  for (int yy = 0; yy < bottom; ++yy)
+    for (int x = 0; x < s.w; ++x)
+      if (s.truth.at(x, yy)) {
+        ++n;
+        f += mask.at(x, yy) ? 1 : 0;
+      }
+  return n == 0 ? 0.0 : static_cast<double>(f) / static_cast<double>(n);
+}
+
+TEST(FloorSegmenter, ASecondFloorToneTheSafeRegionSawAFewFramesAgoStaysFloor) {
+  // Four frames with both tones in the safe region, then two with tone A alone in it.
+  // The recall term alone (eq. 5's F_p, the previous final floor) drops tone B at once and
+  // never gets it back (what is left, ~22%, is the box mean's rim next to the A tiles); the
+  // seed memory keeps it (at beta 1/8 and gain 1/2, for two frames here: tone B's memory
+  // halves in five). After reset() the memory is gone too.
+  constexpr int kW = 160, kH = 120;
+  Plane mask(kW, kH), conf(kW, kH);
+  for (const int shift : {3, 0}) {
+    SegmenterParams p;
+    p.seed_memory_shift = shift;
+    FloorSegmenter seg(kW, kH, p);
+    for (int frame = 0; frame < 6; ++frame) {
+      const Scene s = two_tone_floor(kW, kH, frame * 4, frame >= 4);
+      const SegmentResult r = seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{},
+                                          mask.view(), conf.view());
+      ASSERT_TRUE(r.model_valid);
+      const double share = b_tiles_floor(s, mask);
+      if (frame < 4 || shift > 0) {
+        EXPECT_GE(share, 0.9) << "memory shift " << shift << " frame " << frame;
+      } else {
+        EXPECT_LE(share, 0.4) << "without the memory tone B should be lost, frame " << frame;
+      }
+    }
+    if (shift == 0) continue;
+    seg.reset();
+    const Scene s = two_tone_floor(kW, kH, 0, true);
+    seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+    EXPECT_LE(b_tiles_floor(s, mask), 0.4) << "reset() forgets the memory";
+  }
 }
 
 }  // namespace
