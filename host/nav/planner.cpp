@@ -421,6 +421,15 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
                                      config_.sweep_extra_s};
       return sweep_.first_contact_s(m) == FootprintSweep::kNever;
     };
+    // Back out the way it came (the map remembers what the camera saw on the way in; the
+    // sweep checks the rear against it) for reverse_time_s, when the rear is clear.
+    const auto back_out = [&] {
+      if (!clear(-config_.reverse_speed_mm_s, 0)) return false;
+      v = -config_.reverse_speed_mm_s;
+      omega = 0;
+      start_backing_out(in.now_ns);
+      return true;
+    };
     // A turn on the spot at the rate heading control would use once stopped.
     const double spin = std::copysign(std::max(std::fabs(omega), 0.5 * config_.max_yaw_rate_rad_s),
                                       e == 0 ? 1.0 : e);
@@ -437,11 +446,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       ++sweep_overrides_;
       if (clear(0, sweep_spin_ * std::fabs(spin))) {
         omega = sweep_spin_ * std::fabs(spin);
-      } else if (clear(-config_.reverse_speed_mm_s, 0)) {
-        v = -config_.reverse_speed_mm_s;
-        omega = 0;
-        start_backing_out(in.now_ns);
-      } else {
+      } else if (!back_out()) {
         return stop(StopReason::kNoSafeMove);
       }
     } else if (!clear(v, omega)) {
@@ -456,13 +461,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
         v = 0;
         omega = -spin;
         sweep_spin_ = static_cast<std::int8_t>(omega > 0 ? 1 : -1);
-      } else if (clear(-config_.reverse_speed_mm_s, 0)) {
-        // Back out the way it came (the map remembers what the camera saw on the way in;
-        // the sweep checks the rear against it) until the turn is clear.
-        v = -config_.reverse_speed_mm_s;
-        omega = 0;
-        start_backing_out(in.now_ns);
-      } else {
+      } else if (!back_out()) {
         return stop(StopReason::kNoSafeMove);
       }
     }
