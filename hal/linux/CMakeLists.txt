@@ -45,4 +45,7 @@ if(GE_JPEG_INCLUDE_DIR AND GE_JPEG_LIBRARY)
   add_library(ge_hal_jpeg STATIC libjpeg_mjpeg_decoder.cpp)
   target_include_directories(ge_hal_jpeg SYSTEM PUBLIC ${GE_JPEG_INCLUDE_DIR})
   target_link_libraries(ge_hal_jpeg PUBLIC ge_hal_linux ${GE_JPEG_LIBRARY} PRIVATE ge_warnings)
+  # One file: nothing to batch, and inside a unity file GCC flags State's anonymous-namespace
+  # Arena members (-Wsubobject-linkage).
+  set_target_properties(ge_hal_jpeg PROPERTIES UNITY_BUILD OFF)
 endif()

@@ -1,8 +1,8 @@
 #include "hal/linux/hcsr04_array.hpp"
 
-#include <time.h>
-
 #include <algorithm>
+
+#include "host/core/clock.hpp"
 
 namespace ge::hal::linux_hal {
 
@@ -11,11 +11,6 @@ using core::ErrorCode;
 using core::make_error;
 constexpr core::Nanos kTriggerPulseNs = 10 * core::kNanosPerMicro;
 
-core::Nanos mono_ns() noexcept {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<core::Nanos>(ts.tv_sec) * core::kNanosPerSecond + ts.tv_nsec;
-}
 }  // namespace
 
 Hcsr04Array::Hcsr04Array(std::span<const Hcsr04Sensor> sensors, const core::Clock& clock,
@@ -54,8 +49,8 @@ core::Status Hcsr04Array::measure_next() noexcept {
   if (!level.ok()) return level.error();
   if (const core::Status st = s.trigger->set_value(true); !st.ok()) return st;
   // The datasheet's 10 us pulse: a busy wait, far shorter than a scheduler tick.
-  const core::Nanos pulse_end = mono_ns() + kTriggerPulseNs;
-  while (mono_ns() < pulse_end) {
+  const core::Nanos pulse_end = core::monotonic_now_ns() + kTriggerPulseNs;
+  while (core::monotonic_now_ns() < pulse_end) {
   }
   if (const core::Status st = s.trigger->set_value(false); !st.ok()) return st;
   last_ping_ns_ = clock_.now_ns();

@@ -8,6 +8,8 @@
 
 #include <cerrno>
 
+#include "host/core/clock.hpp"
+
 namespace ge::hal::linux_hal {
 
 namespace {
@@ -32,12 +34,6 @@ bool baud_constant(std::uint32_t baud, speed_t& out) noexcept {
     case 4000000: out = B4000000; return true;
     default: return false;
   }
-}
-
-core::Nanos mono_ns() noexcept {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<core::Nanos>(ts.tv_sec) * core::kNanosPerSecond + ts.tv_nsec;
 }
 
 int poll_one(int fd, short events, core::Nanos timeout_ns, short& revents) noexcept {
@@ -107,7 +103,7 @@ core::Error TermiosSerialPort::lost(int err) noexcept {
 
 core::Status TermiosSerialPort::write(std::span<const std::uint8_t> data) noexcept {
   if (const core::Status s = ensure_open(); !s.ok()) return s;
-  const core::Nanos deadline = mono_ns() + config_.write_timeout_ns;
+  const core::Nanos deadline = core::monotonic_now_ns() + config_.write_timeout_ns;
   std::size_t done = 0;
   while (done < data.size()) {
     const ssize_t n = ::write(fd_.get(), data.data() + done, data.size() - done);
@@ -119,7 +115,7 @@ core::Status TermiosSerialPort::write(std::span<const std::uint8_t> data) noexce
     const int err = errno;
     if (n < 0 && err == EINTR) continue;
     if (n < 0 && err != EAGAIN) return lost(err);
-    const core::Nanos left = deadline - mono_ns();
+    const core::Nanos left = deadline - core::monotonic_now_ns();
     if (left <= 0) return make_error(ErrorCode::kTimeout, "serial write did not drain in time");
     short revents = 0;
     if (poll_one(fd_.get(), POLLOUT, left, revents) > 0 && (revents & (POLLHUP | POLLERR)) != 0) {
@@ -134,7 +130,7 @@ core::Result<std::size_t> TermiosSerialPort::read(std::span<std::uint8_t> buf,
   if (buf.empty())
     return make_error(ErrorCode::kInvalidArgument, "serial read into an empty buffer");
   if (const core::Status s = ensure_open(); !s.ok()) return s.error();
-  const core::Nanos deadline = mono_ns() + (timeout_ns > 0 ? timeout_ns : 0);
+  const core::Nanos deadline = core::monotonic_now_ns() + (timeout_ns > 0 ? timeout_ns : 0);
   for (;;) {
     const ssize_t n = ::read(fd_.get(), buf.data(), buf.size());
     if (n > 0) {
@@ -146,7 +142,7 @@ core::Result<std::size_t> TermiosSerialPort::read(std::span<std::uint8_t> buf,
     // EIO: the device (or pty master) is gone. With VMIN = 0 an empty live tty reads 0;
     // a hung-up line shows POLLHUP below.
     if (n < 0 && err != EAGAIN) return lost(err);
-    const core::Nanos left = deadline - mono_ns();
+    const core::Nanos left = deadline - core::monotonic_now_ns();
     short revents = 0;
     const int r = poll_one(fd_.get(), POLLIN, left > 0 ? left : 0, revents);
     // Reached only with nothing left to read, so a hang-up (with or without POLLIN, which a

@@ -16,6 +16,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "host/core/clock.hpp"
+
 namespace ge::hal::linux_hal {
 
 namespace {
@@ -29,12 +31,6 @@ int xioctl(int fd, unsigned long request, void* arg) noexcept {
     r = ::ioctl(fd, request, arg);
   } while (r < 0 && errno == EINTR);
   return r;
-}
-
-core::Nanos mono_ns() noexcept {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<core::Nanos>(ts.tv_sec) * core::kNanosPerSecond + ts.tv_nsec;
 }
 
 // The errors a USB camera gives once it is unplugged (uvcvideo: ENODEV; some drivers EIO).
@@ -566,7 +562,7 @@ core::Result<FrameInfo> V4l2Camera::capture(std::span<std::uint8_t> dst,
     return make_error(ErrorCode::kInvalidArgument,
                       "capture buffer smaller than format().frame_bytes()");
   }
-  const core::Nanos deadline = mono_ns() + std::max<core::Nanos>(timeout_ns, 0);
+  const core::Nanos deadline = core::monotonic_now_ns() + std::max<core::Nanos>(timeout_ns, 0);
   v4l2_buffer buf{};
   for (;;) {
     buf = {};
@@ -576,7 +572,7 @@ core::Result<FrameInfo> V4l2Camera::capture(std::span<std::uint8_t> dst,
     const int err = errno;
     if (is_disconnect(err)) return lost(err);
     if (err != EAGAIN) return fail(ErrorCode::kIo, "VIDIOC_DQBUF", err);
-    const core::Nanos left = deadline - mono_ns();
+    const core::Nanos left = deadline - core::monotonic_now_ns();
     if (left <= 0) return make_error(ErrorCode::kWouldBlock, "no camera frame in time");
     pollfd p{fd_.get(), POLLIN, 0};
     const timespec ts{static_cast<time_t>(left / core::kNanosPerSecond),
@@ -632,7 +628,7 @@ core::Result<FrameInfo> V4l2Camera::capture(std::span<std::uint8_t> dst,
                     static_cast<core::Nanos>(buf.timestamp.tv_usec) * core::kNanosPerMicro;
   } else {
     ++counters_.unstamped_frames;
-    info.stamp_ns = mono_ns();
+    info.stamp_ns = core::monotonic_now_ns();
   }
   if (have_sequence_ && buf.sequence != last_sequence_ + 1) {
     counters_.sequence_gaps += buf.sequence - last_sequence_ - 1;

@@ -11,8 +11,6 @@ namespace ge::hal::sim {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979 / 180.0;
-
 std::uint8_t channel(double v) {
   return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
 }

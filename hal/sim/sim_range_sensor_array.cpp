@@ -4,10 +4,6 @@
 
 namespace ge::hal::sim {
 
-namespace {
-constexpr double kDeg = 3.14159265358979 / 180.0;
-}
-
 SimRangeSensorArray::SimRangeSensorArray(const SimWorld& world, std::vector<RangerModel> sensors)
     : world_(world),
       sensors_(std::move(sensors)),

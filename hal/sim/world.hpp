@@ -15,6 +15,9 @@
 
 namespace ge::hal::sim {
 
+// World files give angles in degrees; the simulator works in radians.
+inline constexpr double kDeg = 3.14159265358979 / 180.0;
+
 struct Rgb {
   std::uint8_t r = 128;
   std::uint8_t g = 128;

@@ -23,13 +23,17 @@ class Clock {
   [[nodiscard]] virtual Nanos now_ns() const noexcept = 0;
 };
 
+// CLOCK_MONOTONIC now. For drivers' own deadlines (a poll() timeout, a trigger pulse), which
+// are the kernel's time rather than the pipeline's injected one.
+[[nodiscard]] inline Nanos monotonic_now_ns() noexcept {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<Nanos>(ts.tv_sec) * kNanosPerSecond + ts.tv_nsec;
+}
+
 class MonotonicClock final : public Clock {
  public:
-  [[nodiscard]] Nanos now_ns() const noexcept override {
-    timespec ts{};
-    ::clock_gettime(CLOCK_MONOTONIC, &ts);
-    return static_cast<Nanos>(ts.tv_sec) * kNanosPerSecond + ts.tv_nsec;
-  }
+  [[nodiscard]] Nanos now_ns() const noexcept override { return monotonic_now_ns(); }
 };
 
 // A clock that moves only when told to. Safe to read from any thread while one thread

@@ -15,12 +15,12 @@ namespace {
 //   3. convert: BT.601 in Q12 (16-bit by 16-bit products into 32 bits), saturated to bytes.
 // All three are plain loops the compiler vectorises (no intrinsics: the same source is fast
 // on x86 SSE/AVX and ARM NEON). Working in chunks keeps the buffers in L1.
-constexpr int kChunk = 256;  // output pixels per chunk
+constexpr int kOutChunk = 256;  // output pixels per chunk
 
 struct RowQ4 {
-  std::int16_t y[kChunk];
-  std::int16_t u[kChunk];
-  std::int16_t v[kChunk];
+  std::int16_t y[kOutChunk];
+  std::int16_t u[kOutChunk];
+  std::int16_t v[kOutChunk];
 };
 
 GE_INLINE std::uint8_t sat_q16(std::int32_t v) noexcept {
@@ -54,7 +54,7 @@ GE_INLINE void gather_chunk(const YuyvView& src, int oy, int x0, int n, RowQ4& q
   // Shifts that bring the block sums to Q4: F*F luma samples, F*(F/2) chroma samples.
   constexpr int kYShift = F == 2 ? 2 : 0;  // 4 samples -> *4 ; 16 samples -> *1
   constexpr int kCShift = F == 2 ? 3 : 1;  // 2 samples -> *8 ; 8 samples  -> *2
-  constexpr int kBytes = kChunk * F * 2;
+  constexpr int kBytes = kOutChunk * F * 2;
   std::uint16_t acc[kBytes];
   const int bytes = n * F * 2;
   const std::ptrdiff_t offset = static_cast<std::ptrdiff_t>(x0) * F * 2;
@@ -98,8 +98,8 @@ GE_INLINE void convert(const YuyvView& src, const ColourPlanes& out) noexcept {
   const int out_w = src.width / F;
   const int out_h = src.height / F;
   for (int oy = 0; oy < out_h; ++oy) {
-    for (int x0 = 0; x0 < out_w; x0 += kChunk) {
-      const int n = std::min(kChunk, out_w - x0);
+    for (int x0 = 0; x0 < out_w; x0 += kOutChunk) {
+      const int n = std::min(kOutChunk, out_w - x0);
       if constexpr (F == 1) {
         gather_chunk_1(src, oy, x0, n, q);
       } else {

@@ -20,7 +20,7 @@ using core::ErrorCode;
 // on a kernel worker, which a loaded machine (sanitizer and qemu-user tiers in parallel on
 // two cores) can hold back for far more than the microseconds it takes when idle; the read
 // returns as soon as they arrive, so only a real loss costs the whole wait.
-constexpr core::Nanos kWait = 10 * core::kNanosPerSecond;
+constexpr core::Nanos kReadWait = 10 * core::kNanosPerSecond;
 
 class SerialOverPty : public ::testing::Test {
  protected:
@@ -47,16 +47,16 @@ TEST_F(SerialOverPty, BytesPassUnchangedBothWaysInRawMode) {
   std::vector<std::uint8_t> got;
   std::array<std::uint8_t, 64> buf{};
   while (got.size() < in.size()) {
-    core::Result<std::size_t> r = port_.read(buf, kWait);
+    core::Result<std::size_t> r = port_.read(buf, kReadWait);
     ASSERT_TRUE(r.ok()) << r.error().message;
     got.insert(got.end(), buf.begin(), buf.begin() + static_cast<long>(*r));
   }
   EXPECT_EQ(got, in);
   ASSERT_TRUE(port_.write(in).ok());
-  // The bytes may cross in more than one piece: read until all have come or kWait passes.
+  // The bytes may cross in more than one piece: read until all have come or kReadWait passes.
   std::vector<std::uint8_t> back;
   const core::MonotonicClock wall;
-  const core::Nanos deadline = wall.now_ns() + kWait;
+  const core::Nanos deadline = wall.now_ns() + kReadWait;
   while (back.size() < in.size() && wall.now_ns() < deadline) {
     pollfd p{dev_.master(), POLLIN, 0};
     if (::poll(&p, 1, 100) <= 0) continue;
@@ -76,7 +76,7 @@ TEST_F(SerialOverPty, ReadTimesOutWithWouldBlock) {
 TEST_F(SerialOverPty, AnUnpluggedDeviceIsDisconnectedAndReopenedAfterTheBackOff) {
   dev_.unplug();
   std::array<std::uint8_t, 8> buf{};
-  EXPECT_EQ(port_.read(buf, kWait).error().code, ErrorCode::kDisconnected);
+  EXPECT_EQ(port_.read(buf, kReadWait).error().code, ErrorCode::kDisconnected);
   EXPECT_EQ(port_.counters().disconnects, 1u);
   dev_.plug();
   EXPECT_EQ(port_.read(buf, 0).error().code, ErrorCode::kDisconnected);  // still backing off
@@ -85,7 +85,7 @@ TEST_F(SerialOverPty, AnUnpluggedDeviceIsDisconnectedAndReopenedAfterTheBackOff)
   EXPECT_EQ(port_.counters().reconnects, 1u);
   const std::array<std::uint8_t, 1> one{0x42};
   ASSERT_TRUE(dev_.write(one));
-  core::Result<std::size_t> r = port_.read(buf, kWait);
+  core::Result<std::size_t> r = port_.read(buf, kReadWait);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(buf[0], 0x42);
 }
@@ -122,9 +122,9 @@ TEST_F(SerialOverPty, WitmotionImuReadsFragmentedPacketsIntoOneSample) {
   EXPECT_EQ(imu.read().error().code, ErrorCode::kWouldBlock);  // accel only so far
   ASSERT_TRUE(dev_.write(std::span(bytes).subspan(17)));
   core::Result<ImuSample> s = ge::core::make_error(ErrorCode::kWouldBlock, "");
-  // Retry until a wall-clock deadline: the pty hands bytes over on a kernel worker (kWait).
+  // Retry until a wall-clock deadline: the pty hands bytes over on a kernel worker (kReadWait).
   const core::MonotonicClock wall;
-  const core::Nanos deadline = wall.now_ns() + kWait;
+  const core::Nanos deadline = wall.now_ns() + kReadWait;
   while (!s.ok() && wall.now_ns() < deadline) {
     usleep(1000);
     s = imu.read();

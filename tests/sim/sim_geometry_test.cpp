@@ -10,12 +10,11 @@
 #include "hal/sim/camera_model.hpp"
 #include "hal/sim/renderer.hpp"
 #include "hal/sim/scene.hpp"
+#include "hal/sim/world.hpp"
 #include "tests/sim/sim_test_support.hpp"
 
 namespace ge::hal::sim {
 namespace {
-
-constexpr double kDeg = 3.14159265358979 / 180.0;
 
 struct Frame {
   std::vector<std::uint8_t> yuyv, labels;

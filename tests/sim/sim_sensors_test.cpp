@@ -13,8 +13,6 @@
 namespace ge::hal::sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979 / 180.0;
-
 RangerModel front_sonar() {
   RangerModel r;
   r.x_mm = 180;
