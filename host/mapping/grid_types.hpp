@@ -8,6 +8,9 @@
 
 namespace ge::mapping {
 
+// Poses and points farther out than this (or not finite) are refused as corrupt.
+inline constexpr double kMaxCoordinateMm = 1e9;
+
 // The robot in the world (odometry).
 struct Pose2D {
   double x_mm = 0, y_mm = 0, yaw_rad = 0;

@@ -11,7 +11,6 @@ namespace {
 
 // Beyond this (1000 km) a pose is not odometry but garbage: ignored, so the float-to-int
 // conversions below stay defined.
-constexpr double kMaxCoordinateMm = 1e9;
 
 bool usable(const Pose2D& p) noexcept {
   return std::isfinite(p.x_mm) && std::isfinite(p.y_mm) && std::isfinite(p.yaw_rad) &&

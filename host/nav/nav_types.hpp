@@ -2,10 +2,19 @@
 // Value types shared by the planner kernels: the robot pose, the local map view (the ROS
 // OccupancyGrid convention, as host/mapping exports it) and where the rangers sit.
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <span>
 
 namespace ge::nav {
+
+inline constexpr double kPi = std::numbers::pi;
+
+// The same angle in [-pi, pi].
+[[nodiscard]] inline double wrap_angle(double a) noexcept {
+  return std::remainder(a, 2 * kPi);
+}
 
 // World frame, millimetres; yaw counter-clockwise from +x, radians.
 struct Pose {

@@ -13,12 +13,6 @@ namespace ge::nav {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-double wrap(double a) noexcept {
-  return std::remainder(a, 2 * kPi);
-}
-
 void require(bool ok, const char* field, double value, const char* what) {
   if (!ok) {
     throw std::invalid_argument(std::string("nav planner config: ") + field + " = " +
@@ -374,8 +368,8 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
 
   // 4. Look-ahead; 5. reactive layer.
   const Pose target = lookahead_point(in.pose);
-  const double bearing =
-      wrap(std::atan2(target.y_mm - in.pose.y_mm, target.x_mm - in.pose.x_mm) - in.pose.yaw_rad);
+  const double bearing = wrap_angle(
+      std::atan2(target.y_mm - in.pose.y_mm, target.x_mm - in.pose.x_mm) - in.pose.yaw_rad);
   histogram_.build(in.map, in.pose, in.ranges, in.rangers, in.now_ns);
   ReactiveResult fused = histogram_.fuse(bearing);
   // The corridor straight ahead is shut (the governor would give zero) while the chosen
@@ -481,7 +475,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   PlannerOutput out;
   out.command = cmd;
   out.stop = StopReason::kNone;
-  out.heading_rad = wrap(in.pose.yaw_rad + e);
+  out.heading_rad = wrap_angle(in.pose.yaw_rad + e);
   out.speed_mm_s = v;
   out.free_ahead_mm = fused.free_ahead_mm;
   out.goal = goal_;

@@ -9,13 +9,7 @@
 
 namespace ge::nav {
 
-namespace {
-constexpr double kPi = std::numbers::pi;
-
-double wrap(double a) noexcept {
-  return std::remainder(a, 2 * kPi);
-}
-}  // namespace
+namespace {}  // namespace
 
 PolarHistogram::PolarHistogram(const ReactiveConfig& config) : config_(config) {
   if (config.sectors < 8 || config.sectors > 720) {
@@ -33,7 +27,7 @@ PolarHistogram::PolarHistogram(const ReactiveConfig& config) : config_(config) {
 }
 
 std::size_t PolarHistogram::sector_of(double bearing_rad) const noexcept {
-  const double u = (wrap(bearing_rad) + kPi) / sector_rad_;
+  const double u = (wrap_angle(bearing_rad) + kPi) / sector_rad_;
   const auto s = static_cast<std::int64_t>(std::floor(u));
   const auto n = static_cast<std::int64_t>(config_.sectors);
   return static_cast<std::size_t>(((s % n) + n) % n);
@@ -140,7 +134,7 @@ ReactiveResult PolarHistogram::fuse(double goal_bearing_rad,
   std::size_t chosen = g;
   if (!blocked(g)) {
     r.goal_direction_free = true;
-    r.heading_rad = wrap(goal_bearing_rad);
+    r.heading_rad = wrap_angle(goal_bearing_rad);
   } else {
     // Avoidance: the free sector nearest to the goal bearing (ties: nearer straight ahead).
     double best = std::numeric_limits<double>::infinity();
@@ -148,7 +142,7 @@ ReactiveResult PolarHistogram::fuse(double goal_bearing_rad,
     for (std::size_t s = 0; s < config_.sectors; ++s) {
       if (blocked(s)) continue;
       const double a = sector_centre_rad(s);
-      const double cost = std::fabs(wrap(a - goal_bearing_rad)) + 1e-3 * std::fabs(a);
+      const double cost = std::fabs(wrap_angle(a - goal_bearing_rad)) + 1e-3 * std::fabs(a);
       if (cost < best) {
         best = cost;
         chosen = s;
@@ -157,7 +151,7 @@ ReactiveResult PolarHistogram::fuse(double goal_bearing_rad,
     }
     if (!any) {
       r.all_blocked = true;
-      r.heading_rad = wrap(goal_bearing_rad);
+      r.heading_rad = wrap_angle(goal_bearing_rad);
       r.speed_factor = 0;
       return r;
     }

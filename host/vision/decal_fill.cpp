@@ -10,10 +10,6 @@ namespace ge::vision {
 
 namespace {
 
-GE_INLINE std::uint8_t abs_diff(std::uint8_t a, std::uint8_t b) noexcept {
-  return static_cast<std::uint8_t>(a > b ? a - b : b - a);
-}
-
 // 255 where the pixel is a member candidate (DecalFiller::fill()), else 0: branch-free
 // (bitwise &, not &&) so that the loop vectorises.
 GE_VECTOR_CLONES void match_row(const std::uint8_t* __restrict yr,

@@ -16,7 +16,7 @@ namespace {
 constexpr int kCopies = 4;
 
 // Samples per block when looking for the non-zero weights.
-constexpr int kBlock = 64;
+constexpr int kWeightBlock = 64;
 
 constexpr std::size_t kChromaMask = (std::size_t{1} << kCodeChromaBits) - 1;
 
@@ -72,7 +72,7 @@ GE_INLINE void accumulate_impl(int width, int height, const ConstPlaneView& seed
   std::memset(chroma, 0, sizeof chroma);
   std::memset(luma, 0, sizeof luma);
   const std::size_t st = static_cast<std::size_t>(std::max(step, 1));
-  std::uint16_t idx[kBlock];
+  std::uint16_t idx[kWeightBlock];
   // Samples go to the copies in turn, four at a time with the copy fixed per slot (its
   // address a constant offset, no rotating index), the remainder to copy 0.
   static_assert(kCopies == 4);
@@ -88,8 +88,8 @@ GE_INLINE void accumulate_impl(int width, int height, const ConstPlaneView& seed
     std::uint8_t row_any = 0;
     for (std::size_t x = 0; x < w; ++x) row_any |= wr[x];
     if (row_any == 0) continue;
-    for (std::size_t x0 = 0; x0 < w; x0 += kBlock * st) {
-      const std::size_t x_end = std::min(w, x0 + kBlock * st);
+    for (std::size_t x0 = 0; x0 < w; x0 += kWeightBlock * st) {
+      const std::size_t x_end = std::min(w, x0 + kWeightBlock * st);
       std::uint8_t any = 0;
       std::uint8_t all = 255;
       for (std::size_t x = x0; x < x_end; ++x) {

@@ -70,10 +70,6 @@ int scan_left(const std::uint8_t* row, int x) noexcept {
   return x;
 }
 
-GE_INLINE std::uint8_t abs_diff(std::uint8_t a, std::uint8_t b) noexcept {
-  return static_cast<std::uint8_t>(a > b ? a - b : b - a);
-}
-
 // 255 where the pixel is not visited and its Y, U and V are each within the tolerance of
 // the seed's, else 0: one row at a time, in a loop the compiler vectorises.
 GE_VECTOR_CLONES void match_row(const std::uint8_t* __restrict yr,

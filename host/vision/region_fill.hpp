@@ -16,6 +16,7 @@
 
 #include "host/vision/floor_seeds.hpp"
 #include "host/vision/image.hpp"
+#include "host/vision/simd_dispatch.hpp"
 
 namespace ge::vision {
 
@@ -23,6 +24,11 @@ struct ColourTolerance {
   std::uint8_t luma = 24;
   std::uint8_t chroma = 10;
 };
+
+// |a - b| of two channel values (the fills' colour test).
+GE_INLINE std::uint8_t abs_diff(std::uint8_t a, std::uint8_t b) noexcept {
+  return static_cast<std::uint8_t>(a > b ? a - b : b - a);
+}
 
 class RegionFiller {
  public:

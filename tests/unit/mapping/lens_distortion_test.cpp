@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "hal/sim/camera_model.hpp"
 #include "host/mapping/floor_backprojection.hpp"
@@ -16,7 +17,6 @@ namespace ge::mapping {
 namespace {
 
 namespace sim = hal::sim;
-constexpr double kPi = 3.14159265358979323846;
 
 // The tracked-webcam example's calibration (host/app/robots/tracked-webcam-example.yaml)
 // and a strong barrel lens of a wide-angle webcam.
@@ -42,8 +42,8 @@ vision::CameraGeometry geometry(const sim::CameraModel& m) {
   g.x_mm = m.x_mm;
   g.y_mm = m.y_mm;
   g.height_mm = m.height_mm;
-  g.pitch_rad = m.pitch_deg * kPi / 180.0;
-  g.yaw_rad = m.yaw_deg * kPi / 180.0;
+  g.pitch_rad = m.pitch_deg * std::numbers::pi / 180.0;
+  g.yaw_rad = m.yaw_deg * std::numbers::pi / 180.0;
   g.distortion = m.distortion;
   return g;
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "host/mapping/camera_cells.hpp"
@@ -13,8 +14,6 @@
 
 namespace ge::mapping {
 namespace {
-
-constexpr double kPi = 3.14159265358979;
 
 double logit(double p) {
   return std::log(p / (1 - p));
@@ -84,7 +83,7 @@ void mark_occupied_ahead(OccupancyGrid& grid, const Pose2D& robot, std::uint32_t
 
 TEST(OccupancyGrid, ExportRowZeroIsTheLowestWorldYAndColumnZeroTheLowestX) {
   OccupancyGrid grid(GridConfig{});
-  const Pose2D robot{1030, -480, kPi / 2};  // facing +y
+  const Pose2D robot{1030, -480, std::numbers::pi / 2};  // facing +y
   grid.recentre(robot);
   mark_occupied_ahead(grid, robot, 800);  // obstacle at world (1030, 320)
   ASSERT_TRUE(grid.occupied_at(1030, 320));
@@ -114,11 +113,11 @@ TEST(OccupancyGrid, ScrollingKeepsAStaticObstacleAtItsWorldPositionWhileDrivingA
     if (step < 60)
       robot.x_mm += 20;
     else if (step < 120)
-      robot.yaw_rad += kPi / 120;
+      robot.yaw_rad += std::numbers::pi / 120;
     else if (step < 180)
       robot.y_mm -= 25;
     else
-      robot.yaw_rad -= kPi / 60, robot.x_mm -= 10;
+      robot.yaw_rad -= std::numbers::pi / 60, robot.x_mm -= 10;
     grid.recentre(robot);
     ASSERT_TRUE(grid.occupied_at(1500, 0)) << "step " << step;
     EXPECT_EQ(grid.log_odds_q8_at(1500, 0), before);
@@ -130,8 +129,9 @@ TEST(OccupancyGrid, ScrollingKeepsAStaticObstacleAtItsWorldPositionWhileDrivingA
 TEST(OccupancyGrid, TheFootprintIsClearedExactlyWhereCellCentresLieUnderTheRobot) {
   // Against a double reference of the rotated rectangle, for poses with both signs of x and
   // y, turned by every octant and in between; cells within 1 mm of the edge may go either way.
-  for (const Pose2D robot : {Pose2D{0, 0, 0}, Pose2D{-1234, 567, 0.3}, Pose2D{2020, -3030, 2.2},
-                             Pose2D{-75, -75, -kPi / 4}, Pose2D{610, 40, kPi}}) {
+  for (const Pose2D robot :
+       {Pose2D{0, 0, 0}, Pose2D{-1234, 567, 0.3}, Pose2D{2020, -3030, 2.2},
+        Pose2D{-75, -75, -std::numbers::pi / 4}, Pose2D{610, 40, std::numbers::pi}}) {
     OccupancyGrid grid(GridConfig{});
     grid.recentre(robot);
     mark_occupied_ahead(grid, robot, 800);  // outside the footprint: must stay

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "host/mapping/camera_cells.hpp"
 #include "host/mapping/occupancy_grid.hpp"
@@ -13,8 +14,7 @@
 namespace ge::mapping {
 namespace {
 
-constexpr double kPi = 3.14159265358979;
-const RangerGeometry kFront{180, 0, 0, 15 * kPi / 180, 20, 4500};
+const RangerGeometry kFront{180, 0, 0, 15 * std::numbers::pi / 180, 20, 4500};
 
 void update(OccupancyGrid& grid, const hal::RangeReading& z, const Pose2D& robot,
             const CameraObservation* seen = nullptr) {
@@ -73,7 +73,7 @@ TEST(SonarModel, TooCloseFaultAndNotYetSayNothing) {
 
 TEST(SonarModel, TheConeTurnsWithTheRobot) {
   OccupancyGrid grid(GridConfig{});
-  const Pose2D robot{100, 200, kPi / 2};  // facing +y: the sensor is at (100, 380)
+  const Pose2D robot{100, 200, std::numbers::pi / 2};  // facing +y: the sensor is at (100, 380)
   grid.recentre(robot);
   update(grid, {1000, hal::RangeStatus::kValid, 0}, robot);
   EXPECT_EQ(grid.log_odds_q8_at(100, 1380), grid.sonar_hit_q8());

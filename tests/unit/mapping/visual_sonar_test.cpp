@@ -6,13 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "mapping_test_support.hpp"
 
 namespace ge::mapping {
 namespace {
-
-constexpr double kPi = 3.14159265358979;
 
 // A wall across the floor at x = d (everything beyond it is non-floor in the image).
 test::Mask wall_at(const vision::CameraGeometry& g, double d) {
@@ -48,7 +47,7 @@ TEST(VisualSonar, EachBearingMeasuresAlongItsOwnRay) {
     ++measured;
   }
   EXPECT_GE(measured, 50) << "about the 60 degree field of view at 1 degree";
-  EXPECT_EQ(bins.distance_mm[bins.bin_of(80 * kPi / 180)], VisualSonarBins::kNotSeen);
+  EXPECT_EQ(bins.distance_mm[bins.bin_of(80 * std::numbers::pi / 180)], VisualSonarBins::kNotSeen);
 }
 
 TEST(VisualSonar, OpenFloorReadsNoObstacleOutToWhereTheRayIsSeen) {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -18,8 +19,6 @@
 
 namespace ge::mapping {
 namespace {
-
-constexpr double kPi = 3.14159265358979;
 
 // As occupancy_grid_test: a narrow cone along the robot's heading, free up to the echo and
 // occupied at it, repeated until the cells are well past the occupied threshold.
@@ -78,8 +77,8 @@ TEST(WorldMap, KeepsObstaclesTheLocalGridScrolledOutDuringATenMetreDrive) {
   WorldMap world(world_config(-2000, -3000, 300, 120, 50), local);  // x -2..13 m, y -3..3 m
   Pose2D robot{0, 0, 0};
   local.recentre(robot);
-  observe_echo(local, robot, 1500);                  // obstacle at (1500, 0), free cells before it
-  observe_echo(local, Pose2D{0, 0, kPi / 2}, 1000);  // obstacle at (0, 1000)
+  observe_echo(local, robot, 1500);  // obstacle at (1500, 0), free cells before it
+  observe_echo(local, Pose2D{0, 0, std::numbers::pi / 2}, 1000);  // obstacle at (0, 1000)
   ASSERT_TRUE(local.occupied_at(1525, 25));
   ASSERT_TRUE(local.occupied_at(25, 1025));
   // What the local grid knew at the start, in the ROS layout, to compare at the end.
@@ -151,8 +150,8 @@ TEST(WorldMap, ACoarserWorldCellTakesTheMostOccupiedOfItsLocalCells) {
   const Pose2D robot{0, 0, 0};
   local.recentre(robot);
   observe_echo(local, Pose2D{0, 0, 0.4}, 0, hal::RangeStatus::kNoEcho);
-  observe_echo(local, robot, 1500);              // the occupied cells last in x within a world cell
-  observe_echo(local, Pose2D{0, 0, kPi}, 1000);  // and first in x
+  observe_echo(local, robot, 1500);  // the occupied cells last in x within a world cell
+  observe_echo(local, Pose2D{0, 0, std::numbers::pi}, 1000);  // and first in x
   world.merge(local);
   // Reference: max log-odds over the local evidence cells whose centre is in each world cell.
   std::map<std::pair<int, int>, std::int16_t> expected;
@@ -215,7 +214,7 @@ TEST(WorldMap, LocalCellsOffTheMapAreDroppedAndCounted) {
   const Pose2D robot{0, 0, 0};
   local.recentre(robot);
   observe_echo(local, robot, 1500);
-  observe_echo(local, Pose2D{0, 0, kPi}, 800);  // behind the robot, off the map
+  observe_echo(local, Pose2D{0, 0, std::numbers::pi}, 800);  // behind the robot, off the map
   std::uint64_t outside = 0;
   for_each_local_cell(local, [&](double x, double y, std::int16_t l) {
     if (l != OccupancyGrid::kUnknown && (x < 0 || x >= 1000 || y < -250 || y >= 250)) ++outside;

@@ -16,8 +16,6 @@
 namespace ge::nav {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 TEST(TrackKinematics, InverseThenForwardGivesTheBodyVelocityBack) {
   const TrackParams p{300, 0.08, 0.03, 10'000};
   for (const BodyVelocity b : {BodyVelocity{300, 0}, BodyVelocity{0, 1.0}, BodyVelocity{250, -0.7},

@@ -12,8 +12,6 @@
 namespace ge::nav {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 // 4 m x 4 m free map, 50 mm cells, origin so that (0, 0) is its centre.
 struct Room {
   std::vector<std::int8_t> cells = std::vector<std::int8_t>(80 * 80, 0);
