@@ -51,13 +51,39 @@ void DecalFiller::begin_frame() noexcept {
 DecalResult DecalFiller::fill(const ConstPlaneView& y, const ConstPlaneView& u,
                               const ConstPlaneView& v, ImagePoint seed, const DecalRule& rule,
                               const PlaneView& mask) noexcept {
+  if (seed.x < 0 || seed.y < 0 || seed.x >= width_ || seed.y >= height_) return {};
+  if (mask.row(seed.y)[seed.x] != 0) return {};
+  // A seed inside a candidate judged earlier this frame: already decided.
+  if (label_row(seed.y)[seed.x] >= frame_first_) return {};
+  const DecalColour c{y.row(seed.y)[seed.x], u.row(seed.y)[seed.x], v.row(seed.y)[seed.x]};
+  return grow(y, u, v, seed, c, rule, mask);
+}
+
+DecalResult DecalFiller::refill(const ConstPlaneView& y, const ConstPlaneView& u,
+                                const ConstPlaneView& v, ImagePoint point, DecalColour colour,
+                                int probe_rows, const DecalRule& rule,
+                                const PlaneView& mask) noexcept {
+  if (point.x < 0 || point.x >= width_) return {};
+  for (int k = 0; k <= 2 * probe_rows; ++k) {
+    // k = 0, 1, 2, 3, 4, ...: rows +0, +1, -1, +2, -2, ...
+    const int row = point.y + ((k & 1) != 0 ? (k + 1) / 2 : -(k / 2));
+    if (row < 0 || row >= height_) continue;
+    const int x = point.x;
+    const bool member = mask.row(row)[x] == 0 && label_row(row)[x] < frame_first_ &&
+                        abs_diff(y.row(row)[x], colour.y) <= rule.tol.luma &&
+                        abs_diff(u.row(row)[x], colour.u) <= rule.tol.chroma &&
+                        abs_diff(v.row(row)[x], colour.v) <= rule.tol.chroma;
+    if (member) return grow(y, u, v, ImagePoint{x, row}, colour, rule, mask);
+  }
+  return {};
+}
+
+DecalResult DecalFiller::grow(const ConstPlaneView& y, const ConstPlaneView& u,
+                              const ConstPlaneView& v, ImagePoint seed, DecalColour colour,
+                              const DecalRule& rule, const PlaneView& mask) noexcept {
   DecalResult res;
   const int w = width_;
   const int h = height_;
-  if (seed.x < 0 || seed.y < 0 || seed.x >= w || seed.y >= h) return res;
-  if (mask.row(seed.y)[seed.x] != 0) return res;
-  // A seed inside a candidate judged earlier this frame: already decided.
-  if (label_row(seed.y)[seed.x] >= frame_first_) return res;
   if (next_ == 255) {
     // Ids are used up: forget every label (accepted candidates are in the mask already; a
     // rejected one seeded again is judged again, with the same outcome).
@@ -67,9 +93,9 @@ DecalResult DecalFiller::fill(const ConstPlaneView& y, const ConstPlaneView& u,
   }
   const std::uint8_t id = next_++;
   const std::uint8_t first = frame_first_;
-  const int ys = y.row(seed.y)[seed.x];
-  const int us = u.row(seed.y)[seed.x];
-  const int vs = v.row(seed.y)[seed.x];
+  const std::uint8_t ys = colour.y;
+  const std::uint8_t us = colour.u;
+  const std::uint8_t vs = colour.v;
   // A member candidate is not floor in the mask, not in a candidate judged this frame, and
   // within tol of the seed's colour. The test is made for a whole row when the fill first
   // reaches it (a loop the compiler vectorises) and looked up per pixel after that; the
@@ -78,9 +104,8 @@ DecalResult DecalFiller::fill(const ConstPlaneView& y, const ConstPlaneView& u,
   auto match_row_of = [&](int row) {
     std::uint8_t* const m = match_.data() + static_cast<std::ptrdiff_t>(row) * w;
     if (row_ready_[static_cast<std::size_t>(row)] == 0) {
-      match_row(y.row(row), u.row(row), v.row(row), mask.row(row), label_row(row), w,
-                static_cast<std::uint8_t>(ys), static_cast<std::uint8_t>(us),
-                static_cast<std::uint8_t>(vs), rule.tol, first, m);
+      match_row(y.row(row), u.row(row), v.row(row), mask.row(row), label_row(row), w, ys, us, vs,
+                rule.tol, first, m);
       row_ready_[static_cast<std::size_t>(row)] = 1;
     }
     return m;
@@ -182,10 +207,31 @@ DecalResult DecalFiller::fill(const ConstPlaneView& y, const ConstPlaneView& u,
   const bool enclosed = border > 0 && border_floor * 256 >= rule.min_enclosed_q8 * border;
   const bool top_enclosed = above == 0 || above_floor * 256 >= rule.min_top_enclosed_q8 * above;
   if (!enclosed || !top_enclosed) return res;
+  // Accepted: into the mask, and the kept point for refill() (decal_fill.hpp) found on the
+  // way, the centroid's coordinates rounded down (sums of x over a span in closed form).
+  std::uint64_t sum_x = 0, sum_y = 0;
   for (std::size_t k = 0; k < spans; ++k) {
     const Span s = region_[k];
     std::fill(mask.row(s.y) + s.x0, mask.row(s.y) + s.x1 + 1, std::uint8_t{255});
+    const auto len = static_cast<std::uint64_t>(s.x1 - s.x0 + 1);
+    sum_x += static_cast<std::uint64_t>(s.x0 + s.x1) * len / 2;
+    sum_y += static_cast<std::uint64_t>(s.y) * len;
   }
+  const auto cx = static_cast<int>(sum_x / added);
+  const auto cy = static_cast<int>(sum_y / added);
+  std::int64_t best = -1;
+  for (std::size_t k = 0; k < spans; ++k) {
+    const Span s = region_[k];
+    const int px = std::clamp(cx, static_cast<int>(s.x0), static_cast<int>(s.x1));
+    const std::int64_t dx = px - cx, dy = s.y - cy;
+    const std::int64_t d = dx * dx + dy * dy;
+    if (best < 0 || d < best ||
+        (d == best && (s.y < res.kept.y || (s.y == res.kept.y && px < res.kept.x)))) {
+      best = d;
+      res.kept = ImagePoint{px, s.y};
+    }
+  }
+  res.colour = colour;
   res.accepted = true;
   return res;
 }

@@ -20,10 +20,17 @@
 // oversized candidate is judged as far as it was grown; a point in the part beyond grows the
 // rest anew, and the dropped part then borders it as not floor.
 //
-// Per frame: begin_frame(), then fill() per point. No allocation after construction; the
-// cost is a few operations per candidate pixel and one vectorised membership test of each
-// row the fill reaches, nothing per image pixel (labels carry a candidate id, so no plane is
-// cleared per frame).
+// Carrying a decal to the next frame (refill()): an accepted candidate reports a kept point
+// (DecalResult::kept: its pixel nearest to its centroid, so the middle of a strip or sheet,
+// a few pixels from every edge however it moves) and the colour it was grown with. Next
+// frame refill() grows a candidate from there again with that colour (not the pixel's, so
+// a decal carried over many frames cannot drift in colour) and judges it by the same rule;
+// floor_segmenter.hpp decides how long a decal is carried.
+//
+// Per frame: begin_frame(), then fill() per point and refill() per carried decal. No allocation
+// after construction; the cost is a few operations per candidate pixel and one vectorised
+// membership test of each row the fill reaches, nothing per image pixel (labels carry a candidate
+// id, so no plane is cleared per frame).
 
 #include <cstdint>
 #include <vector>
@@ -42,6 +49,10 @@ struct DecalRule {
   std::uint32_t min_top_enclosed_q8 = 192;
 };
 
+struct DecalColour {
+  std::uint8_t y = 0, u = 0, v = 0;
+};
+
 struct DecalResult {
   std::uint32_t pixels = 0;        // size of the candidate (0: none grown)
   std::uint32_t border = 0;        // border pixels counted
@@ -50,6 +61,11 @@ struct DecalResult {
   std::uint32_t top_floor = 0;     // of which floor
   bool too_large = false;
   bool accepted = false;  // the candidate was written into the mask
+  // When accepted: the region's pixel nearest to its centroid (squared distance to the
+  // centroid rounded down, ties to the smaller row, then column) and the colour it was grown
+  // with; refill() takes them next frame.
+  ImagePoint kept;
+  DecalColour colour;
 };
 
 class DecalFiller {
@@ -66,6 +82,15 @@ class DecalFiller {
   DecalResult fill(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
                    ImagePoint seed, const DecalRule& rule, const PlaneView& mask) noexcept;
 
+  // A carried decal: the candidate of the pixels within rule.tol of colour (not of the pixel
+  // under the point), grown from the first pixel of the column through point, probed at rows
+  // point.y, +1, -1, ..., +probe_rows, -probe_rows (the image moves a few rows a frame),
+  // that is a member (not floor, not judged this frame, within tol of colour); judged as
+  // fill(). No member pixel there: grows nothing.
+  DecalResult refill(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
+                     ImagePoint point, DecalColour colour, int probe_rows, const DecalRule& rule,
+                     const PlaneView& mask) noexcept;
+
  private:
   struct Span {
     std::int16_t x0, x1, y;
@@ -73,6 +98,10 @@ class DecalFiller {
   [[nodiscard]] std::uint8_t* label_row(int row) noexcept {
     return label_.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(width_);
   }
+
+  DecalResult grow(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
+                   ImagePoint seed, DecalColour colour, const DecalRule& rule,
+                   const PlaneView& mask) noexcept;
 
   int width_;
   int height_;

@@ -96,6 +96,7 @@ void FloorSegmenter::reset() noexcept {
   model_.reset();
   memory_.clear();
   have_previous_ = false;
+  carried_n_ = 0;
 }
 
 SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneView& u,
@@ -111,6 +112,17 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // point after the robot moved): they anchor the connected floor and start decal fills,
   // and weigh the model only when the geometric seeds are too few to make one (Gittoes &
   // Green III.B, where they are the only seed).
+  // Tried and dropped (session 6): points left on obstacle (decal rule rejected) voting for
+  // their colour (r = 1 disc, >= 200/256 of it one code, codes within a bin pooled), the
+  // votes halved per frame, a colour admitted into the model (its bins raised to 1/2 of
+  // the densest) at 5 points' weight, at most 4 a frame, so that 2 wrong points a frame
+  // never admit one. The sim's points land on wrongly-called obstacle ~0.7-1.2 times a
+  // frame (16 x the false obstacle rate), half of them on discs across an edge, so the rule
+  // almost never fired: `groundeye sim --trials 20 --no-navigation --no-distance`, seed 3
+  // unchanged (no colour admitted in 200 frames), seed 11 mean Tanimoto 0.9400 -> 0.9399,
+  // obstacle miss 0.0185 -> 0.0190; seed 5 x 100 0.9160 -> 0.9169, false obstacle 0.0754 ->
+  // 0.0746. A threshold of 3 or 4 points' weight fired more and only raised the obstacle
+  // miss (seed 11: 0.0248), the false obstacle rate unchanged.
   // Both planes are zero outside their Rows from the last frame (floor_segmenter.hpp): only
   // those are cleared and copied.
   const PlaneView model_seeds = view(model_seeds_);
@@ -197,6 +209,7 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   if (!result.model_valid) {
     clear_plane(mask);
     have_previous_ = false;
+    carried_n_ = 0;
     return result;
   }
 
@@ -205,7 +218,16 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // Decal fill from the ground points over anomalous floor (Gittoes & Green III.D). On the
   // cleaned mask: the enclosure test then sees regions rather than speckle, and a thin strip
   // filled here is not opened away again.
-  if (!in.ground_points.empty()) {
+  // On hal/sim/worlds/semi-autonomous.yaml the 48 mm dark tape was accepted every time a
+  // point landed on it (11 of 11 in 346 frames: 390-912 px, 87-99% of its border floor),
+  // but a point lands on it in about one frame of six it is in view (16 points, the tape
+  // ~1% of the floor): where it reads as obstacle, the points' rate is the cause, not the
+  // rule (session 6).
+  // So each decal accepted under a point is carried to the next frames (decal_carry_frames):
+  // fresh points first (a carried decal a point accepts again is not grown twice: its pixels
+  // are floor by then), then the carried ones, each judged by the same rule as a fresh one,
+  // so a carried point that slid onto an obstacle face does not make it floor.
+  if (!in.ground_points.empty() || carried_n_ > 0) {
     decals_.begin_frame();
     DecalRule rule;
     rule.tol = params_.fill_tolerance;
@@ -214,7 +236,23 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
                       8;
     rule.min_enclosed_q8 = params_.decal_min_enclosed_q8;
     rule.min_top_enclosed_q8 = params_.decal_min_top_enclosed_q8;
-    for (const ImagePoint& p : in.ground_points) (void)decals_.fill(y, u, v, p, rule, raw);
+    const bool carry = params_.decal_carry_frames > 0;
+    int n = 0;
+    for (const ImagePoint& p : in.ground_points) {
+      const DecalResult r = decals_.fill(y, u, v, p, rule, raw);
+      if (carry && r.accepted && n < kMaxCarriedDecals)
+        carried_next_[static_cast<std::size_t>(n++)] = CarriedDecal{r.kept, r.colour, 0};
+    }
+    for (int k = 0; k < carried_n_; ++k) {
+      const CarriedDecal& c = carried_[static_cast<std::size_t>(k)];
+      if (c.age >= params_.decal_carry_frames) continue;
+      const DecalResult r =
+          decals_.refill(y, u, v, c.point, c.colour, params_.decal_carry_probe_rows, rule, raw);
+      if (r.accepted && n < kMaxCarriedDecals)
+        carried_next_[static_cast<std::size_t>(n++)] = CarriedDecal{r.kept, c.colour, c.age + 1};
+    }
+    std::copy_n(carried_next_.begin(), n, carried_.begin());
+    carried_n_ = n;
   }
   // The rangers' echoes overrule appearance above the obstacle's base (sensor fusion in the
   // spirit of HMMR III: the sonar finds what the camera cannot tell from the floor).

@@ -13,11 +13,13 @@
 //      threshold applied to the 3 x 3 mean of the per-pixel scores (box_threshold.hpp);
 //   4. clean-up: opening then closing (Yu et al. eqs. 8-9);
 //   5. decal fill from each ground feature point, absorbing anomalous floor such as tape
-//      (III.D) when the region it grows is small and enclosed by floor (decal_fill.hpp);
+//      (III.D) when the region it grows is small and enclosed by floor (decal_fill.hpp),
+//      and the decals accepted in the last frames grown again from where they were;
 //   6. the rangers' obstacle band and SeedInputs::bands, then only floor connected to a seed
 //      is kept.
 // Buffers are allocated in the constructor; segment() allocates nothing.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -60,6 +62,28 @@ struct SegmenterParams {
   // 1/2, 5/8 and 3/4 all round with or without the top rule moved mean Tanimoto by < 0.003.
   std::uint32_t decal_min_enclosed_q8 = 192;
   std::uint32_t decal_min_top_enclosed_q8 = 192;
+  // Carrying accepted decals (decal_fill.hpp refill()): a decal accepted under a ground point
+  // is grown again the next frames from its kept point with its colour, judged by the same
+  // rule, until decal_carry_frames frames have passed without a ground point accepting it
+  // afresh (0: off); the kept point is probed decal_carry_probe_rows rows down and up. At
+  // most kMaxCarriedDecals are carried (fresh ones first). A ground point lands on the 48 mm
+  // tape of hal/sim/worlds/semi-autonomous.yaml about one frame in six (floor_segmenter.cpp,
+  // step 4): carried 15 frames (0.5 s at 30 fps), it lapses only after a run of 15 frames
+  // without one, (5/6)^15 = 6% of the time. Release build, before -> after (pixel accuracy /
+  // obstacle miss / false obstacle / mean Tanimoto):
+  //   semi-autonomous world 0.9722 / 0.0575 / 0.0168 / 0.9619 -> 0.9888 / 0.0023 / 0.0140 /
+  //     0.9852 (frames with Tanimoto >= 0.9: 0.922 -> 0.997; the planner's "no path to the
+  //     goal" stops 14 -> 0, so the frames differ; the run still hits the rolling ball);
+  //   default world 0.9724 / 0.0044 / 0.0348 / 0.9645 -> 0.9788 / 0.0045 / 0.0264 / 0.9729;
+  //   `--trials 20 --no-navigation --no-distance` (10 frames a trial), seed 3: 0.9337 /
+  //     0.0647 / 0.0672 / 0.8985 -> 0.9342 / 0.0647 / 0.0664 / 0.8993; seed 11: 0.9576 /
+  //     0.0185 / 0.0521 / 0.9400 -> 0.9577 / 0.0191 / 0.0517 / 0.9402; seed 5 x 100: 0.9423 /
+  //     0.0188 / 0.0754 / 0.9160 -> 0.9427 / 0.0189 / 0.0748 / 0.9165.
+  // 5 and 30 frames gave the same on seeds 3 / 11, Tanimoto 0.9847 / 0.9852 on the
+  // semi-autonomous world; probing the kept point's row alone (0 rows) 0.9851 there and
+  // 0.9728 on the default world.
+  int decal_carry_frames = 15;
+  int decal_carry_probe_rows = 4;
   std::int32_t point_radius_px = 3;     // seed disc around a ground point
   std::uint8_t connect_min_seed = 128;  // seeds this sure anchor the connected floor
   std::int32_t line_scale_div = 24;     // eq. 2's t is in units of height / line_scale_div
@@ -111,6 +135,8 @@ struct SegmenterParams {
 // The seed use of a sonar base line: the level line through the lower of its two points.
 [[nodiscard]] BaseLine level_base_line(const BaseLine& line) noexcept;
 
+inline constexpr int kMaxCarriedDecals = 8;
+
 struct SeedInputs {
   bool safe_region = true;                    // false when a ranger sees an obstacle close by
   std::optional<BaseLine> sonar_base_line;    // from two sonar ranges (ground_projection.hpp)
@@ -140,7 +166,7 @@ class FloorSegmenter {
                         const SeedInputs& seeds, const PlaneView& mask,
                         const PlaneView& confidence) noexcept;
 
-  // Forget the previous frame (e.g. after the camera was reopened).
+  // Forget the previous frame (e.g. after the camera was reopened), the carried decals too.
   void reset() noexcept;
   [[nodiscard]] const FloorModel& model() const noexcept { return model_; }
   [[nodiscard]] ConstPlaneView seed_weights() const noexcept { return view(seeds_); }
@@ -175,6 +201,13 @@ class FloorSegmenter {
   FloorModel model_;
   RegionFiller filler_;
   DecalFiller decals_;
+  struct CarriedDecal {
+    ImagePoint point;    // DecalResult::kept of its last acceptance
+    DecalColour colour;  // of the ground point's pixel that first grew it
+    int age = 0;         // frames since a ground point accepted it
+  };
+  std::array<CarriedDecal, kMaxCarriedDecals> carried_{}, carried_next_{};
+  int carried_n_ = 0;
 };
 
 }  // namespace ge::vision

@@ -12,6 +12,7 @@
 #include <initializer_list>
 #include <random>
 #include <span>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -702,13 +703,19 @@ struct DecalRef {
   DecalResult res;
   std::vector<std::pair<int, int>> region;
 };
+// colour: the reference colour of a carried decal (DecalFiller::refill()); none: the seed's.
+// The kept point (DecalResult::kept) by brute force over the region's pixels, the centroid
+// in double rounded down.
 DecalRef decal_ref(const Plane& y, const Plane& u, const Plane& v, const Plane& mask,
-                   const Plane& judged, ImagePoint seed, const DecalRule& rule) {
+                   const Plane& judged, ImagePoint seed, const DecalRule& rule,
+                   const DecalColour* colour = nullptr) {
   DecalRef out;
   const int w = y.w, h = y.h;
   if (seed.x < 0 || seed.y < 0 || seed.x >= w || seed.y >= h) return out;
   if (mask.at(seed.x, seed.y) != 0 || judged.at(seed.x, seed.y) != 0) return out;
-  const int ys = y.at(seed.x, seed.y), us = u.at(seed.x, seed.y), vs = v.at(seed.x, seed.y);
+  const int ys = colour ? colour->y : y.at(seed.x, seed.y);
+  const int us = colour ? colour->u : u.at(seed.x, seed.y);
+  const int vs = colour ? colour->v : v.at(seed.x, seed.y);
   auto member_ok = [&](int x, int yy) {
     return mask.at(x, yy) == 0 && judged.at(x, yy) == 0 &&
            std::abs(y.at(x, yy) - ys) <= rule.tol.luma &&
@@ -753,7 +760,44 @@ DecalRef decal_ref(const Plane& y, const Plane& u, const Plane& v, const Plane& 
   const double top = out.res.top == 0 ? 1.0 : double(out.res.top_floor) / out.res.top;
   out.res.accepted = out.res.border > 0 && all >= rule.min_enclosed_q8 / 256.0 &&
                      top >= rule.min_top_enclosed_q8 / 256.0;
+  if (out.res.accepted) {
+    double sx = 0, sy = 0;
+    for (auto [x, yy] : out.region) {
+      sx += x;
+      sy += yy;
+    }
+    const int cx = static_cast<int>(std::floor(sx / static_cast<double>(out.region.size())));
+    const int cy = static_cast<int>(std::floor(sy / static_cast<double>(out.region.size())));
+    auto key = [&](std::pair<int, int> px) {
+      const long long dx = px.first - cx, dy = px.second - cy;
+      return std::tuple(dx * dx + dy * dy, px.second, px.first);
+    };
+    const auto best = *std::min_element(out.region.begin(), out.region.end(),
+                                        [&](auto a, auto b) { return key(a) < key(b); });
+    out.res.kept = ImagePoint{best.first, best.second};
+    out.res.colour = DecalColour{static_cast<std::uint8_t>(ys), static_cast<std::uint8_t>(us),
+                                 static_cast<std::uint8_t>(vs)};
+  }
   return out;
+}
+
+// DecalFiller::refill() by its definition: the first member pixel of the probed rows of the
+// point's column (0, +1, -1, ...), then the fill from there with the carried colour.
+DecalRef refill_ref(const Plane& y, const Plane& u, const Plane& v, const Plane& mask,
+                    const Plane& judged, ImagePoint point, DecalColour c, int probe,
+                    const DecalRule& rule) {
+  if (point.x < 0 || point.x >= y.w) return {};
+  const int rows[] = {0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6, -6};
+  for (int k = 0; k <= 2 * probe && k < 13; ++k) {
+    const int yy = point.y + rows[k];
+    if (yy < 0 || yy >= y.h) continue;
+    if (mask.at(point.x, yy) == 0 && judged.at(point.x, yy) == 0 &&
+        std::abs(y.at(point.x, yy) - c.y) <= rule.tol.luma &&
+        std::abs(u.at(point.x, yy) - c.u) <= rule.tol.chroma &&
+        std::abs(v.at(point.x, yy) - c.v) <= rule.tol.chroma)
+      return decal_ref(y, u, v, mask, judged, ImagePoint{point.x, yy}, rule, &c);
+  }
+  return {};
 }
 
 TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
@@ -764,7 +808,7 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
   DecalFiller f(w, h);
   DecalRule rule;
   rule.max_pixels = w * h;  // no early stop here: the next test covers it
-  int accepted = 0, rejected = 0;
+  int accepted = 0, rejected = 0, refilled = 0;
   for (int frame = 0; frame < 120; ++frame) {
     Plane y(w, h), u(w, h, 128), v(w, h, 128), mask(w, h), judged(w, h);
     // Blobs of a few colours on a floor mask with holes, so candidates of every shape occur.
@@ -788,6 +832,11 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
       ASSERT_EQ(r.top, ref.res.top);
       ASSERT_EQ(r.top_floor, ref.res.top_floor);
       ASSERT_EQ(r.accepted, ref.res.accepted) << "frame " << frame << " seed " << k;
+      if (r.accepted) {
+        ASSERT_EQ(r.kept.x, ref.res.kept.x) << "frame " << frame << " seed " << k;
+        ASSERT_EQ(r.kept.y, ref.res.kept.y) << "frame " << frame << " seed " << k;
+        ASSERT_EQ(r.colour.y, ref.res.colour.y);
+      }
       for (auto [x, yy] : ref.region) {
         judged.at(x, yy) = 1;
         if (ref.res.accepted) mask.at(x, yy) = 255;
@@ -796,9 +845,34 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
       accepted += r.accepted ? 1 : 0;
       rejected += r.pixels > 0 && !r.accepted ? 1 : 0;
     }
+    // Carried decals: a point and a colour of one of the blobs, probed up to 3 rows.
+    for (int k = 0; k < 3; ++k) {
+      const ImagePoint p{static_cast<int>(rng() % (w + 2)) - 1, static_cast<int>(rng() % h)};
+      const DecalColour c{static_cast<std::uint8_t>(40 * (rng() % 4)), 128, 128};
+      const int probe = static_cast<int>(rng() % 4);
+      const DecalRef ref = refill_ref(y, u, v, mask, judged, p, c, probe, rule);
+      const DecalResult r =
+          f.refill(y.cview(), u.cview(), v.cview(), p, c, probe, rule, got.view());
+      ASSERT_EQ(r.pixels, ref.res.pixels) << "frame " << frame << " carried " << k;
+      ASSERT_EQ(r.border, ref.res.border);
+      ASSERT_EQ(r.border_floor, ref.res.border_floor);
+      ASSERT_EQ(r.accepted, ref.res.accepted) << "frame " << frame << " carried " << k;
+      if (r.accepted) {
+        ASSERT_EQ(r.kept.x, ref.res.kept.x);
+        ASSERT_EQ(r.kept.y, ref.res.kept.y);
+        ASSERT_EQ(r.colour.y, c.y);
+      }
+      for (auto [x, yy] : ref.region) {
+        judged.at(x, yy) = 1;
+        if (ref.res.accepted) mask.at(x, yy) = 255;
+      }
+      ASSERT_EQ(got.px, mask.px) << "frame " << frame << " carried " << k;
+      refilled += r.pixels > 0 ? 1 : 0;
+    }
   }
   EXPECT_GT(accepted, 50);  // both outcomes are exercised
   EXPECT_GT(rejected, 50);
+  EXPECT_GT(refilled, 50);
 }
 
 // Grey floor (mask set) with a dark strip lying on it and a dark box standing against a
@@ -1030,11 +1104,124 @@ TEST(FloorSegmenter, NoSeedsAndNoHistoryMarksNothing) {
   EXPECT_EQ(std::count(mask.px.begin(), mask.px.end(), 0), 80 * 60);
 }
 
+// make_scene() moved down by rows (the robot driving towards it): row r shows row r - rows,
+// the top rows repeat the wall.
+Scene shifted(const Scene& s, int rows) {
+  Scene out = s;
+  for (int yy = 0; yy < s.h; ++yy)
+    for (int x = 0; x < s.w; ++x) {
+      const int from = std::max(0, yy - rows);
+      out.y.at(x, yy) = s.y.at(x, from);
+      out.u.at(x, yy) = s.u.at(x, from);
+      out.v.at(x, yy) = s.v.at(x, from);
+      out.truth.at(x, yy) = s.truth.at(x, from);
+    }
+  return out;
+}
+
+TEST(FloorSegmenter, ATapeWithAGroundPointEveryFourthFrameStaysFloorInBetween) {
+  // The tape (rows 73-77 at first) moves down a row a frame; a ground point lands on it only
+  // every fourth frame, the other frames have a point on the floor elsewhere or none. Carried
+  // (floor_segmenter.hpp), it is floor on every frame; not carried, only under the point.
+  const Scene base = make_scene(160, 120, 12, true);
+  for (const int carry : {0, 15}) {
+    SegmenterParams p;
+    p.decal_carry_frames = carry;
+    FloorSegmenter seg(160, 120, p);
+    Plane mask(160, 120), conf(160, 120);
+    int tape_floor = 0;
+    for (int frame = 0; frame < 12; ++frame) {
+      const Scene s = shifted(base, frame);
+      const ImagePoint on_tape[] = {{20, 75 + frame}, {140, 110}};
+      const ImagePoint elsewhere[] = {{140, 110}};
+      SeedInputs in;
+      if (frame % 4 == 0) in.ground_points = on_tape;
+      if (frame % 4 == 1) in.ground_points = elsewhere;
+      seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+      const bool floor = mask.at(20, 75 + frame) == 255 && mask.at(60, 73 + frame) == 255 &&
+                         mask.at(5, 77 + frame) == 255;
+      tape_floor += floor ? 1 : 0;
+      if (carry > 0) {
+        EXPECT_TRUE(floor) << "frame " << frame;
+        EXPECT_GE(iou(mask, s.truth), 0.95) << "frame " << frame;
+      }
+    }
+    if (carry == 0) {
+      EXPECT_EQ(tape_floor, 3) << "not carried: floor only under the points";
+    }
+  }
+}
+
+TEST(FloorSegmenter, ACarriedDecalLapsesAfterItsFramesWithoutAGroundPoint) {
+  // decal_carry_frames = 3: a ground point on the tape in frame 0 only; frames 1-3 carry it,
+  // from frame 4 on it is an obstacle again. reset() forgets it at once.
+  const Scene s = make_scene(160, 120, 13, true);
+  SegmenterParams p;
+  p.decal_carry_frames = 3;
+  FloorSegmenter seg(160, 120, p);
+  Plane mask(160, 120), conf(160, 120);
+  const ImagePoint on_tape[] = {{20, 75}};
+  for (int frame = 0; frame < 6; ++frame) {
+    SeedInputs in;
+    if (frame == 0) in.ground_points = on_tape;
+    seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    EXPECT_EQ(mask.at(20, 75), frame <= 3 ? 255 : 0) << "frame " << frame;
+  }
+  SeedInputs in;
+  in.ground_points = on_tape;
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  seg.reset();
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(20, 75), 0) << "reset() forgets the carried decal";
+}
+
+TEST(FloorSegmenter, ACarriedDecalOntoAnObstacleFaceFailingTheRuleAddsNoFloor) {
+  // Frame 0: the tape accepted under a ground point (its kept point near (40, 75)). Frame 1:
+  // the tape is gone and a face of the tape's colour stands from the wall's foot (row 48)
+  // down to row 80 over columns 20-60, under the kept point. Its candidate has the wall
+  // above it: with the rule it stays obstacle; without the enclosure rule the carried point
+  // paints it, so the carry does reach it.
+  const Scene first = make_scene(160, 120, 14, true);
+  Scene second = make_scene(160, 120, 14, false);
+  for (int yy = 48; yy <= 80; ++yy)
+    for (int x = 20; x <= 60; ++x) {
+      second.y.at(x, yy) = 22;
+      second.u.at(x, yy) = 128;
+      second.v.at(x, yy) = 128;
+      second.truth.at(x, yy) = 0;
+    }
+  for (const bool rule : {true, false}) {
+    SegmenterParams p;
+    if (!rule) {
+      p.decal_min_enclosed_q8 = 0;
+      p.decal_min_top_enclosed_q8 = 0;
+    }
+    FloorSegmenter seg(160, 120, p);
+    Plane mask(160, 120), conf(160, 120);
+    const ImagePoint on_tape[] = {{20, 75}};
+    SeedInputs in;
+    in.ground_points = on_tape;
+    seg.segment(first.y.cview(), first.u.cview(), first.v.cview(), in, mask.view(), conf.view());
+    ASSERT_EQ(mask.at(40, 75), 255);
+    seg.segment(second.y.cview(), second.u.cview(), second.v.cview(), SeedInputs{}, mask.view(),
+                conf.view());
+    if (rule) {
+      EXPECT_EQ(mask.at(40, 75), 0);
+      EXPECT_EQ(mask.at(40, 55), 0);
+      EXPECT_GE(iou(mask, second.truth), 0.95);
+    } else {
+      EXPECT_EQ(mask.at(40, 75), 255) << "the carried point reached the face";
+    }
+  }
+}
+
 TEST(FloorSegmenter, SteadyStateFramesMakeNoAllocation) {
   Scene s = make_scene(320, 240, 4, true);
   FloorSegmenter seg(320, 240);
   Plane mask(320, 240), conf(320, 240);
-  const ImagePoint pts[] = {{40, 150}, {200, 200}};
+  // The first point is on the tape (rows 145-149) every fourth frame: the decal is carried
+  // in between (floor_segmenter.hpp).
+  const ImagePoint pts[] = {{40, 147}, {200, 200}};
   SeedInputs in;
   in.ground_points = pts;
   in.sonar_base_line = BaseLine{{0, 120 * 16}, {319 * 16, 110 * 16}};
@@ -1044,10 +1231,13 @@ TEST(FloorSegmenter, SteadyStateFramesMakeNoAllocation) {
   seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
   ge::test::expect_no_allocations(
       [&] {
-        for (int i = 0; i < ge::test::steady_state_frames(1000); ++i)
+        for (int i = 0; i < ge::test::steady_state_frames(1000); ++i) {
+          in.ground_points = std::span<const ImagePoint>(pts).subspan(i % 4 == 0 ? 0 : 1);
           seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+        }
       },
       "FloorSegmenter::segment over 1000 frames");
+  EXPECT_EQ(mask.at(100, 147), 255) << "the tape, carried";
 }
 
 }  // namespace
@@ -1333,9 +1523,10 @@ class DecalFiller {
 }  // namespace session4
 
 // The segmenter as it was before the colour codes (floor_model.hpp), composed from the
-// public kernels with brute-force histograms (chroma_bin(), luma_bin() per sample) and a
-// brute-force classification (min of the chroma and luma scores): the reference for the
-// speed changes, which must give bit-identical masks, confidences and counts.
+// public kernels with brute-force histograms (chroma_bin(), luma_bin() per sample), a
+// brute-force classification (min of the chroma and luma scores) and breadth-first decal
+// fills with the carried decals: the reference for the speed changes, which must give
+// bit-identical masks, confidences and counts.
 class ReferenceSegmenter {
  public:
   ReferenceSegmenter(int w, int h, const SegmenterParams& p)
@@ -1346,8 +1537,7 @@ class ReferenceSegmenter {
         model_seeds_(w, h),
         raw_(w, h),
         scratch_(w, h),
-        filler_(w, h),
-        decals_(w, h) {}
+        filler_(w, h) {}
 
   SegmentResult segment(const Plane& y, const Plane& u, const Plane& v, const SeedInputs& in,
                         Plane& mask, Plane& conf) {
@@ -1421,18 +1611,43 @@ class ReferenceSegmenter {
     if (!r.model_valid) {
       std::fill(mask.px.begin(), mask.px.end(), std::uint8_t{0});
       have_prev_ = false;
+      carried_.clear();
       return r;
     }
     if (p_.morph_radius > 0) morph_open_close(raw_.view(), scratch_.view(), p_.morph_radius);
-    if (!in.ground_points.empty()) {
-      decals_.begin_frame();
+    if (!in.ground_points.empty() || !carried_.empty()) {
+      // The decal fills by the breadth-first definition (decal_ref(); DecalFiller equals
+      // session 4's fill, DecalFiller.EqualsTheSession4Fill...), fresh points first, then
+      // the carried decals (floor_segmenter.hpp), each kept while younger than
+      // decal_carry_frames, at most kMaxCarriedDecals in all.
       DecalRule rule;
       rule.tol = p_.fill_tolerance;
       rule.max_pixels = (static_cast<std::uint32_t>(w_ * h_) * p_.fill_max_q8) >> 8;
       rule.min_enclosed_q8 = p_.decal_min_enclosed_q8;
       rule.min_top_enclosed_q8 = p_.decal_min_top_enclosed_q8;
-      for (const ImagePoint& pt : in.ground_points)
-        (void)decals_.fill(y.cview(), u.cview(), v.cview(), pt, rule, raw_.view());
+      Plane judged(w_, h_);
+      std::vector<Carried> next;
+      auto apply = [&](const DecalRef& d) {
+        for (auto [x, yy] : d.region) {
+          judged.at(x, yy) = 1;
+          if (d.res.accepted) raw_.at(x, yy) = 255;
+        }
+      };
+      for (const ImagePoint& pt : in.ground_points) {
+        const DecalRef d = decal_ref(y, u, v, raw_, judged, pt, rule);
+        apply(d);
+        if (p_.decal_carry_frames > 0 && d.res.accepted && next.size() < kMaxCarriedDecals)
+          next.push_back({d.res.kept, d.res.colour, 0});
+      }
+      for (const Carried& c : carried_) {
+        if (c.age >= p_.decal_carry_frames) continue;
+        const DecalRef d =
+            refill_ref(y, u, v, raw_, judged, c.point, c.colour, p_.decal_carry_probe_rows, rule);
+        apply(d);
+        if (d.res.accepted && next.size() < kMaxCarriedDecals)
+          next.push_back({d.res.kept, c.colour, c.age + 1});
+      }
+      carried_ = next;
     }
     if (in.obstacle_band) clear_above_band(raw_.view(), *in.obstacle_band, p_.band_margin_px);
     r.floor_pixels =
@@ -1466,7 +1681,12 @@ class ReferenceSegmenter {
   SeedMemory mem_;
   FloorModel model_;
   RegionFiller filler_;
-  session4::DecalFiller decals_;  // the decal fill of session 4 (before its row tests)
+  struct Carried {
+    ImagePoint point;
+    DecalColour colour;
+    int age;
+  };
+  std::vector<Carried> carried_;
 };
 
 TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
@@ -1482,10 +1702,12 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
     ReferenceSegmenter ref(160, 120, p);
     Plane mask(160, 120), conf(160, 120), rmask(160, 120), rconf(160, 120);
     const ImagePoint pts[] = {{20, 75}, {100, 110}};
-    for (int frame = 0; frame < 6; ++frame) {
-      const Scene s = make_scene(160, 120, 30 + static_cast<unsigned>(frame), frame % 2 == 0);
+    // Frame 7 has the tape but no ground point: the decal of frame 6 is carried.
+    for (int frame = 0; frame < 8; ++frame) {
+      const Scene s =
+          make_scene(160, 120, 30 + static_cast<unsigned>(frame), frame % 2 == 0 || frame == 7);
       SeedInputs in;
-      if (frame >= 1) in.ground_points = pts;
+      if (frame >= 1 && frame != 7) in.ground_points = pts;
       if (frame == 2) in.safe_region = false;  // seeds from the ground points alone
       if (frame >= 3) in.sonar_base_line = BaseLine{{0, 70 * 16}, {159 * 16, 64 * 16}};
       if (frame == 4)
@@ -1501,6 +1723,10 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
           << "recall step " << recall_step << " box " << box << " frame " << frame;
       ASSERT_EQ(conf.px, rconf.px)
           << "recall step " << recall_step << " box " << box << " frame " << frame;
+      if (frame == 7) {
+        EXPECT_EQ(mask.at(40, 75), 255)
+            << "the carried tape, recall step " << recall_step << " box " << box;
+      }
     }
   }
 }
@@ -1865,6 +2091,67 @@ TEST(FloorSegmenter, ASecondFloorToneTheSafeRegionSawAFewFramesAgoStaysFloor) {
     const Scene s = two_tone_floor(kW, kH, 0, true);
     seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
     EXPECT_LE(b_tiles_floor(s, mask), 0.4) << "reset() forgets the memory";
+  }
+}
+
+// ---- wrong ground points over many frames -------------------------------------------------
+
+// The wall above the horizon (row 48), a far floor tone (rows 48-77: greenish grey, little
+// noise, never in the safe region) and the near textured floor of make_scene() below it.
+// With box, a uniform blue box face from the horizon to row 90, columns 80-119, against the
+// wall (what a wrong ground point would be tracked onto).
+Scene far_tone_scene(int w, int h, unsigned seed, bool box) {
+  Scene s = make_scene(w, h, seed, false);
+  std::mt19937 rng(seed + 100);
+  std::uniform_int_distribution<int> n(-2, 2);
+  const int horizon = h * 2 / 5;
+  for (int yy = horizon; yy < h; ++yy)
+    for (int x = 0; x < w; ++x) {
+      if (box && yy < 90 && x >= 80 && x < 120) {
+        s.y.at(x, yy) = static_cast<std::uint8_t>(80 + n(rng) / 2);
+        s.u.at(x, yy) = 170;
+        s.v.at(x, yy) = 110;
+        s.truth.at(x, yy) = 0;
+      } else if (yy < 78) {
+        s.y.at(x, yy) = static_cast<std::uint8_t>(100 + n(rng));
+        s.u.at(x, yy) = static_cast<std::uint8_t>(140 + n(rng) / 2);
+        s.v.at(x, yy) = static_cast<std::uint8_t>(116 + n(rng) / 2);
+        s.truth.at(x, yy) = 255;
+      }
+    }
+  return s;
+}
+
+double share_floor(const Plane& mask, int x0, int x1, int y0, int y1) {
+  int n = 0, f = 0;
+  for (int yy = y0; yy < y1; ++yy)
+    for (int x = x0; x < x1; ++x) {
+      ++n;
+      f += mask.at(x, yy) != 0 ? 1 : 0;
+    }
+  return n == 0 ? 0.0 : static_cast<double>(f) / n;
+}
+
+TEST(FloorSegmenter, TwoWrongGroundPointsAFrameOnABoxFaceNeverMakeItFloor) {
+  // Two points a frame on the box's face (inside it, where its colour is uniform: a stale
+  // or mistracked feature) for 40 frames. The decal rule rejects the face (the wall is
+  // above it) and the points weigh the model only when the geometric seeds cannot make one
+  // (floor_segmenter.cpp step 1), so nothing they say builds up over the frames. Any rule
+  // that lets the points' colours into the model over time must keep this: session 6
+  // tried one (three agreeing points a frame for two frames, decay 1/2) that did, and with
+  // its threshold at 48 instead of 80 the box became floor from the fifth frame.
+  constexpr int kW = 160, kH = 120;
+  FloorSegmenter seg(kW, kH);
+  Plane mask(kW, kH), conf(kW, kH);
+  for (int frame = 0; frame < 40; ++frame) {
+    const Scene s = far_tone_scene(kW, kH, 300 + static_cast<unsigned>(frame), true);
+    const ImagePoint on_box[] = {{84 + (frame * 7) % 32, 52 + (frame * 5) % 34},
+                                 {115 - (frame * 3) % 30, 86 - (frame * 11) % 30}};
+    SeedInputs in;
+    in.ground_points = on_box;
+    ASSERT_TRUE(seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view())
+                    .model_valid);
+    EXPECT_EQ(share_floor(mask, 80, 120, 48, 90), 0.0) << "frame " << frame;
   }
 }
 
