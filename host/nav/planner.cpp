@@ -215,21 +215,34 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
   path_len_ = 0;
   progress_ = 0;
   plan_failed_ = true;
+  target_beside_goal_ = false;
   if (!inflator_.inflate(map)) {
     plan_failure_ = StopReason::kBadMap;
     return false;
   }
   const CostGrid& g = inflator_.grid();
-  // A goal inside an inflated or occupied cell slides back along the ray to the robot to the
-  // first cell the robot may stand in. Joystick mode: a stick pushed toward an obstacle means
-  // "go as far as you can that way" (HMMR: the robot drives toward the goal avoiding
-  // obstacles), so that becomes the goal. Autonomous mode: the goal stays, the plan aims at
-  // the nearest point before it (a planner's goal tolerance, as ROS's navfn has): a goal
-  // seen behind a false obstacle at the far end of the camera's range is approached, and
-  // looked at again from closer, instead of the robot standing at the start.
-  target_ = *goal_;
-  target_pulled_back_ = false;
-  {
+  // A goal inside an inflated or occupied cell (a false obstacle of the camera map often
+  // sits there; a real one might). Autonomous mode first looks for the cell a path may enter
+  // (free, unknown or caution) nearest the robot whose centre lies within
+  // goal_tolerance_mm - cell_mm / 2 of the goal: the plan aims there, the robot crosses the
+  // tolerance circle on the way in, and the goal counts as reached by the one rule in step()
+  // (a planner's goal tolerance, as ROS's navfn's `tolerance` has). When there is none, or
+  // no path leads to it, the goal slides back along the ray to the robot to the first cell
+  // the robot may stand in. Joystick mode: a stick pushed toward an obstacle means "go as
+  // far as you can that way" (HMMR: the robot drives toward the goal avoiding obstacles), so
+  // that becomes the goal. Autonomous mode: the goal stays, the plan aims at the point
+  // before it, where the robot stands with kGoalBlocked: a goal seen behind a false obstacle
+  // at the far end of the camera's range is approached, and looked at again from closer,
+  // instead of the robot standing at the start.
+  const Cell goal_cell = g.cell_of(goal_->x_mm, goal_->y_mm);
+  const bool goal_blocked =
+      g.inside(goal_cell) && (g.at(goal_cell) == kInflated || g.at(goal_cell) == kOccupied);
+  const std::optional<Pose> beside =
+      goal_blocked && !pull_back_goal ? free_cell_near_goal(pose) : std::nullopt;
+  const bool near_goal = beside.has_value();
+  const auto pull_back = [&] {
+    target_ = *goal_;
+    target_pulled_back_ = false;
     const double dx = pose.x_mm - goal_->x_mm, dy = pose.y_mm - goal_->y_mm;
     const double len = std::hypot(dx, dy);
     const auto n = static_cast<std::int32_t>(std::ceil(len / (g.cell_mm / 2)));
@@ -243,14 +256,27 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
         break;
       }
     }
+  };
+  if (beside) {
+    target_ = *beside;
+    target_pulled_back_ = false;
+  } else {
+    pull_back();
   }
   if (pull_back_goal) {
     goal_ = target_;
     planned_goal_ = goal_;
     target_pulled_back_ = false;
   }
-  const PlanResult r = astar_.plan(g, g.cell_of(pose.x_mm, pose.y_mm),
-                                   g.cell_of(target_.x_mm, target_.y_mm), path_cells_);
+  const Cell start = g.cell_of(pose.x_mm, pose.y_mm);
+  PlanResult r = astar_.plan(g, start, g.cell_of(target_.x_mm, target_.y_mm), path_cells_);
+  target_beside_goal_ = near_goal;
+  if (near_goal && r.status == PlanStatus::kNoPath) {
+    // The cell beside the goal lies in a pocket no path enters: the point before the goal.
+    pull_back();
+    target_beside_goal_ = false;
+    r = astar_.plan(g, start, g.cell_of(target_.x_mm, target_.y_mm), path_cells_);
+  }
   switch (r.status) {
     case PlanStatus::kFound: break;
     case PlanStatus::kNoPath: plan_failure_ = StopReason::kNoPath; return false;
@@ -264,6 +290,41 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
   have_plan_ = true;
   plan_failed_ = false;
   return true;
+}
+
+std::optional<Pose> Planner::free_cell_near_goal(const Pose& pose) const noexcept {
+  const CostGrid& g = inflator_.grid();
+  // Centres within this of the goal: the robot standing on one is within the tolerance
+  // with half a cell to spare for tracking.
+  const double reach = config_.goal_tolerance_mm - g.cell_mm / 2;
+  if (reach <= 0) return std::nullopt;
+  const Cell centre = g.cell_of(goal_->x_mm, goal_->y_mm);
+  const auto span = static_cast<std::int32_t>(std::ceil(reach / g.cell_mm));
+  std::optional<Pose> best;
+  double best_goal = 0, best_robot = 0;
+  for (std::int32_t y = centre.y - span; y <= centre.y + span; ++y) {
+    for (std::int32_t x = centre.x - span; x <= centre.x + span; ++x) {
+      const Cell c{x, y};
+      if (!g.inside(c)) continue;
+      const std::uint8_t v = g.at(c);
+      if (v != kFree && v != kUnknown && v != kCaution) continue;  // a path may enter it
+      const Pose p{g.centre_x_mm(x), g.centre_y_mm(y), 0.0};
+      const double to_goal = distance(p, *goal_);
+      if (to_goal > reach) continue;
+      // Nearest the robot (straight-line): the robot crosses the tolerance circle, where the
+      // goal counts as reached, on the side it comes from; aiming at the far side of the
+      // goal led it around into corners it could not drive into. Of equals, the one nearer
+      // the goal.
+      const double to_robot = distance(p, pose);
+      if (!best || to_robot < best_robot - 1e-6 ||
+          (to_robot <= best_robot + 1e-6 && to_goal < best_goal)) {
+        best = p;
+        best_goal = to_goal;
+        best_robot = to_robot;
+      }
+    }
+  }
+  return best;
 }
 
 Pose Planner::lookahead_point(const Pose& pose) noexcept {
@@ -397,8 +458,10 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       in.measured_tracks ? tracks_to_body(*in.measured_tracks, tp).v_mm_s : last_forward_mm_s_;
   const double v_stop = governed_speed(fused.free_ahead_mm, config_.max_decel_mm_s2, latency_s,
                                        config_.stop_margin_mm, config_.max_speed_mm_s, u);
+  // Slowing for the end of the plan: the goal, or the point the plan aims at instead.
+  const bool aiming_elsewhere = target_pulled_back_ || target_beside_goal_;
   const double v_goal = std::sqrt(2.0 * config_.max_decel_mm_s2 *
-                                  (target_pulled_back_ ? distance(target_, in.pose) : goal_dist));
+                                  (aiming_elsewhere ? distance(target_, in.pose) : goal_dist));
   double v = std::min({config_.max_speed_mm_s * fused.speed_factor, v_stop, v_goal});
   // Speeding up follows the acceleration limit (braking is asked for at once).
   const double dt_s =

@@ -140,6 +140,9 @@ class Planner {
   [[nodiscard]] PlannerOutput stop(StopReason why) noexcept;
   [[nodiscard]] bool replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
                             bool pull_back_goal) noexcept;
+  // Of the enterable cells within the goal tolerance (less half a cell) of goal_ (inflated
+  // grid), the one nearest the robot at pose, if any.
+  [[nodiscard]] std::optional<Pose> free_cell_near_goal(const Pose& pose) const noexcept;
   [[nodiscard]] bool line_of_sight(double x0, double y0, double x1, double y1) const noexcept;
   [[nodiscard]] Pose lookahead_point(const Pose& pose) noexcept;
   void update_slip(const PlannerInput& in) noexcept;
@@ -165,6 +168,7 @@ class Planner {
   std::optional<Pose> planned_goal_;
   Pose target_;                      // what A* aims at: the goal, or the point before it
   bool target_pulled_back_ = false;  // the goal's cell is inflated or occupied
+  bool target_beside_goal_ = false;  // aiming at a free cell within the goal tolerance instead
   std::optional<std::array<double, 2>> last_joystick_;
   core::Nanos last_joystick_goal_ns_ = 0;
   hal::MotorCommand last_command_;

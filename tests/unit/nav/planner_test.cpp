@@ -197,6 +197,45 @@ TEST_F(PlannerTest, JoystickTowardAWallSlidesTheGoalBackInsteadOfNoPath) {
   EXPECT_FALSE(there.goal_reached);
 }
 
+TEST_F(PlannerTest, AGoalInsideAFalseObstacleIsReachedThroughTheFreeCellNearestItInTolerance) {
+  // A lone obstacle cell (centre (1725, 25)) 276 mm before the goal: the goal's cell lies in
+  // its inflation (266 + 60 mm), cells beyond the goal such as (2075, 25) do not, and they
+  // lie within the 150 mm tolerance of it.
+  box(1710, 10, 1740, 40);
+  in.goal = Pose{2000, 0, 0};
+  const CostGrid& g = planner.inflated();
+  const PlannerOutput out = planner.step(in);
+  EXPECT_EQ(out.stop, StopReason::kNone);
+  ASSERT_EQ(g.at(g.cell_of(2000, 0)), kInflated);
+  ASSERT_GE(out.path.size(), 2u);
+  // The plan ends within the tolerance (less half a cell) of the goal, on a free cell; the
+  // ray back toward the robot would have ended it before the obstacle, 600 mm short.
+  const Pose end = out.path.back();
+  EXPECT_LE(std::hypot(end.x_mm - 2000, end.y_mm), config.goal_tolerance_mm - 25 + 1e-9);
+  EXPECT_EQ(g.at(g.cell_of(end.x_mm, end.y_mm)), kFree);
+  ASSERT_TRUE(out.goal.has_value());
+  EXPECT_DOUBLE_EQ(out.goal->x_mm, 2000.0);  // the caller's goal is not moved
+  // Standing on that cell counts as reached by the one rule: within the goal tolerance.
+  in.pose = Pose{end.x_mm, end.y_mm, 0};
+  in.now_ns += 600 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  const PlannerOutput there = planner.step(in);
+  expect_stopped(there, StopReason::kGoalReached);
+  EXPECT_TRUE(there.goal_reached);
+  // The search beside the goal allocates nothing (a replan every cycle: the goal moves).
+  in.pose = Pose{};
+  test::expect_no_allocations(
+      [&] {
+        for (int k = 0; k < 20; ++k) {
+          in.now_ns += 50 * kMs;
+          in.map_stamp_ns = in.now_ns;
+          in.goal = Pose{2000.0 + 60 * (k % 2), 0, 0};
+          (void)planner.step(in);
+        }
+      },
+      "Planner::step with the goal inside an obstacle");
+}
+
 TEST_F(PlannerTest, AnObstacleAtAFrontCornerTurnsTheRobotInsteadOfFreezingIt) {
   // Inscribed-radius inflation (as groundeye sim plans): one cell 25 mm ahead of the right
   // front corner shuts the straight corridor (half width + margin) while the path straight
