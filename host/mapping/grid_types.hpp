@@ -37,6 +37,18 @@ struct GridConfig {
   double camera_miss_probability = 0.4;
   double sonar_hit_probability = 0.7;
   double sonar_miss_probability = 0.4;
+  // Flicker filter. A cell the camera alone calls occupied takes camera_only_hit_probability,
+  // as large as the miss, instead of camera_hit_probability, so a cell whose obstacle pixels
+  // flicker (tile texture, lighting changes) must be obstacle in most frames before it can
+  // block (with the full hit a third of the frames sufficed). The full hit is kept where the
+  // latest ranger evidence on the cell was an echo arc (a floor-coloured obstacle's base
+  // line comes from the rangers), and from the camera_steady_frames-th consecutive camera
+  // hit on the cell on: evidence consistent over frames, so an obstacle that the camera
+  // alone sees steadily blocks on its 4th frame instead of the 3rd (0.6, 0.6, 0.7, 0.7).
+  // Without that exception (0: off) seed 11 trial 11 of `groundeye sim --trials 20` hit a
+  // cylinder. Defaults keep the exception at 3 frames; 2 still collided there.
+  double camera_only_hit_probability = 0.6;
+  std::int32_t camera_steady_frames = 3;
   // Sonar evidence on a cell the camera judged in the same update is scaled by this: the
   // camera resolves a cell, a 15 degree cone does not (issue 5: "weighted below the camera").
   double sonar_weight_where_camera_sees = 0.25;

@@ -46,9 +46,13 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config)
       occupied_q8_(static_cast<std::int16_t>(
           std::ceil(logit(std::clamp(config.occupied_probability, 1e-6, 1 - 1e-6)) * 256.0))),
       camera_hit_q8_(q8_of_probability(config.camera_hit_probability, "camera_hit_probability")),
+      camera_only_hit_q8_(
+          q8_of_probability(config.camera_only_hit_probability, "camera_only_hit_probability")),
       camera_miss_q8_(q8_of_probability(config.camera_miss_probability, "camera_miss_probability")),
       sonar_hit_q8_(q8_of_probability(config.sonar_hit_probability, "sonar_hit_probability")),
       sonar_miss_q8_(q8_of_probability(config.sonar_miss_probability, "sonar_miss_probability")),
+      camera_steady_(static_cast<std::uint8_t>(
+          std::clamp<std::int32_t>(config.camera_steady_frames, 0, kMaxRun))),
       sonar_seen_weight_q8_(static_cast<std::int32_t>(
           std::lround(std::clamp(config.sonar_weight_where_camera_sees, 0.0, 1.0) * 256.0))),
       obstacle_fraction_q8_(static_cast<std::int32_t>(
@@ -73,6 +77,7 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config)
         "ever read as occupied: raise clamp_probability");
   }
   cells_.assign(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), kUnknown);
+  marks_.assign(cells_.size(), 0);
   percent_table_.resize(static_cast<std::size_t>(2 * max_q8_ + 1));
   for (std::int32_t l = -max_q8_; l <= max_q8_; ++l) {
     const double p = 1.0 / (1.0 + std::exp(-l / 256.0));
@@ -83,6 +88,7 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config)
 
 void OccupancyGrid::clear() noexcept {
   std::fill(cells_.begin(), cells_.end(), kUnknown);
+  std::fill(marks_.begin(), marks_.end(), std::uint8_t{0});
 }
 
 std::uint32_t OccupancyGrid::clear_footprint(const Pose2D& robot, std::int32_t half_length_mm,
@@ -110,8 +116,9 @@ std::uint32_t OccupancyGrid::clear_footprint(const Pose2D& robot, std::int32_t h
       const std::int64_t dx = wx * cell + cell / 2 - px;
       const std::int64_t a = dx * ux + dy * uy, b = dy * ux - dx * uy;
       if (a > along || -a > along || b > across || -b > across) continue;
-      cells_[static_cast<std::size_t>(wrap(wy) * n_ + wrap(wx))] =
-          static_cast<std::int16_t>(-max_q8_);
+      const auto k = static_cast<std::size_t>(wrap(wy) * n_ + wrap(wx));
+      cells_[k] = static_cast<std::int16_t>(-max_q8_);
+      marks_[k] = 0;
       ++n;
     }
   }
@@ -119,11 +126,15 @@ std::uint32_t OccupancyGrid::clear_footprint(const Pose2D& robot, std::int32_t h
 }
 
 void OccupancyGrid::clear_storage_column(std::int32_t sc) noexcept {
-  for (std::int32_t r = 0; r < n_; ++r) cells_[static_cast<std::size_t>(r * n_ + sc)] = kUnknown;
+  for (std::int32_t r = 0; r < n_; ++r) {
+    cells_[static_cast<std::size_t>(r * n_ + sc)] = kUnknown;
+    marks_[static_cast<std::size_t>(r * n_ + sc)] = 0;
+  }
 }
 
 void OccupancyGrid::clear_storage_row(std::int32_t sr) noexcept {
   std::fill_n(cells_.begin() + static_cast<std::ptrdiff_t>(sr) * n_, n_, kUnknown);
+  std::fill_n(marks_.begin() + static_cast<std::ptrdiff_t>(sr) * n_, n_, std::uint8_t{0});
 }
 
 void OccupancyGrid::recentre(const Pose2D& robot) noexcept {
@@ -195,9 +206,11 @@ void OccupancyGrid::integrate_camera(const CameraObservation& cam, const Pose2D&
     std::int32_t u = u00 + (wr - r0) * sq;
     std::int32_t v = v00 + (wr - r0) * cq;
     std::int16_t* const row = cells_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
+    std::uint8_t* const mark_row = marks_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
     std::int32_t sc = wrap(c0);
     for (std::int32_t wc = c0; wc <= c1; ++wc, u += cq, v -= sq) {
       std::int16_t& cell_value = row[sc];
+      std::uint8_t& mark = mark_row[sc];
       if (++sc == n_) sc = 0;
       const std::int32_t iu = u >> 16, iv = v >> 16;  // floor
       if (iu < -1 || iv < -1 || iu >= cols || iv >= rows) continue;
@@ -218,7 +231,17 @@ void OccupancyGrid::integrate_camera(const CameraObservation& cam, const Pose2D&
       // Gittoes & Green III.E: occupied when the obstacle share exceeds obstacle_fraction
       // (weighted / known > fraction, without the division).
       const bool occupied = weighted > obstacle_fraction_q8_ * known;
-      cell_value = updated(cell_value, occupied ? camera_hit_q8_ : camera_miss_q8_, max_q8_);
+      if (!occupied) {
+        mark = static_cast<std::uint8_t>(mark & kEchoMark);  // the run of hits ends
+        cell_value = updated(cell_value, camera_miss_q8_, max_q8_);
+        continue;
+      }
+      const int run = std::min<int>(mark >> 1, kMaxRun - 1) + 1;  // this hit included
+      mark = static_cast<std::uint8_t>((mark & kEchoMark) | (run << 1));
+      // Flicker filter (grid_types.hpp): the camera's word alone takes the weaker step, unless
+      // a ranger echoed on the cell or the camera has called it occupied steadily.
+      const bool full = (mark & kEchoMark) != 0 || (camera_steady_ != 0 && run >= camera_steady_);
+      cell_value = updated(cell_value, full ? camera_hit_q8_ : camera_only_hit_q8_, max_q8_);
     }
   }
 }
@@ -275,11 +298,13 @@ void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
         static_cast<std::int32_t>(std::floor((sy + static_cast<double>(reach)) / cell)));
     for (std::int32_t wr = r0; wr <= r1; ++wr) {
       std::int16_t* const row = cells_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
+      std::uint8_t* const mark_row = marks_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
       const std::int32_t cy = wr * cell + cell / 2;
       const std::int64_t dy = cy - syi;
       std::int32_t sc = wrap(c0);
       for (std::int32_t wc = c0; wc <= c1; ++wc) {
         std::int16_t& cell_value = row[sc];
+        std::uint8_t& mark = mark_row[sc];
         if (++sc == n_) sc = 0;
         const std::int32_t cx = wc * cell + cell / 2;
         const std::int64_t dx = cx - sxi;
@@ -291,8 +316,10 @@ void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
         std::int32_t delta = 0;
         if (d2 < free2) {
           delta = sonar_miss_q8_;  // free before the echo (or to max range without one)
+          mark = static_cast<std::uint8_t>(mark & ~kEchoMark);
         } else if (echo && d2 >= hit_lo2 && d2 <= hit_hi2) {
-          delta = sonar_hit_q8_;  // the echo's arc
+          delta = sonar_hit_q8_;                               // the echo's arc
+          mark = static_cast<std::uint8_t>(mark | kEchoMark);  // camera hits keep full weight
         } else {
           continue;
         }

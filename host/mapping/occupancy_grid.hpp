@@ -73,6 +73,7 @@ class OccupancyGrid {
   [[nodiscard]] std::int16_t max_log_odds_q8() const noexcept { return max_q8_; }
   [[nodiscard]] std::int16_t occupied_threshold_q8() const noexcept { return occupied_q8_; }
   [[nodiscard]] std::int16_t camera_hit_q8() const noexcept { return camera_hit_q8_; }
+  [[nodiscard]] std::int16_t camera_only_hit_q8() const noexcept { return camera_only_hit_q8_; }
   [[nodiscard]] std::int16_t camera_miss_q8() const noexcept { return camera_miss_q8_; }
   [[nodiscard]] std::int16_t sonar_hit_q8() const noexcept { return sonar_hit_q8_; }
   [[nodiscard]] std::int16_t sonar_miss_q8() const noexcept { return sonar_miss_q8_; }
@@ -104,10 +105,15 @@ class OccupancyGrid {
   std::int32_t n_;
   std::int32_t origin_col_ = 0, origin_row_ = 0;
   std::int16_t max_q8_, occupied_q8_;
-  std::int16_t camera_hit_q8_, camera_miss_q8_, sonar_hit_q8_, sonar_miss_q8_;
+  std::int16_t camera_hit_q8_, camera_only_hit_q8_, camera_miss_q8_, sonar_hit_q8_, sonar_miss_q8_;
+  std::uint8_t camera_steady_;  // camera_steady_frames, at most kMaxRun
   std::int32_t sonar_seen_weight_q8_;
   std::int32_t obstacle_fraction_q8_;
-  std::vector<std::int16_t> cells_;         // n x n, toroidal
+  std::vector<std::int16_t> cells_;  // n x n, toroidal
+  // n x n as cells_: bit 0 (kEchoMark) set where the latest ranger evidence was an echo arc;
+  // bits 1-7: consecutive camera hits on the cell, saturating at kMaxRun.
+  std::vector<std::uint8_t> marks_;
+  static constexpr std::uint8_t kEchoMark = 1, kMaxRun = 15;
   std::vector<std::int8_t> percent_table_;  // index l + max_q8 -> 0..100
 };
 

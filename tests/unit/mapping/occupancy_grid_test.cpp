@@ -233,6 +233,92 @@ TEST(OccupancyGrid, CameraObservationsPlaceABoxAtItsWorldPositionFromEveryPose) 
   EXPECT_EQ(grid.log_odds_q8_at(-500, 0), OccupancyGrid::kUnknown) << "behind the camera";
 }
 
+// One camera cell under world cell (0, 0) as seen from the origin: a 5 x 5 observation of
+// 50 mm cells centred there, with fraction f (Q8) at its middle and free elsewhere.
+CameraObservation one_cell_observation(std::uint16_t f) {
+  CameraObservation obs;
+  obs.cols = obs.rows = 5;
+  obs.cell_mm = 50;
+  obs.x0_mm = obs.y0_mm = -100;  // cell (2, 2) covers [0, 50) x [0, 50)
+  obs.fraction_q8.assign(25, 0);
+  obs.fraction_q8[2 * 5 + 2] = f;
+  return obs;
+}
+
+TEST(OccupancyGrid, ASteadyCameraOnlyObstacleBlocksOnItsFourthFrameAndFlickerNeverBlocks) {
+  GridConfig c;
+  c.size_cells = 20;
+  const Pose2D robot{0, 0, 0};
+  const CameraObservation hit = one_cell_observation(256), miss = one_cell_observation(0);
+  // Steady camera-only evidence: two weak steps logit(0.6) = 104 Q8, then the full 217 Q8 from
+  // the 3rd consecutive hit on: 425 after 3 frames, 642 after 4, past the 90% threshold
+  // (563 Q8) on the 4th frame, one frame later than with the full hit throughout.
+  OccupancyGrid grid(c);
+  EXPECT_EQ(grid.camera_only_hit_q8(), std::lround(logit(0.6) * 256));
+  std::vector<std::int16_t> trace;
+  while (!grid.occupied_at(25, 25) && trace.size() < 100) {
+    grid.integrate_camera(hit, robot);
+    trace.push_back(grid.log_odds_q8_at(25, 25));
+  }
+  const std::int16_t w = grid.camera_only_hit_q8(), f = grid.camera_hit_q8();
+  EXPECT_EQ(trace, (std::vector<std::int16_t>{w, static_cast<std::int16_t>(2 * w),
+                                              static_cast<std::int16_t>(2 * w + f),
+                                              static_cast<std::int16_t>(2 * w + 2 * f)}));
+  // Flicker: obstacle in 2 consecutive frames of every 5 (a tile under changing light). With
+  // the full hit that gains 122 Q8 every 5 frames and blocks within 25; now it loses 104.
+  OccupancyGrid flicker(c);
+  for (int i = 0; i < 100; ++i) {
+    flicker.integrate_camera(i % 5 < 2 ? hit : miss, robot);
+    EXPECT_FALSE(flicker.occupied_at(25, 25)) << "frame " << i;
+  }
+  // A miss ends the run: the next hit is weak again.
+  OccupancyGrid broken(c);
+  for (const CameraObservation* o : {&hit, &hit, &hit, &miss}) broken.integrate_camera(*o, robot);
+  const std::int16_t before = broken.log_odds_q8_at(25, 25);
+  broken.integrate_camera(hit, robot);
+  EXPECT_EQ(broken.log_odds_q8_at(25, 25), before + w);
+  // camera_steady_frames = 0 turns the exception off: every camera-only hit is weak.
+  c.camera_steady_frames = 0;
+  OccupancyGrid weak(c);
+  for (int i = 0; i < 5; ++i) weak.integrate_camera(hit, robot);
+  EXPECT_EQ(weak.log_odds_q8_at(25, 25), 5 * w);
+}
+
+TEST(OccupancyGrid, WhereARangerEchoedTheCameraKeepsItsFullWeight) {
+  GridConfig c;
+  c.size_cells = 20;
+  const Pose2D robot{0, 0, 0};
+  // A sonar 400 mm behind the cell, looking at it, echoing at its centre: the echo arc
+  // covers cell (0, 0).
+  RangerGeometry ranger;
+  ranger.x_mm = -375;
+  ranger.y_mm = 25;
+  const hal::RangeReading echo{400, hal::RangeStatus::kValid, 0};
+  OccupancyGrid grid(c);
+  grid.integrate_sonar({&echo, 1}, {&ranger, 1}, robot, nullptr);
+  ASSERT_GT(grid.log_odds_q8_at(25, 25), 0);
+  const std::int16_t after_echo = grid.log_odds_q8_at(25, 25);
+  const CameraObservation hit = one_cell_observation(256);
+  grid.integrate_camera(hit, robot);  // the first camera hit, yet full
+  EXPECT_EQ(grid.log_odds_q8_at(25, 25), after_echo + grid.camera_hit_q8());
+  // A cone that later reads free there (no echo before 1 m) takes the mark away again; the
+  // camera's run of hits ends too.
+  const CameraObservation miss = one_cell_observation(0);
+  grid.integrate_camera(miss, robot);
+  const hal::RangeReading far{1000, hal::RangeStatus::kValid, 0};
+  grid.integrate_sonar({&far, 1}, {&ranger, 1}, robot, nullptr);
+  const std::int16_t after_free = grid.log_odds_q8_at(25, 25);
+  grid.integrate_camera(hit, robot);
+  EXPECT_EQ(grid.log_odds_q8_at(25, 25), after_free + grid.camera_only_hit_q8());
+  // Scrolling the cell out and back in forgets both the mark and the run.
+  grid.integrate_sonar({&echo, 1}, {&ranger, 1}, robot, nullptr);
+  grid.recentre(Pose2D{5000, 0, 0});
+  grid.recentre(robot);
+  ASSERT_EQ(grid.log_odds_q8_at(25, 25), OccupancyGrid::kUnknown);
+  grid.integrate_camera(hit, robot);
+  EXPECT_EQ(grid.log_odds_q8_at(25, 25), grid.camera_only_hit_q8());
+}
+
 TEST(OccupancyGrid, ABadConfigIsRejectedWithTheKeyNamed) {
   GridConfig c;
   c.size_cells = 2;
