@@ -20,7 +20,7 @@ namespace ge::nav {
   Pose g;
   g.x_mm = robot.x_mm + scale_mm * (c * jx - s * jy);
   g.y_mm = robot.y_mm + scale_mm * (s * jx + c * jy);
-  g.yaw_rad = std::remainder(robot.yaw_rad + std::atan2(jy, jx), 2 * 3.14159265358979323846);
+  g.yaw_rad = wrap_angle(robot.yaw_rad + std::atan2(jy, jx));
   return g;
 }
 

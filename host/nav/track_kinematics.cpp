@@ -36,7 +36,7 @@ Pose integrate(const Pose& pose, const BodyVelocity& body, double dt_s) noexcept
     out.x_mm += r * (std::sin(pose.yaw_rad + dpsi) - std::sin(pose.yaw_rad));
     out.y_mm -= r * (std::cos(pose.yaw_rad + dpsi) - std::cos(pose.yaw_rad));
   }
-  out.yaw_rad = std::remainder(pose.yaw_rad + dpsi, 2 * 3.14159265358979323846);
+  out.yaw_rad = wrap_angle(pose.yaw_rad + dpsi);
   return out;
 }
 
