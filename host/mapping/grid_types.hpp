@@ -8,7 +8,8 @@
 
 namespace ge::mapping {
 
-// Poses and points farther out than this (or not finite) are refused as corrupt.
+// Poses and points farther out than this (1000 km) or not finite are garbage, not odometry:
+// refused, so the grids' float-to-int conversions stay defined.
 inline constexpr double kMaxCoordinateMm = 1e9;
 
 // The robot in the world (odometry).

@@ -9,9 +9,8 @@ namespace ge::mapping {
 
 namespace {
 
-// Beyond this (1000 km) a pose is not odometry but garbage: ignored, so the float-to-int
-// conversions below stay defined.
-
+// A pose beyond kMaxCoordinateMm (grid_types.hpp) is not odometry but garbage: ignored, so
+// the float-to-int conversions below stay defined.
 bool usable(const Pose2D& p) noexcept {
   return std::isfinite(p.x_mm) && std::isfinite(p.y_mm) && std::isfinite(p.yaw_rad) &&
          std::fabs(p.x_mm) < kMaxCoordinateMm && std::fabs(p.y_mm) < kMaxCoordinateMm;

@@ -9,7 +9,6 @@ namespace ge::mapping {
 
 namespace {
 
-// As OccupancyGrid: beyond 1000 km a coordinate is garbage, and the casts below stay defined.
 constexpr std::int32_t kMaxSideCells = 32768;
 constexpr std::int64_t kMaxCells = std::int64_t{1} << 26;  // 128 MB of int16
 
