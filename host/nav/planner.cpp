@@ -393,15 +393,26 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       last_joystick_.reset();
       return stop(StopReason::kJoystickReleased);
     }
+    // A new stick value is a new command: eq. 8 with the robot's heading now, which that
+    // command's direction keeps (joystick_yaw_rad_). Held, the goal is moved up from where
+    // the robot is each replan period but in the same world direction: the operator asked
+    // for "that way", so a detour around an obstacle or the turn toward a stick held to one
+    // side does not turn the command with the robot (eq. 8 with the heading at each cycle
+    // would chase its own tail: forward-left held spins the robot on the spot).
     const bool moved = !last_joystick_ ||
                        std::fabs(j[0] - (*last_joystick_)[0]) > config_.joystick_deadband / 2 ||
                        std::fabs(j[1] - (*last_joystick_)[1]) > config_.joystick_deadband / 2;
     const bool held_long =
         static_cast<double>(in.now_ns - last_joystick_goal_ns_) >= config_.replan_period_ms * 1e6;
     if (moved || held_long || !goal_) {
+      if (moved) {
+        last_joystick_ = j;
+        joystick_yaw_rad_ = in.pose.yaw_rad;
+      }
+      Pose anchor = in.pose;
+      anchor.yaw_rad = joystick_yaw_rad_;
       goal_ =
-          joystick_goal(in.pose, j[0], j[1], config_.joystick_scale_mm, config_.joystick_deadband);
-      last_joystick_ = j;
+          joystick_goal(anchor, j[0], j[1], config_.joystick_scale_mm, config_.joystick_deadband);
       last_joystick_goal_ns_ = in.now_ns;
     }
   } else {

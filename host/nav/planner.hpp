@@ -171,6 +171,7 @@ class Planner {
   bool target_beside_goal_ = false;  // aiming at a free cell within the goal tolerance instead
   std::optional<std::array<double, 2>> last_joystick_;
   core::Nanos last_joystick_goal_ns_ = 0;
+  double joystick_yaw_rad_ = 0;  // the heading when the stick took its value (eq. 8's psi)
   hal::MotorCommand last_command_;
   core::Nanos last_step_ns_ = 0;
   double last_forward_mm_s_ = 0;      // the forward speed last asked for

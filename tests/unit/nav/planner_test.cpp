@@ -150,6 +150,48 @@ TEST_F(PlannerTest, EachJoystickInputMovesTheGoalByEq8) {
   EXPECT_GT(out.command.left_mm_s, out.command.right_mm_s);  // turning right
 }
 
+TEST_F(PlannerTest, AHeldStickKeepsItsWorldDirectionWhileTheRobotTurnsAndMoves) {
+  in.mode = ControlMode::kJoystick;
+  in.pose = {0, 0, 0};
+  in.joystick = std::array<double, 2>{0.7, 0.7};  // forward-left: 45 degrees left of the robot
+  const double reach = config.joystick_scale_mm * std::hypot(0.7, 0.7);
+  PlannerOutput out = planner.step(in);
+  ASSERT_TRUE(out.goal.has_value());
+  EXPECT_NEAR(out.goal->x_mm, reach * std::cos(kPi / 4), 1e-6);
+  EXPECT_NEAR(out.goal->y_mm, reach * std::sin(kPi / 4), 1e-6);
+  // Held for longer than a replan period, after the robot turned toward it (30 degrees) and
+  // moved: the goal moves up from the robot in the same world direction, it does not turn
+  // with the robot (which would keep it 45 degrees left of the heading for ever).
+  in.pose = {300, 100, kPi / 6};
+  in.now_ns += static_cast<core::Nanos>(config.replan_period_ms * 2) * kMs;
+  in.map_stamp_ns = in.now_ns;
+  out = planner.step(in);
+  ASSERT_TRUE(out.goal.has_value());
+  EXPECT_NEAR(out.goal->x_mm, 300 + reach * std::cos(kPi / 4), 1e-6);
+  EXPECT_NEAR(out.goal->y_mm, 100 + reach * std::sin(kPi / 4), 1e-6);
+  // A new stick value is a new command: eq. 8 from the heading now.
+  in.joystick = std::array<double, 2>{1.0, 0.0};
+  in.now_ns += 50 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  out = planner.step(in);
+  ASSERT_TRUE(out.goal.has_value());
+  EXPECT_NEAR(out.goal->x_mm, 300 + config.joystick_scale_mm * std::cos(kPi / 6), 1e-6);
+  EXPECT_NEAR(out.goal->y_mm, 100 + config.joystick_scale_mm * std::sin(kPi / 6), 1e-6);
+  // Released and pushed again: anchored afresh too.
+  in.joystick = std::array<double, 2>{0.0, 0.0};
+  in.now_ns += 50 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  (void)planner.step(in);
+  in.pose.yaw_rad = -kPi / 3;
+  in.joystick = std::array<double, 2>{1.0, 0.0};
+  in.now_ns += 50 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  out = planner.step(in);
+  ASSERT_TRUE(out.goal.has_value());
+  EXPECT_NEAR(out.goal->x_mm, 300 + config.joystick_scale_mm * std::cos(-kPi / 3), 1e-6);
+  EXPECT_NEAR(out.goal->y_mm, 100 + config.joystick_scale_mm * std::sin(-kPi / 3), 1e-6);
+}
+
 TEST_F(PlannerTest, GovernorSlowsForAnObstacleAheadAndForAnOlderMap) {
   config.max_speed_mm_s = 1000;
   config.max_decel_mm_s2 = 300;
