@@ -1162,8 +1162,11 @@ int run_sim(const SimArgs& a) {
       const sim::World w = sim::random_world(seed, k, s.base, opt);
       char prefix[32];
       std::snprintf(prefix, sizeof prefix, "trial%03u_", k);
-      results.push_back(run_world(s, w, opt.views, interval, 1, std::string(prefix) + "view",
-                                  RunReport::kNone, nullptr));
+      // One view per room (the last); a room looked into alone (--trial K) writes
+      // --overlays of its views, to see how its segmentation goes frame by frame.
+      const std::uint32_t views_written = a.only_trial ? a.overlays : 1;
+      results.push_back(run_world(s, w, opt.views, interval, views_written,
+                                  std::string(prefix) + "view", RunReport::kNone, nullptr));
       results.back().scenarios = scenario_tags(w);
       if (!a.no_navigation) {
         // The same room, driven by the planner from the start to a goal 3-5 m ahead
@@ -1328,7 +1331,8 @@ Command add_sim_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--trial", args->only_trial,
                   "With --trials N: run only room K (0-based) of those N, the same room as in the\n"
-                  "full run (to look into one trial's outcome).")
+                  "full run (to look into one trial's outcome); writes --overlays of its 10\n"
+                  "views (trialNNN_viewFFFF.png) instead of the last one alone.")
       ->needs(trials);
   cmd->add_flag("-q,--quiet", args->quiet, "Print only the summary line.");
   return {cmd, [args] { return run_sim(*args); }};
