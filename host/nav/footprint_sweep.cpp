@@ -9,15 +9,24 @@ namespace ge::nav {
 
 FootprintSweep::FootprintSweep(const SweepConfig& c) : config_(c) {
   if (!(c.half_length_mm > 0) || !(c.half_width_mm > 0) || !(c.margin_mm >= 0) || !(c.step_s > 0) ||
-      c.max_points == 0) {
+      c.max_points == 0 || c.hidden_body_cells < 0 || c.hidden_body_cells >= kFar) {
     throw std::invalid_argument(
         "nav footprint sweep: half_length_mm, half_width_mm and step_s must be > 0, "
-        "margin_mm >= 0 and max_points >= 1 (half_length_mm = " +
+        "margin_mm >= 0, max_points >= 1 and hidden_body_cells 0 to 254 (half_length_mm = " +
         std::to_string(c.half_length_mm) + ", half_width_mm = " + std::to_string(c.half_width_mm) +
-        ")");
+        ", hidden_body_cells = " + std::to_string(c.hidden_body_cells) + ")");
   }
   x_.assign(c.max_points, 0.0);
   y_.assign(c.max_points, 0.0);
+  std::size_t window = c.max_window_cells;
+  if (window == 0) {
+    const auto side =
+        static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(c.max_points)))) +
+        2 * static_cast<std::size_t>(c.hidden_body_cells) + 2;
+    window = side * side;
+  }
+  steps_.assign(window, kFar);
+  queue_.assign(window, 0);
 }
 
 bool FootprintSweep::touches(double x_mm, double y_mm, double grow_mm) const noexcept {
@@ -41,21 +50,65 @@ void FootprintSweep::gather(const LocalMap* map, const Pose& pose, double reach_
       clampi(std::floor((pose.y_mm - reach_mm - map->origin_y_mm) / map->cell_mm), map->height - 1);
   const std::int32_t y1 =
       clampi(std::floor((pose.y_mm + reach_mm - map->origin_y_mm) / map->cell_mm), map->height - 1);
+  const auto cell_at = [&](std::int32_t x, std::int32_t y) {
+    return map->cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(map->width) +
+                      static_cast<std::size_t>(x)];
+  };
+  // The hidden bodies: a breadth-first flood from the occupied cells through unknown ones,
+  // hidden_body_cells steps deep, over the gathered square grown by that depth (a seed
+  // outside the square still reaches into it), shrunk to the scratch buffers' capacity.
+  std::int32_t k = config_.hidden_body_cells;
+  std::int32_t wx0 = 0, wy0 = 0, ww = 0, wh = 0;
+  for (;; --k) {
+    wx0 = std::max(0, x0 - k);
+    wy0 = std::max(0, y0 - k);
+    ww = std::min(map->width - 1, x1 + k) - wx0 + 1;
+    wh = std::min(map->height - 1, y1 + k) - wy0 + 1;
+    if (static_cast<std::size_t>(ww) * static_cast<std::size_t>(wh) <= steps_.size() || k == 0) {
+      break;
+    }
+  }
+  const bool flood =
+      k > 0 && static_cast<std::size_t>(ww) * static_cast<std::size_t>(wh) <= steps_.size();
+  if (flood) {
+    std::size_t head = 0, tail = 0;
+    for (std::int32_t y = 0; y < wh; ++y) {
+      for (std::int32_t x = 0; x < ww; ++x) {
+        const std::int32_t i = y * ww + x;
+        if (cell_at(wx0 + x, wy0 + y) >= config_.occupied_percent) {
+          steps_[static_cast<std::size_t>(i)] = 0;
+          queue_[tail++] = i;
+        } else {
+          steps_[static_cast<std::size_t>(i)] = kFar;
+        }
+      }
+    }
+    while (head < tail) {
+      const std::int32_t i = queue_[head++];
+      const std::uint8_t d = steps_[static_cast<std::size_t>(i)];
+      if (d >= k) continue;
+      const std::int32_t x = i % ww, y = i / ww;
+      for (std::int32_t dy = -1; dy <= 1; ++dy) {
+        for (std::int32_t dx = -1; dx <= 1; ++dx) {
+          const std::int32_t nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= ww || ny >= wh) continue;
+          const std::int32_t j = ny * ww + nx;
+          if (steps_[static_cast<std::size_t>(j)] != kFar || cell_at(wx0 + nx, wy0 + ny) != -1) {
+            continue;
+          }
+          steps_[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(d + 1);
+          queue_[tail++] = j;  // each window cell enters once: tail <= ww * wh
+        }
+      }
+    }
+  }
   const double reach2 = reach_mm * reach_mm;
   for (std::int32_t cy = y0; cy <= y1; ++cy) {
     for (std::int32_t cx = x0; cx <= x1; ++cx) {
-      const std::int8_t p =
-          map->cells[static_cast<std::size_t>(cy) * static_cast<std::size_t>(map->width) +
-                     static_cast<std::size_t>(cx)];
-      if (p < config_.occupied_percent) {
-        // An unseen cell beside an occupied one: the hidden body behind an obstacle's face.
-        if (p != -1) continue;
-        const auto at = [&](std::int32_t x, std::int32_t y) {
-          if (x < 0 || y < 0 || x >= map->width || y >= map->height) return false;
-          return map->cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(map->width) +
-                            static_cast<std::size_t>(x)] >= config_.occupied_percent;
-        };
-        if (!at(cx - 1, cy) && !at(cx + 1, cy) && !at(cx, cy - 1) && !at(cx, cy + 1)) continue;
+      if (cell_at(cx, cy) < config_.occupied_percent) {
+        if (!flood || steps_[static_cast<std::size_t>((cy - wy0) * ww + (cx - wx0))] == kFar) {
+          continue;
+        }
       }
       const double wx = map->origin_x_mm + (cx + 0.5) * map->cell_mm - pose.x_mm;
       const double wy = map->origin_y_mm + (cy + 0.5) * map->cell_mm - pose.y_mm;

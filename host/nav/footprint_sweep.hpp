@@ -9,10 +9,16 @@
 // spot or along an arc: the trials' collisions were corners.
 //
 // gather() collects, once per cycle, the occupied cells near the robot in the robot
-// frame, and the unknown cells with an occupied 4-neighbour: the camera sees an obstacle's
-// face and leaves the body behind it unknown, and a corner turned into that unseen part
-// (issue 8's trials: seed 7 trial 13, seed 11 trial 6); a lone unknown cell is not an
-// obstacle; first_contact_s() then tests a candidate command. A cell touches the footprint
+// frame, and the obstacles' hidden bodies: the unknown cells reached from an occupied cell
+// through unknown cells in at most hidden_body_cells 8-connected steps. The camera sees an
+// obstacle's face and leaves the body behind it unknown; the rangers, mounted at camera
+// height, pass over a low one; and a robot that drove along an obstacle never saw its flank
+// (the camera sees 30 degrees either side and not within ~300 mm): issue 8's trials turned a
+// corner into such unseen parts (seed 11 trial 6 one cell behind the face; seed 7 trial 13,
+// a 207 mm box passed on its flank, 3 to 4 cells from the nearest cell seen occupied). A
+// lone unknown cell, or unknown space farther from anything seen occupied, is not an
+// obstacle (unknown is traversable, inflation.hpp). first_contact_s() then tests a
+// candidate command. A cell touches the footprint
 // when its centre lies within the rectangle grown by half a cell and margin_mm. Cells that
 // touch it already at t = 0 are left out: the robot stands there now (a false obstacle
 // beside it, a cell the footprint clearing missed), and forbidding every move would only
@@ -34,6 +40,15 @@ struct SweepConfig {
   double step_s = 0.05;                              // time step along the arc
   std::int32_t occupied_percent = 90;                // map cells at or above this are obstacles
   std::size_t max_points = 4096;                     // capacity of the gathered cells
+  // How far (8-connected steps of one map cell) an obstacle's hidden body reaches from a
+  // cell seen occupied into unknown cells; 1: only the unknown cells beside it. 4 cells of
+  // 50 mm (200 mm): seed 7 trial 13's box flank (see above); the planner derives it from
+  // PlannerConfig::hidden_body_mm.
+  std::int32_t hidden_body_cells = 4;
+  // Capacity (cells) of the flood's scratch window: the gathered square grown by
+  // hidden_body_cells each side; 0: derived from max_points. A larger window floods less
+  // deep at its rim (a deeper seed is cut off), never outside the buffers.
+  std::size_t max_window_cells = 0;
 };
 
 class FootprintSweep {
@@ -43,8 +58,8 @@ class FootprintSweep {
   // Start-up: allocates; throws std::invalid_argument on a bad config.
   explicit FootprintSweep(const SweepConfig& config);
 
-  // The occupied cells of map (and unknown ones beside an occupied one) whose centres lie
-  // within reach_mm of pose (robot frame),
+  // The occupied cells of map (and the hidden bodies' unknown cells, above) whose centres
+  // lie within reach_mm of pose (robot frame),
   // without those that touch the footprint already (none when the map is absent). Size
   // max_points for the square of side 2 * reach_mm + 2 cells; cells past it are left out.
   void gather(const LocalMap* map, const Pose& pose, double reach_mm) noexcept;
@@ -71,6 +86,9 @@ class FootprintSweep {
   double grow_mm_ = 0;
   std::vector<double> x_, y_;  // robot frame at gather() time
   std::size_t n_ = 0;
+  std::vector<std::uint8_t> steps_;  // flood window: steps from an occupied cell, or kFar
+  std::vector<std::int32_t> queue_;  // breadth-first queue over the window
+  static constexpr std::uint8_t kFar = 255;
 };
 
 }  // namespace ge::nav

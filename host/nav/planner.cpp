@@ -48,6 +48,8 @@ const PlannerConfig& validated(const PlannerConfig& c) {
   require(c.caution_weight >= 1, "caution_weight", c.caution_weight, "must be >= 1");
   require(c.sweep_extra_s >= 0, "sweep_extra_s", c.sweep_extra_s, "must be >= 0 (0: no sweep)");
   require(c.sweep_margin_mm >= 0, "sweep_margin_mm", c.sweep_margin_mm, "must be >= 0");
+  require(c.hidden_body_mm >= 0 && c.hidden_body_mm <= 100 * c.cell_mm, "hidden_body_mm",
+          c.hidden_body_mm, "must be 0 to 100 cells");
   require(c.reverse_speed_mm_s >= 0 && c.reverse_speed_mm_s <= c.max_speed_mm_s,
           "reverse_speed_mm_s", c.reverse_speed_mm_s, "must be in [0, max_speed_mm_s]");
   require(c.reverse_time_s >= 0, "reverse_time_s", c.reverse_time_s, "must be >= 0");
@@ -105,6 +107,9 @@ SweepConfig sweep_of(const PlannerConfig& c) {
   s.occupied_percent = c.occupied_percent;
   const double side = 2 * sweep_reach_mm(c) / c.cell_mm + 2;
   s.max_points = static_cast<std::size_t>(side * side);
+  s.hidden_body_cells = static_cast<std::int32_t>(std::lround(c.hidden_body_mm / c.cell_mm));
+  const double window = side + 2.0 * s.hidden_body_cells + 1;
+  s.max_window_cells = static_cast<std::size_t>(window * window);
   return s;
 }
 
@@ -509,7 +514,12 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
     } else if (!clear(v, omega)) {
       ++sweep_overrides_;
       sweep_spin_ = 0;
-      if (v > 0 && clear(v, 0)) {
+      // Straight on only while the corridor ahead has at least a cell beyond the stop
+      // margin: at the margin the governor leaves a creep of a few mm/s that the sweep
+      // always finds clear, so the robot stood pinned there, never turning or backing out
+      // (seed 7 trial 7 and seed 3 trial 10 of `groundeye sim --trials 20`, for the last
+      // 10 to 15 s).
+      if (v > 0 && fused.free_ahead_mm >= config_.stop_margin_mm + config_.cell_mm && clear(v, 0)) {
         omega = 0;
       } else if (clear(0, spin)) {
         v = 0;

@@ -15,8 +15,9 @@
 //   6. speed governor (stop within the free distance ahead given decel and latency), heading
 //      control (turn on the spot beyond turn_in_place_rad);
 //   7. footprint sweep: the command's arc over the stopping time must not bring the
-//      footprint onto an occupied cell; else it drives straight, turns on the spot, turns
-//      the other way (and keeps turning that way until it drives again), backs out (for
+//      footprint onto an occupied cell (or an obstacle's unseen body, hidden_body_mm);
+//      else it drives straight (with a cell of corridor past the stop margin), turns on the spot,
+//      turns the other way (and keeps turning that way until it drives again), backs out (for
 //      reverse_time_s), or stops (kNoSafeMove), the first of these that is clear;
 //   8. HMMR eq. 11 with the slips estimated online from the IMU's yaw rate.
 // All buffers are sized at construction; step() does not allocate and does not throw.
@@ -85,6 +86,9 @@ struct PlannerConfig {
   // (latency + v / max_decel) plus this; 0 turns the check off.
   double sweep_extra_s = 0.25;
   double sweep_margin_mm = 10;
+  // How far an obstacle's hidden body reaches from a cell seen occupied into unknown cells,
+  // for the sweep (footprint_sweep.hpp): 200 mm, seed 7 trial 13's unseen box flank.
+  double hidden_body_mm = 200;
   // When neither the command, driving straight on nor turning either way is clear: back
   // out straight at this speed if that is clear (0: stop at once, kNoSafeMove).
   double reverse_speed_mm_s = 150;

@@ -141,6 +141,59 @@ TEST(FootprintSweep, AnUnseenCellBesideAnOccupiedOneIsTheObstaclesHiddenBody) {
   EXPECT_EQ(sweep.points(), 0u);
 }
 
+TEST(FootprintSweep, TheHiddenBodyReachesHiddenBodyCellsIntoUnknownCellsOnly) {
+  // A seen cell ahead at (425, 25) and a row of unseen cells behind it, (475..725, 25), in
+  // a map seen free elsewhere: the flood takes the first hidden_body_cells of them.
+  SweepMap m;
+  m.occupy(425, 25);
+  for (int k = 1; k <= 6; ++k) m.set(425 + 50 * k, 25, -1);
+  for (int depth : {0, 1, 4}) {
+    SweepConfig c;
+    c.hidden_body_cells = depth;
+    FootprintSweep sweep(c);
+    sweep.gather(&m.map, Pose{0, 0, 0}, 1000);
+    EXPECT_EQ(sweep.points(), 1u + static_cast<std::size_t>(depth)) << "depth " << depth;
+  }
+  // A cell seen free ends it: the unknown cells past it are other space, not this body.
+  m.set(525, 25, 0);
+  FootprintSweep sweep(SweepConfig{});
+  sweep.gather(&m.map, Pose{0, 0, 0}, 1000);
+  EXPECT_EQ(sweep.points(), 2u);
+  // Diagonal steps count one each (8-connected): (475, 75) .. (625, 225).
+  SweepMap d;
+  d.occupy(425, 25);
+  for (int k = 1; k <= 6; ++k) d.set(425 + 50 * k, 25 + 50 * k, -1);
+  sweep.gather(&d.map, Pose{0, 0, 0}, 1000);
+  EXPECT_EQ(sweep.points(), 5u);
+}
+
+TEST(FootprintSweep, ATurnIntoAnUnseenFlankOfASeenBoxIsNotClear) {
+  // Issue 8, seed 7 trial 13: the robot drove along a low box (207 mm, under the rangers'
+  // beams) with the box on its right, out of the camera's view, so only the box's far
+  // corner was ever seen occupied; turning right, the front right corner swung into the
+  // never-seen flank three to four cells from that corner. Here the box is x 0..300,
+  // y -450..-200, seen occupied only at (25, -425), the rest unknown, everything else seen
+  // free. The clockwise turn's corner reaches (175, -225) (4 diagonal steps from the seen
+  // cell) within 0.2 rad.
+  SweepMap m;
+  for (double x = 25; x < 300; x += 50) {
+    for (double y = -425; y < -200; y += 50) m.set(x, y, -1);
+  }
+  m.occupy(25, -425);
+  const FootprintSweep::Motion clockwise{0, -1.0, 0.1, 1000, 0.5};
+  SweepConfig beside;  // the rule before: only the unknown cells next to a seen one
+  beside.hidden_body_cells = 1;
+  FootprintSweep near_only(beside);
+  near_only.gather(&m.map, Pose{0, 0, 0}, 1000);
+  EXPECT_EQ(near_only.first_contact_s(clockwise), FootprintSweep::kNever)
+      << "one cell deep, the flank is open: the collision";
+  FootprintSweep sweep(SweepConfig{});  // 4 cells
+  sweep.gather(&m.map, Pose{0, 0, 0}, 1000);
+  EXPECT_NE(sweep.first_contact_s(clockwise), FootprintSweep::kNever);
+  EXPECT_EQ(sweep.first_contact_s({300, 0, 0.1, 1000, 0.25}), FootprintSweep::kNever)
+      << "driving straight on passes the flank";
+}
+
 TEST(FootprintSweep, CellsTouchingTheFootprintAlreadyAreLeftOut) {
   SweepMap m;
   m.occupy(210, 0);  // its centre within half a cell + margin of the front edge
@@ -172,6 +225,7 @@ TEST(FootprintSweep, ABadConfigIsRefused) {
 TEST(FootprintSweep, GatherAndTestWithoutAllocating) {
   SweepMap m;
   for (int k = 0; k < 30; ++k) m.occupy(-900 + 60 * k, 400);
+  for (int k = 0; k < 30; ++k) m.set(-900 + 60 * k, 450, -1);  // the hidden bodies' flood
   FootprintSweep sweep(SweepConfig{});
   test::expect_no_allocations(
       [&] {

@@ -346,6 +346,27 @@ TEST_F(PlannerTest, BoxedInOnThreeSidesItBacksOutAndOnFourItStopsAndSaysSo) {
   expect_stopped(out, StopReason::kNoSafeMove);
 }
 
+TEST_F(PlannerTest, NearTheStopMarginTheSweepDoesNotCreepStraightOnForGood) {
+  // Issue 8, seed 7 trial 7 and seed 3 trial 10 of `groundeye sim --trials 20`: an obstacle
+  // in the corridor ahead less than a cell past the stop margin, the heading a little to the
+  // right, and a cell beside the left rear corner that the clockwise turn swings it into.
+  // The sweep refused the turn and took "straight on", clear at the governor's ever smaller
+  // speed, until the robot stood at the margin creeping at 2 mm/s for the rest of the trial.
+  // With less than a cell beyond the margin it turns the other way (or backs out) instead.
+  in.goal = Pose{2000, -300, 0};
+  box(-180, 220, -170, 230);  // beside the left rear corner
+  box(320, 170, 330, 180);    // the cell centred at (325, 175): in the corridor, at its left
+  const PlannerOutput out = planner.step(in);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  ASSERT_GT(out.free_ahead_mm, config.stop_margin_mm);
+  ASSERT_LT(out.free_ahead_mm, config.stop_margin_mm + config.cell_mm);
+  EXPECT_EQ(planner.sweep_overrides(), 1u) << "the clockwise command swings into the cell";
+  EXPECT_FALSE(out.command.left_mm_s == out.command.right_mm_s && out.command.left_mm_s > 0)
+      << "straight on at " << out.command.left_mm_s << " mm/s";
+  EXPECT_EQ(out.command.left_mm_s, -out.command.right_mm_s) << "on the spot";
+  EXPECT_LT(out.command.left_mm_s, 0) << "counter-clockwise, away from the rear cell";
+}
+
 TEST(StopReason, EveryReasonHasItsOwnName) {
   std::set<std::string> names;
   for (int r = 0; r <= static_cast<int>(StopReason::kNoSafeMove); ++r) {
