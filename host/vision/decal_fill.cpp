@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
+#include <cstring>
 
 #include "host/vision/simd_dispatch.hpp"
 
@@ -24,6 +25,57 @@ GE_VECTOR_CLONES void match_row(const std::uint8_t* __restrict yr,
                    (abs_diff(ur[x], us) <= tol.chroma) & (abs_diff(vr[x], vs) <= tol.chroma);
     out[x] = static_cast<std::uint8_t>(-in);
   }
+}
+
+// Of count pixels: those not labelled id (n) and those of them that are floor (f), in a loop
+// the compiler vectorises.
+GE_VECTOR_CLONES void border_counts(const std::uint8_t* __restrict label,
+                                    const std::uint8_t* __restrict mask, int count, std::uint8_t id,
+                                    std::uint32_t& n, std::uint32_t& f) noexcept {
+  std::uint32_t nn = 0;
+  std::uint32_t ff = 0;
+  for (int x = 0; x < count; ++x) {
+    const std::uint32_t other = label[x] != id ? 1U : 0U;
+    nn += other;
+    ff += other & (mask[x] != 0 ? 1U : 0U);
+  }
+  n = nn;
+  f = ff;
+}
+
+// Scans of a row of match flags (0 or 255), eight flags a word where they are uniform.
+// The first x in [x, end) whose flag is set, else end.
+int next_set(const std::uint8_t* m, int x, int end) noexcept {
+  while (x + 8 <= end) {
+    std::uint64_t word;
+    std::memcpy(&word, m + x, 8);
+    if (word != 0) break;
+    x += 8;
+  }
+  while (x < end && m[x] == 0) ++x;
+  return x;
+}
+// The first x in [x, end) whose flag is clear, else end.
+int next_clear(const std::uint8_t* m, int x, int end) noexcept {
+  while (x + 8 <= end) {
+    std::uint64_t word;
+    std::memcpy(&word, m + x, 8);
+    if (word != ~std::uint64_t{0}) break;
+    x += 8;
+  }
+  while (x < end && m[x] != 0) ++x;
+  return x;
+}
+// The start of the run of set flags that holds x (m[x] set).
+int run_start(const std::uint8_t* m, int x) noexcept {
+  while (x >= 8) {
+    std::uint64_t word;
+    std::memcpy(&word, m + x - 8, 8);
+    if (word != ~std::uint64_t{0}) break;
+    x -= 8;
+  }
+  while (x > 0 && m[x - 1] != 0) --x;
+  return x;
 }
 
 }  // namespace
@@ -120,12 +172,10 @@ DecalResult DecalFiller::grow(const ConstPlaneView& y, const ConstPlaneView& u,
     const int x1 = s.x1;
     const int row = s.y;
     std::uint8_t* const m = match_row_of(row);
-    while (x0 <= x1 && m[x0] == 0) ++x0;
+    x0 = next_set(m, x0, x1 + 1);
     if (x0 > x1) continue;
-    int l = x0;
-    while (l > 0 && m[l - 1] != 0) --l;
-    int r = x0;
-    while (r + 1 < w && m[r + 1] != 0) ++r;
+    const int l = run_start(m, x0);
+    const int r = next_clear(m, x0, w) - 1;
     added += static_cast<std::uint32_t>(r - l + 1);
     std::fill(label_row(row) + l, label_row(row) + r + 1, id);
     std::fill(m + l, m + r + 1, std::uint8_t{0});
@@ -146,10 +196,10 @@ DecalResult DecalFiller::grow(const ConstPlaneView& y, const ConstPlaneView& u,
       const std::uint8_t* const mn = match_row_of(ny);
       int x = l;
       while (x <= r) {
-        while (x <= r && mn[x] == 0) ++x;
+        x = next_set(mn, x, r + 1);
         if (x > r) break;
         const int run0 = x;
-        while (x <= r && mn[x] != 0) ++x;
+        x = next_clear(mn, x, r + 1);
         if (top == stack_.size()) {
           res.pixels = added;
           res.too_large = true;
@@ -181,11 +231,7 @@ DecalResult DecalFiller::grow(const ConstPlaneView& y, const ConstPlaneView& u,
       const std::uint8_t* lr = label_row(ny);
       const std::uint8_t* mr = mask.row(ny);
       std::uint32_t n = 0, f = 0;
-      for (int x = s.x0; x <= s.x1; ++x) {
-        const bool member = lr[x] == id;
-        n += member ? 0U : 1U;
-        f += !member && mr[x] != 0 ? 1U : 0U;
-      }
+      border_counts(lr + s.x0, mr + s.x0, s.x1 - s.x0 + 1, id, n, f);
       border += n;
       border_floor += f;
       if (ny < s.y) {

@@ -10,13 +10,12 @@ namespace ge::vision {
 
 namespace {
 
-// Histogram copies: consecutive samples of a uniform floor fall in the same bin, and one
-// table would make every add wait for the previous one's store. Samples rotate over the
-// copies, which are summed at the end (integer sums: the result does not depend on it).
-constexpr int kCopies = 4;
+// Histogram copies (HistogramCopies, floor_model.hpp), summed at the end (integer sums: the
+// result does not depend on it).
+constexpr int kCopies = kHistogramCopies;
 
 // Samples per block when looking for the non-zero weights.
-constexpr int kWeightBlock = 64;
+constexpr int kWeightBlock = 16;
 
 constexpr std::size_t kChromaMask = (std::size_t{1} << kCodeChromaBits) - 1;
 
@@ -64,13 +63,13 @@ GE_INLINE void code_row(const std::uint8_t* __restrict yr, const std::uint8_t* _
 // not zero, as (row, x) to code_at(row, x). Indices of a block's non-zero samples are
 // gathered without branches; whole blocks of zero weight (most of a seed plane) are skipped
 // by a vectorised OR.
+// copies: all zero on entry, left all zero.
 template <typename CodeAt>
 GE_INLINE void accumulate_impl(int width, int height, const ConstPlaneView& seed_weight,
-                               FloorHistogram& hist, int step, CodeAt code_at) noexcept {
-  std::uint32_t chroma[kCopies][kChromaBins];
-  std::uint32_t luma[kCopies][kLumaBins];
-  std::memset(chroma, 0, sizeof chroma);
-  std::memset(luma, 0, sizeof luma);
+                               FloorHistogram& hist, int step, HistogramCopies& copies,
+                               CodeAt code_at) noexcept {
+  auto& chroma = copies.chroma;
+  auto& luma = copies.luma;
   const std::size_t st = static_cast<std::size_t>(std::max(step, 1));
   std::uint16_t idx[kWeightBlock];
   // Samples go to the copies in turn, four at a time with the copy fixed per slot (its
@@ -123,12 +122,19 @@ GE_INLINE void accumulate_impl(int width, int height, const ConstPlaneView& seed
       for (; k < n; ++k) add(0, row, x0 + idx[k], wr[x0 + idx[k]]);
     }
   }
+  // Summed and cleared in one pass (the copies are left zero for the next call).
   std::uint64_t total = 0;
   for (int c = 0; c < kCopies; ++c) {
-    for (std::size_t i = 0; i < kChromaBins; ++i) hist.chroma[i] += chroma[c][i];
+    std::uint32_t* __restrict cc = chroma[c];
+    std::uint32_t* __restrict lc = luma[c];
+    for (std::size_t i = 0; i < kChromaBins; ++i) {
+      hist.chroma[i] += cc[i];
+      cc[i] = 0;
+    }
     for (std::size_t i = 0; i < kLumaBins; ++i) {
-      hist.luma[i] += luma[c][i];
-      total += luma[c][i];  // every sample adds its weight to exactly one luma bin
+      hist.luma[i] += lc[i];
+      total += lc[i];  // every sample adds its weight to exactly one luma bin
+      lc[i] = 0;
     }
   }
   hist.total += total;
@@ -146,17 +152,30 @@ GE_VECTOR_CLONES void colour_codes(const ConstPlaneView& y, const ConstPlaneView
 void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u,
                                 const ConstPlaneView& v, const ConstPlaneView& seed_weight,
                                 FloorHistogram& hist, int step) noexcept {
-  accumulate_impl(y.width, y.height, seed_weight, hist, step, [&](int row, std::size_t x) noexcept {
-    return static_cast<std::size_t>(colour_code(y.row(row)[x], u.row(row)[x], v.row(row)[x]));
-  });
+  HistogramCopies copies{};
+  accumulate_impl(
+      y.width, y.height, seed_weight, hist, step, copies,
+      [y, u, v](int row, std::size_t x) noexcept {
+        return static_cast<std::size_t>(colour_code(y.row(row)[x], u.row(row)[x], v.row(row)[x]));
+      });
 }
 
 GE_VECTOR_CLONES void accumulate_floor_histogram(const CodePlaneView& codes,
                                                  const ConstPlaneView& seed_weight,
-                                                 FloorHistogram& hist, int step) noexcept {
+                                                 FloorHistogram& hist, int step,
+                                                 HistogramCopies& copies) noexcept {
   accumulate_impl(
-      codes.width, codes.height, seed_weight, hist, step,
-      [&](int row, std::size_t x) noexcept { return static_cast<std::size_t>(codes.row(row)[x]); });
+      codes.width, codes.height, seed_weight, hist, step, copies,
+      // By value: the histogram stores cannot alias it, so the row address stays in registers.
+      [cv = codes](int row, std::size_t x) noexcept {
+        return static_cast<std::size_t>(cv.row(row)[x]);
+      });
+}
+
+void accumulate_floor_histogram(const CodePlaneView& codes, const ConstPlaneView& seed_weight,
+                                FloorHistogram& hist, int step) noexcept {
+  HistogramCopies copies{};
+  accumulate_floor_histogram(codes, seed_weight, hist, step, copies);
 }
 
 namespace {
@@ -188,6 +207,14 @@ GE_VECTOR_CLONES void normalise_q16_n(const std::uint32_t* __restrict counts, st
   std::uint64_t n[kChunk];
   for (std::size_t i0 = 0; i0 < count; i0 += kChunk) {
     const std::size_t m = std::min(kChunk, count - i0);
+    // Most chroma bins are empty (a floor shows a few colours): a chunk without counts is
+    // zeros (floor(0 / d) = 0), found by a vectorised OR instead of the divisions.
+    std::uint32_t any = 0;
+    for (std::size_t i = 0; i < m; ++i) any |= counts[i0 + i];
+    if (any == 0) {
+      std::fill_n(out + i0, m, std::uint32_t{0});
+      continue;
+    }
     for (std::size_t i = 0; i < m; ++i) n[i] = static_cast<std::uint64_t>(counts[i0 + i]) << 16;
     reciprocal_div_n<3>(n, m, d, inv, 47, out + i0);
   }
@@ -207,6 +234,13 @@ GE_VECTOR_CLONES void scores_q8_n(const std::uint32_t* __restrict smoothed, std:
   std::uint32_t q[kChunk];
   for (std::size_t i0 = 0; i0 < count; i0 += kChunk) {
     const std::size_t m = std::min(kChunk, count - i0);
+    // An empty chunk scores 0: floor((peak / 2) / peak) = 0 (as normalise_q16_n).
+    std::uint32_t any = 0;
+    for (std::size_t i = 0; i < m; ++i) any |= smoothed[i0 + i];
+    if (any == 0) {
+      std::fill_n(out + i0, m, std::uint8_t{0});
+      continue;
+    }
     for (std::size_t i = 0; i < m; ++i)
       n[i] = static_cast<std::uint64_t>(smoothed[i0 + i]) * 255 + peak / 2;
     reciprocal_div_n<2>(n, m, peak, inv, 40, q);
@@ -218,7 +252,10 @@ GE_VECTOR_CLONES void scores_q8_n(const std::uint32_t* __restrict smoothed, std:
 template <std::size_t N>
 void scores_q8(const std::array<std::uint32_t, N>& smoothed,
                std::array<std::uint8_t, N>& out) noexcept {
-  const std::uint32_t peak = *std::max_element(smoothed.begin(), smoothed.end());
+  // The densest bin's value, by a max reduction the compiler vectorises (max_element keeps
+  // the position too, one element at a time).
+  std::uint32_t peak = 0;
+  for (std::size_t i = 0; i < N; ++i) peak = std::max(peak, smoothed[i]);
   if (peak == 0) {
     out.fill(0);
     return;

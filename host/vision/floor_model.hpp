@@ -127,6 +127,20 @@ void accumulate_floor_histogram(const ConstPlaneView& y, const ConstPlaneView& u
 void accumulate_floor_histogram(const CodePlaneView& codes, const ConstPlaneView& seed_weight,
                                 FloorHistogram& hist, int step = 1) noexcept;
 
+// The histogram passes' working copies (consecutive samples of a uniform floor fall in the
+// same bin, and one table would make every add wait for the previous one's store: samples
+// rotate over kHistogramCopies tables, summed at the end). All zero between calls: a pass
+// clears each entry as it sums it, so a caller that keeps one (the segmenter) saves clearing
+// 17 KB per pass. Start-up: value-initialised.
+inline constexpr int kHistogramCopies = 4;
+struct HistogramCopies {
+  std::uint32_t chroma[kHistogramCopies][kChromaBins];
+  std::uint32_t luma[kHistogramCopies][kLumaBins];
+};
+// accumulate_floor_histogram() with the caller's copies (all zero, and left all zero).
+void accumulate_floor_histogram(const CodePlaneView& codes, const ConstPlaneView& seed_weight,
+                                FloorHistogram& hist, int step, HistogramCopies& copies) noexcept;
+
 struct FloorModelParams {
   std::uint32_t alpha_q8 = 192;              // HMMR eq. 5: alpha = 0.75, current frame's share
   std::uint32_t min_seed_weight = 255 * 12;  // fewer than ~12 full-weight samples: no model

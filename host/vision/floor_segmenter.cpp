@@ -159,7 +159,7 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   current_.clear();
   accumulate_floor_histogram(rows_of(codes, model_rows, params_.seed_step),
                              rows_of(model_seeds, model_rows, params_.seed_step), current_,
-                             params_.seed_step);
+                             params_.seed_step, copies_);
   // The seed memory takes the geometric seeds only, and only when they are trusted; it
   // weighs the model only then too (not over the ground-point fallback).
   const bool geometric = current_.total >= params_.model.min_seed_weight;
@@ -171,7 +171,7 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
     current_.clear();
     accumulate_floor_histogram(rows_of(codes, model_rows, params_.seed_step),
                                rows_of(model_seeds, model_rows, params_.seed_step), current_,
-                               params_.seed_step);
+                               params_.seed_step, copies_);
   }
   model_rows_ = model_rows;
   result.model_valid =
@@ -265,7 +265,7 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // The final floor is the recall term of the next frame (eq. 5's F_p), sampled at
   // recall_step (floor_segmenter.hpp).
   previous_.clear();
-  accumulate_floor_histogram(codes, mask, previous_, params_.recall_step);
+  accumulate_floor_histogram(codes, mask, previous_, params_.recall_step, copies_);
   have_previous_ = true;
   return result;
 }

@@ -208,6 +208,8 @@ class FloorSegmenter {
   };
   std::array<CarriedDecal, kMaxCarriedDecals> carried_{}, carried_next_{};
   int carried_n_ = 0;
+  // The histogram passes' copies, all zero between them (floor_model.hpp).
+  HistogramCopies copies_{};
 };
 
 }  // namespace ge::vision

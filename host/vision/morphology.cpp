@@ -172,6 +172,14 @@ GE_INLINE void filter_flat(const PlaneView& mask, const PlaneView& tmp, int r) n
   }
 }
 
+// Any non-zero byte to 255, as the bit path reads it (the byte path's min/max would keep it).
+GE_INLINE void to_binary(const PlaneView& mask) noexcept {
+  for (int y = 0; y < mask.height; ++y) {
+    std::uint8_t* __restrict m = mask.row(y);
+    for (int x = 0; x < mask.width; ++x) m[x] = m[x] != 0 ? 255 : 0;
+  }
+}
+
 template <bool kMax>
 GE_INLINE void filter(const PlaneView& mask, const PlaneView& tmp, int r) noexcept {
   if (mask.stride == mask.width && tmp.stride == tmp.width && mask.width > 2 * r) {
@@ -191,7 +199,9 @@ GE_INLINE void filter(const PlaneView& mask, const PlaneView& tmp, int r) noexce
 // erosion), which is what the byte path does pixel by pixel: extending the image by its
 // outside value and running the box there gives the same result inside (a pad pixel set
 // after k steps is within k of a set image pixel, which already reaches whatever the pad
-// pixel reaches later).
+// pixel reaches later). Each row ends in a guard word of the outside value, so that the
+// horizontal step runs over the whole plane in one loop with no row-end cases (a row's first
+// word sees the previous row's guard, its last word its own guard).
 
 using Word = std::uint64_t;
 constexpr int kWordBits = 64;
@@ -202,7 +212,7 @@ static_assert(std::endian::native == std::endian::little,
 
 struct BitPlane {
   Word* words;
-  int words_per_row;
+  int words_per_row;  // the row's words and its guard word
   int height;
   [[nodiscard]] Word* row(int y) const noexcept {
     return words + static_cast<std::ptrdiff_t>(y) * words_per_row;
@@ -293,21 +303,23 @@ GE_INLINE void unpack_row(const Word* __restrict in, int w, std::uint8_t* __rest
     out[x] = ((in[x / kWordBits] >> (x % kWordBits)) & 1) != 0 ? 255 : 0;
 }
 
-// The pad bits of each row's last word set to the outside value.
+// The pad bits of each row's last word and its guard word set to the outside value.
 GE_INLINE void set_pad(const BitPlane& p, int w, bool ones) noexcept {
   const int used = w % kWordBits;
-  if (used == 0) return;
-  const Word pad = kOnes << used;
+  const Word pad = used == 0 ? 0 : kOnes << used;
+  const Word guard = ones ? kOnes : 0;
   for (int y = 0; y < p.height; ++y) {
-    Word& last = p.row(y)[p.words_per_row - 1];
+    Word* row = p.row(y);
+    Word& last = row[p.words_per_row - 2];
     last = ones ? (last | pad) : (last & ~pad);
+    row[p.words_per_row - 1] = guard;
   }
 }
 
 // One 3-box step along the rows: out = in OP (in shifted one pixel either way). The plane's
-// rows are contiguous, so this is one loop over all its words (vectorised: the carry from a
-// neighbouring word is a load at i - 1 or i + 1); each row's first and last word, which saw
-// the neighbouring row there, are then redone with the outside value.
+// rows are contiguous and separated by guard words, so this is one loop over all its words
+// (vectorised: the carry from a neighbouring word is a load at i - 1 or i + 1); the guards,
+// which saw the neighbouring rows, are then set to the outside value again.
 template <bool kMax>
 GE_INLINE Word step_word(Word prev, Word cur, Word next) noexcept {
   const Word left = (cur << 1) | (prev >> 63);   // pixel x - 1 at x
@@ -316,16 +328,13 @@ GE_INLINE Word step_word(Word prev, Word cur, Word next) noexcept {
 }
 
 template <bool kMax>
-GE_INLINE void step_plane(const Word* __restrict in, Word* __restrict out, int nw, int h) noexcept {
+GE_INLINE void step_plane(const Word* __restrict in, Word* __restrict out, int stride,
+                          int h) noexcept {
   const Word outside = kMax ? 0 : kOnes;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nw) * h;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(stride) * h;  // stride >= 2
+  out[0] = step_word<kMax>(outside, in[0], in[1]);
   for (std::ptrdiff_t i = 1; i + 1 < n; ++i) out[i] = step_word<kMax>(in[i - 1], in[i], in[i + 1]);
-  for (int y = 0; y < h; ++y) {
-    const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(y) * nw;
-    const std::ptrdiff_t last = first + nw - 1;
-    out[first] = step_word<kMax>(outside, in[first], nw > 1 ? in[first + 1] : outside);
-    if (nw > 1) out[last] = step_word<kMax>(in[last - 1], in[last], outside);
-  }
+  for (std::ptrdiff_t g = stride - 1; g < n; g += stride) out[g] = outside;
 }
 
 // OP over rows y - r .. y + r of src that lie inside the image, into dst. Rows whose window
@@ -378,7 +387,8 @@ GE_INLINE void box(Word*& a, Word*& b, int nw, int w, int h, int r) noexcept {
 }
 
 // Two bit planes carved from the scratch plane's bytes, if it is large enough (it is from
-// about 16 pixels wide on; smaller images, and padded scratch planes, take the byte path).
+// about 32 pixels wide on: two planes of a word and a guard per row; smaller images, and
+// padded scratch planes, take the byte path).
 struct BitScratch {
   BitPlane a, b;
   bool ok = false;
@@ -386,7 +396,7 @@ struct BitScratch {
 
 BitScratch carve(const PlaneView& mask, const PlaneView& scratch) noexcept {
   BitScratch s;
-  const int nw = (mask.width + kWordBits - 1) / kWordBits;
+  const int nw = (mask.width + kWordBits - 1) / kWordBits + 1;  // and the guard
   const std::size_t words = static_cast<std::size_t>(nw) * static_cast<std::size_t>(mask.height);
   // Only a scratch plane without row padding: the bytes between a padded plane's rows may
   // belong to a larger image around it.
@@ -420,6 +430,7 @@ GE_VECTOR_CLONES void erode(const PlaneView& mask, const PlaneView& scratch, int
   if (r <= 0) return;
   const BitScratch s = carve(mask, scratch);
   if (!s.ok) {
+    to_binary(mask);
     filter<false>(mask, scratch, r);
     return;
   }
@@ -434,6 +445,7 @@ GE_VECTOR_CLONES void dilate(const PlaneView& mask, const PlaneView& scratch, in
   if (r <= 0) return;
   const BitScratch s = carve(mask, scratch);
   if (!s.ok) {
+    to_binary(mask);
     filter<true>(mask, scratch, r);
     return;
   }
@@ -452,6 +464,7 @@ GE_VECTOR_CLONES void morph_open_close(const PlaneView& mask, const PlaneView& s
   if (r <= 0) return;
   const BitScratch s = carve(mask, scratch);
   if (!s.ok) {
+    to_binary(mask);
     filter<false>(mask, scratch, r);
     filter<true>(mask, scratch, 2 * r);
     filter<false>(mask, scratch, r);

@@ -7,10 +7,11 @@
 //
 // The mask is packed into bits (64 pixels per word, in the scratch plane's bytes), the boxes
 // are word shifts and ORs/ANDs of neighbouring rows, and the result is unpacked to 0/255.
-// Images too narrow for the scratch plane to hold two bit planes (below ~16 pixels), or a
-// scratch plane with row padding, take a byte-per-pixel path with the same result. Masks
-// must be 0/255: other values are not supported (the bit path reads them as set). r <= 0
-// leaves the mask as it is.
+// Each row's bits end in a guard word of the outside value. Images too narrow for the
+// scratch plane to hold two such bit planes (below ~32 pixels), or a scratch plane with row
+// padding, take a byte-per-pixel path with the same result. Masks are 0/255; any other
+// non-zero value is read as set by both paths (the result is 0/255). r <= 0 leaves the mask
+// as it is.
 
 #include "host/vision/image.hpp"
 

@@ -15,13 +15,26 @@ template <std::size_t N>
 void shares_q16(const std::array<std::uint32_t, N>& counts, std::uint64_t total,
                 std::array<std::uint32_t, N>& out) noexcept {
   const std::uint64_t inv = (std::uint64_t{1} << 47) / std::max<std::uint64_t>(total, 1);
-  for (std::size_t i = 0; i < N; ++i) {
-    // count <= total, so (count << 16) * inv <= 2^63.
-    const std::uint64_t c = counts[i];
-    out[i] =
-        c == 0
-            ? 0U
-            : static_cast<std::uint32_t>(std::min<std::uint64_t>(((c << 16) * inv) >> 47, 65535));
+  // Chunks of bins without counts (most of them: a sample shows a few colours) are zeros,
+  // found by a vectorised OR.
+  constexpr std::size_t kChunk = 128;
+  for (std::size_t i0 = 0; i0 < N; i0 += kChunk) {
+    const std::size_t i1 = std::min(N, i0 + kChunk);
+    std::uint32_t any = 0;
+    for (std::size_t i = i0; i < i1; ++i) any |= counts[i];
+    if (any == 0) {
+      std::fill(out.begin() + static_cast<std::ptrdiff_t>(i0),
+                out.begin() + static_cast<std::ptrdiff_t>(i1), 0U);
+      continue;
+    }
+    for (std::size_t i = i0; i < i1; ++i) {
+      // count <= total, so (count << 16) * inv <= 2^63.
+      const std::uint64_t c = counts[i];
+      out[i] =
+          c == 0
+              ? 0U
+              : static_cast<std::uint32_t>(std::min<std::uint64_t>(((c << 16) * inv) >> 47, 65535));
+    }
   }
 }
 

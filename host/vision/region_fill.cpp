@@ -36,25 +36,28 @@ namespace {
 // skipped 64 bytes at a time (an OR and an AND over them, which the compiler turns into a
 // few vector instructions), then 8 at a time; the masks' runs are long, so most of a row
 // goes by in a handful of steps. A byte other than 0 or 255 only takes the slower steps.
-int scan(const std::uint8_t* row, int x, int w, bool set) noexcept {
+template <bool kSet>
+int scan_for(const std::uint8_t* row, int x, int w) noexcept {
+  // One reduction per block: the OR when looking for a set byte, the AND for a clear one.
   while (x + 64 <= w) {
-    std::uint8_t any = 0;
-    std::uint8_t all = 255;
-    for (int k = 0; k < 64; ++k) {
-      any |= row[x + k];
-      all &= row[x + k];
-    }
-    if (set ? any != 0 : all != 255) break;
+    std::uint8_t acc = kSet ? 0 : 255;
+    for (int k = 0; k < 64; ++k)
+      acc = static_cast<std::uint8_t>(kSet ? acc | row[x + k] : acc & row[x + k]);
+    if (kSet ? acc != 0 : acc != 255) break;
     x += 64;
   }
   while (x + 8 <= w) {
     std::uint64_t word;
     std::memcpy(&word, row + x, 8);
-    if (set ? word != 0 : word != ~std::uint64_t{0}) break;
+    if (kSet ? word != 0 : word != ~std::uint64_t{0}) break;
     x += 8;
   }
-  while (x < w && (row[x] != 0) != set) ++x;
+  while (x < w && (row[x] != 0) != kSet) ++x;
   return x;
+}
+
+int scan(const std::uint8_t* row, int x, int w, bool set) noexcept {
+  return set ? scan_for<true>(row, x, w) : scan_for<false>(row, x, w);
 }
 
 // The start of the run of non-zero bytes that ends at x (row[x] non-zero): the smallest

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <deque>
 #include <initializer_list>
+#include <memory>
 #include <random>
 #include <span>
 #include <tuple>
@@ -448,8 +449,10 @@ TEST(ReciprocalDiv, EqualsIntegerDivisionOverTheModelsRanges) {
 }
 
 TEST(FloorHistogram, AccumulateMatchesADirectSumOverTheWeights) {
-  // Exact: the copies and the skipping of zero-weight blocks must not change any bin.
+  // Exact: the copies and the skipping of zero-weight blocks must not change any bin. The
+  // caller-kept copies (the segmenter's) serve every pass here and must be left all zero.
   std::mt19937 rng(22);
+  auto kept = std::make_unique<HistogramCopies>();
   for (const int w : {1, 7, 64, 129, 300}) {
     for (const int step : {1, 2, 3, 4}) {
       const int h = 9;
@@ -490,6 +493,21 @@ TEST(FloorHistogram, AccumulateMatchesADirectSumOverTheWeights) {
       ASSERT_EQ(from_codes.chroma, ref.chroma) << w << " step " << step;
       ASSERT_EQ(from_codes.luma, ref.luma) << w << " step " << step;
       ASSERT_EQ(from_codes.total, ref.total) << w << " step " << step;
+      FloorHistogram with_kept;
+      with_kept.chroma[3] = 11;
+      with_kept.total = 11;
+      accumulate_floor_histogram(cp, wt.cview(), with_kept, step, *kept);
+      ASSERT_EQ(with_kept.chroma, ref.chroma) << w << " step " << step;
+      ASSERT_EQ(with_kept.luma, ref.luma) << w << " step " << step;
+      ASSERT_EQ(with_kept.total, ref.total) << w << " step " << step;
+      for (int c = 0; c < kHistogramCopies; ++c) {
+        ASSERT_TRUE(std::all_of(std::begin(kept->chroma[c]), std::end(kept->chroma[c]),
+                                [](std::uint32_t b) { return b == 0; }))
+            << w << " step " << step;
+        ASSERT_TRUE(std::all_of(std::begin(kept->luma[c]), std::end(kept->luma[c]),
+                                [](std::uint32_t b) { return b == 0; }))
+            << w << " step " << step;
+      }
     }
   }
 }

@@ -3,6 +3,7 @@
 // likelihood ratio, and the segmenter's use of it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -135,6 +136,58 @@ TEST(NegativeModel, TheVetoIsTheLikelihoodRatioOfTheMarginals) {
   }
   EXPECT_GT(vetoed_total, 20) << "the trials must veto some scored codes";
   EXPECT_GT(compared, 1000);
+}
+
+// The veto as it was computed before the shares skipped empty chunks of bins (segspeed8):
+// every bin's share, then the same products and comparisons. The kernel must agree exactly.
+std::vector<std::uint8_t> veto_per_bin(const FloorModel& model, const FloorHistogram& neg,
+                                       const NegativeRule& rule) {
+  std::vector<std::uint8_t> scores(model.code_scores(), model.code_scores() + kCodes);
+  if (!model.valid() || neg.total < rule.min_total || neg.total == 0) return scores;
+  const std::uint64_t inv = (std::uint64_t{1} << 47) / neg.total;
+  auto share = [&](std::uint64_t c) {
+    return c == 0 ? 0U
+                  : static_cast<std::uint32_t>(
+                        std::min<std::uint64_t>(((c << 16) * inv) >> 47, 65535));
+  };
+  for (int l = 0; l < kLumaBins; ++l) {
+    const std::uint32_t nl = share(neg.luma[static_cast<std::size_t>(l)]);
+    if (static_cast<std::uint64_t>(nl) * 65535 < rule.min_joint_q32) continue;
+    const std::uint32_t fl = std::min(model.luma_q16()[static_cast<std::size_t>(l)], 65535U);
+    for (int j = 0; j < kChromaBins; ++j) {
+      const std::uint32_t n = nl * share(neg.chroma[static_cast<std::size_t>(j)]);
+      const std::uint32_t f =
+          fl * std::min(model.chroma_q16()[static_cast<std::size_t>(j)], 65535U);
+      if (n >= rule.min_joint_q32 && (n >> rule.ratio_shift) >= f)
+        scores[static_cast<std::size_t>((l << kCodeChromaBits) | j)] = 0;
+    }
+  }
+  return scores;
+}
+
+TEST(NegativeModel, TheVetoEqualsThePerBinArithmetic) {
+  // Negative samples of a few colours (most 128-bin chunks empty) and of many (none empty).
+  std::mt19937 rng(9);
+  std::uint32_t vetoed = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    std::uniform_int_distribution<int> y(30, 230),
+        c(trial % 3 == 0 ? 0 : 100, trial % 3 == 0 ? 255 : 150);
+    std::vector<std::pair<int, std::uint32_t>> floor, neg;
+    for (int k = 0; k < 6; ++k) floor.push_back({colour_code(y(rng), c(rng), c(rng)), 255 * 20});
+    const int colours = trial % 3 == 0 ? 400 : 3;
+    for (int k = 0; k < colours; ++k) {
+      const int code = k == 0 ? floor[0].first : colour_code(y(rng), c(rng), c(rng));
+      neg.push_back({code, 255 * (1 + static_cast<std::uint32_t>(rng() % 40))});
+    }
+    FloorModel model;
+    ASSERT_TRUE(model.update(histogram(floor), nullptr, FloorModelParams{}));
+    const FloorHistogram nh = histogram(neg);
+    const NegativeRule rule;
+    const std::vector<std::uint8_t> want = veto_per_bin(model, nh, rule);
+    vetoed += veto_codes(model, nh, rule);
+    ASSERT_TRUE(std::equal(want.begin(), want.end(), model.code_scores())) << "trial " << trial;
+  }
+  EXPECT_GT(vetoed, 0u) << "the trials must veto some scored codes";
 }
 
 TEST(NegativeModel, AFloorColouredObstacleVetoesNothing) {

@@ -81,8 +81,10 @@ void fill_random(Plane& m, std::mt19937& rng, bool blobs) {
          static_cast<int>(rng() % static_cast<unsigned>(m.h))) ^= 255;
 }
 
-const std::pair<int, int> kShapes[] = {{1, 1},   {1, 9},   {9, 1},    {2, 3},    {15, 4},
-                                       {16, 7},  {17, 33}, {63, 5},   {64, 4},   {65, 9},
+// 31 and 32 pixels wide: the narrowest planes around the bit path's threshold (a word and a
+// guard word per row in each of two bit planes must fit the scratch bytes).
+const std::pair<int, int> kShapes[] = {{1, 1},   {1, 9},   {9, 1},    {2, 3},    {15, 4},  {16, 7},
+                                       {17, 33}, {31, 6},  {32, 5},   {63, 5},   {64, 4},  {65, 9},
                                        {127, 3}, {128, 6}, {129, 17}, {200, 11}, {321, 13}};
 
 TEST(BitMorphology, ErodeAndDilateEqualBruteForceOnOddShapes) {
