@@ -165,7 +165,10 @@ PlannerOutput Planner::stop(StopReason why) noexcept {
 }
 
 void Planner::start_backing_out(core::Nanos now_ns) noexcept {
-  sweep_spin_ = 0;  // backing out ends a turn the long way round
+  // Backing out does not end a turn the long way round: it makes room for it. Ending it
+  // there set the robot rocking: the short way for a few cycles, the long way once that
+  // swung into the obstacle again, backing out, the short way again (seed 3 trial 17 of
+  // `groundeye sim --trials 20`, 6 s of it).
   backing_until_ns_ = now_ns + static_cast<core::Nanos>(config_.reverse_time_s * 1e9);
 }
 
@@ -511,7 +514,8 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       ++sweep_overrides_;
       v = -config_.reverse_speed_mm_s;
       omega = 0;
-    } else if (v == 0 && sweep_spin_ != 0) {
+    } else if (v <= 0 && sweep_spin_ != 0) {
+      // (v < 0: heading control's speed still ramping up from backing out, not driving.)
       // Turning the long way round, as chosen before: turning back toward the heading as
       // soon as the short way is clear for a moment rocked the robot on the spot, back and
       // forth at the edge of the obstacle, for good (the goal-seeking demo at the bin).
@@ -544,7 +548,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       }
     }
   }
-  if (v != 0) sweep_spin_ = 0;  // driving again: the turn is over
+  if (v > 0) sweep_spin_ = 0;  // driving on again: the turn is over
   if (v >= 0) backing_until_ns_ = 0;
   last_forward_mm_s_ = v;
   const TrackSpeeds t = body_to_tracks({v, omega}, tp);

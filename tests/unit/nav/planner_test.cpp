@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -355,6 +356,52 @@ TEST_F(PlannerTest, ATurnThatWouldSwingACornerIntoABoxGoesTheOtherWayRound) {
   ASSERT_EQ(on.stop, StopReason::kNone);
   EXPECT_GT(on.command.left_mm_s, 0) << "still clockwise";
   EXPECT_LT(on.command.right_mm_s, 0);
+}
+
+TEST_F(PlannerTest, ATurnTheLongWayRoundGoesOnAfterBackingOut) {
+  // Issue 8, seed 3 trial 17 of `groundeye sim --trials 20`: turning the long way round
+  // (clockwise: counter-clockwise swings the rear right corner into a cell), then blocked
+  // that way too, the robot backs out. When backing out ended the long-way turn, the short
+  // way was tried first again as soon as the backing was over, and the robot rocked: short
+  // way, long way, back out, short way, for 6 s. Backing out makes room for the turn it
+  // was making; it goes on with it.
+  box(-180, -230, -170, -220);  // the counter-clockwise turn swings into this one
+  in.goal = Pose{0, 2000, 0};
+  PlannerOutput out = planner.step(in);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  ASSERT_GT(out.command.left_mm_s, 0) << "clockwise, the long way round";
+  ASSERT_LT(out.command.right_mm_s, 0);
+  PlannerInput later = in;
+  later.now_ns += 100 * kMs;
+  later.map_stamp_ns = later.now_ns;
+  box(-180, 220, -170, 230);  // now the clockwise turn swings into this one
+  box(270, -60, 280, 60);     // and 40 mm ahead of the (grown) front edge
+  out = planner.step(later);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  ASSERT_EQ(out.command.left_mm_s, -150) << "straight back, not " << out.command.right_mm_s;
+  ASSERT_EQ(out.command.right_mm_s, -150);
+  // The backing is over (reverse_time_s later) and both ways are clear now.
+  std::fill(cells.begin(), cells.end(), std::int8_t{0});
+  later.now_ns += static_cast<core::Nanos>(config.reverse_time_s * 1e3 + 100) * kMs;
+  later.map_stamp_ns = later.now_ns;
+  const PlannerOutput fresh = Planner(config).step(later);
+  EXPECT_LT(fresh.command.left_mm_s, 0) << "from scratch: the short way, counter-clockwise";
+  out = planner.step(later);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  EXPECT_GT(out.command.left_mm_s, 0) << "still clockwise after backing out";
+  EXPECT_EQ(out.command.left_mm_s, -out.command.right_mm_s) << "on the spot";
+  // Driving forward again ends the turn: once it has, the short way is the first choice.
+  PlannerInput ahead = later;
+  ahead.goal = Pose{2000, 0, 0};
+  ahead.now_ns += 100 * kMs;
+  ahead.map_stamp_ns = ahead.now_ns;
+  out = planner.step(ahead);
+  ASSERT_GT(out.command.left_mm_s + out.command.right_mm_s, 0) << "forward";
+  ahead.goal = Pose{0, 2000, 0};
+  ahead.now_ns += 100 * kMs;
+  ahead.map_stamp_ns = ahead.now_ns;
+  out = planner.step(ahead);
+  EXPECT_LT(out.command.left_mm_s, 0) << "the short way again";
 }
 
 TEST_F(PlannerTest, BoxedInOnThreeSidesItBacksOutAndOnFourItStopsAndSaysSo) {
