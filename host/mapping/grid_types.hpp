@@ -53,6 +53,13 @@ struct GridConfig {
   // Sonar evidence on a cell the camera judged in the same update is scaled by this: the
   // camera resolves a cell, a 15 degree cone does not (issue 5: "weighted below the camera").
   double sonar_weight_where_camera_sees = 0.25;
+  // ... except an echo arc, which keeps this share: an echo is a detection, and where it
+  // and the camera disagree the camera's "floor" may be a floor-coloured obstacle. On
+  // `groundeye sim --trials 100` (seed 1) 0.5 took the collision runs from 5 to 3 and the
+  // goals reached from 74 to 75 of 99 (trial 17: a grey cylinder on a grey carpet, called
+  // floor, its echo arc outvoted; 0.25 for the echo too), seed 3 x 20 16 -> 15 of 19, seed 7
+  // 15 of 19 either way; 1.0 lost goals on seeds 3 and 7 (the arc spans the cone's width).
+  double sonar_echo_weight_where_camera_sees = 0.5;
   double clamp_probability = 0.99;  // saturation of the log-odds, both ways
 };
 

@@ -54,6 +54,8 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config)
           std::clamp<std::int32_t>(config.camera_steady_frames, 0, kMaxRun))),
       sonar_seen_weight_q8_(static_cast<std::int32_t>(
           std::lround(std::clamp(config.sonar_weight_where_camera_sees, 0.0, 1.0) * 256.0))),
+      sonar_echo_seen_weight_q8_(static_cast<std::int32_t>(
+          std::lround(std::clamp(config.sonar_echo_weight_where_camera_sees, 0.0, 1.0) * 256.0))),
       obstacle_fraction_q8_(static_cast<std::int32_t>(
           std::lround(std::clamp(config.obstacle_fraction, 0.0, 1.0) * 256.0))) {
   if (config.size_cells < 4 || config.size_cells > 1024) {
@@ -326,7 +328,8 @@ void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
           const std::int64_t ex = cx - robot_x, ey = cy - robot_y;
           const auto fx = static_cast<std::int32_t>((ex * rc14 + ey * rs14) >> 14);
           const auto fy = static_cast<std::int32_t>((-ex * rs14 + ey * rc14) >> 14);
-          if (camera_seen->seen_at(fx, fy)) delta = delta * sonar_seen_weight_q8_ / 256;
+          if (camera_seen->seen_at(fx, fy))
+            delta = delta * (delta > 0 ? sonar_echo_seen_weight_q8_ : sonar_seen_weight_q8_) / 256;
         }
         cell_value = updated(cell_value, delta, max_q8_);
       }

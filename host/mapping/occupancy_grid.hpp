@@ -108,6 +108,7 @@ class OccupancyGrid {
   std::int16_t camera_hit_q8_, camera_only_hit_q8_, camera_miss_q8_, sonar_hit_q8_, sonar_miss_q8_;
   std::uint8_t camera_steady_;  // camera_steady_frames, at most kMaxRun
   std::int32_t sonar_seen_weight_q8_;
+  std::int32_t sonar_echo_seen_weight_q8_;
   std::int32_t obstacle_fraction_q8_;
   std::vector<std::int16_t> cells_;  // n x n, toroidal
   // n x n as cells_: bit 0 (kEchoMark) set where the latest ranger evidence was an echo arc;

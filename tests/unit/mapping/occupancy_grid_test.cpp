@@ -319,6 +319,45 @@ TEST(OccupancyGrid, WhereARangerEchoedTheCameraKeepsItsFullWeight) {
   EXPECT_EQ(grid.log_odds_q8_at(25, 25), grid.camera_only_hit_q8());
 }
 
+// A floor-coloured obstacle: the camera calls its cell floor every frame while a ranger
+// echoes on it. The echo keeps half its weight where the camera sees (a free cone a
+// quarter), so the cell is not made free: logit(0.7) / 2 = 108 Q8 against the camera's
+// logit(0.4) = -104 a frame. With a quarter for the echo too it went free (-50 a frame).
+TEST(OccupancyGrid, WhereTheRangersEchoTheCameraAloneDoesNotMakeTheCellFree) {
+  GridConfig c;
+  c.size_cells = 20;
+  const Pose2D robot{0, 0, 0};
+  RangerGeometry ranger;  // 400 mm behind cell (0, 0), looking at it
+  ranger.x_mm = -375;
+  ranger.y_mm = 25;
+  const hal::RangeReading echo{400, hal::RangeStatus::kValid, 0};
+  const CameraObservation floor = one_cell_observation(0);
+  OccupancyGrid grid(c);
+  for (int i = 0; i < 20; ++i) {
+    grid.integrate_camera(floor, robot);
+    grid.integrate_sonar({&echo, 1}, {&ranger, 1}, robot, &floor);
+    EXPECT_GE(grid.log_odds_q8_at(25, 25), 0) << "frame " << i;
+  }
+  const auto hit = static_cast<std::int32_t>(std::lround(logit(0.7) * 256));
+  const auto miss = static_cast<std::int32_t>(std::lround(logit(0.4) * 256));
+  OccupancyGrid once(c);
+  once.integrate_sonar({&echo, 1}, {&ranger, 1}, robot, &floor);
+  EXPECT_EQ(once.log_odds_q8_at(25, 25), hit * 128 / 256);
+  // A free cone over a cell the camera sees keeps its quarter (no echo before 1 m).
+  const hal::RangeReading far{1000, hal::RangeStatus::kValid, 0};
+  OccupancyGrid cone(c);
+  cone.integrate_sonar({&far, 1}, {&ranger, 1}, robot, &floor);
+  EXPECT_EQ(cone.log_odds_q8_at(25, 25), miss * 64 / 256);
+  // The old rule, a quarter for the echo as well: the camera wins.
+  c.sonar_echo_weight_where_camera_sees = 0.25;
+  OccupancyGrid quarter(c);
+  for (int i = 0; i < 20; ++i) {
+    quarter.integrate_camera(floor, robot);
+    quarter.integrate_sonar({&echo, 1}, {&ranger, 1}, robot, &floor);
+  }
+  EXPECT_LT(quarter.log_odds_q8_at(25, 25), 0);
+}
+
 TEST(OccupancyGrid, ABadConfigIsRejectedWithTheKeyNamed) {
   GridConfig c;
   c.size_cells = 2;
