@@ -66,17 +66,6 @@ int next_clear(const std::uint8_t* m, int x, int end) noexcept {
   while (x < end && m[x] != 0) ++x;
   return x;
 }
-// The start of the run of set flags that holds x (m[x] set).
-int run_start(const std::uint8_t* m, int x) noexcept {
-  while (x >= 8) {
-    std::uint64_t word;
-    std::memcpy(&word, m + x - 8, 8);
-    if (word != ~std::uint64_t{0}) break;
-    x -= 8;
-  }
-  while (x > 0 && m[x - 1] != 0) --x;
-  return x;
-}
 
 }  // namespace
 
@@ -174,7 +163,7 @@ DecalResult DecalFiller::grow(const ConstPlaneView& y, const ConstPlaneView& u,
     std::uint8_t* const m = match_row_of(row);
     x0 = next_set(m, x0, x1 + 1);
     if (x0 > x1) continue;
-    const int l = run_start(m, x0);
+    const int l = start_of_set_run(m, x0);
     const int r = next_clear(m, x0, w) - 1;
     added += static_cast<std::uint32_t>(r - l + 1);
     std::fill(label_row(row) + l, label_row(row) + r + 1, id);

@@ -60,19 +60,6 @@ int scan(const std::uint8_t* row, int x, int w, bool set) noexcept {
   return set ? scan_for<true>(row, x, w) : scan_for<false>(row, x, w);
 }
 
-// The start of the run of non-zero bytes that ends at x (row[x] non-zero): the smallest
-// l <= x with row[l..x] all non-zero.
-int scan_left(const std::uint8_t* row, int x) noexcept {
-  while (x >= 8) {
-    std::uint64_t word;
-    std::memcpy(&word, row + x - 8, 8);
-    if (word != ~std::uint64_t{0}) break;
-    x -= 8;
-  }
-  while (x > 0 && row[x - 1] != 0) --x;
-  return x;
-}
-
 // 255 where the pixel is not visited and its Y, U and V are each within the tolerance of
 // the seed's, else 0: one row at a time, in a loop the compiler vectorises.
 GE_VECTOR_CLONES void match_row(const std::uint8_t* __restrict yr,
@@ -115,7 +102,7 @@ std::uint32_t RegionFiller::fill(int sx, int sy, int w, int h, RowOf&& row_of, M
       x0 = scan(m, x0, x1 + 1, true);
       if (x0 > x1) continue;
     }
-    const int l = scan_left(m, x0);
+    const int l = start_of_set_run(m, x0);
     const int r = scan(m, x0, w, false) - 1;
     const std::uint32_t n = static_cast<std::uint32_t>(r - l + 1);
     if (added + n > max_pixels) return added;

@@ -10,6 +10,7 @@
 //   patches elsewhere (a wall, a reflection) are not floor.
 
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <utility>
 #include <vector>
@@ -28,6 +29,20 @@ struct ColourTolerance {
 // |a - b| of two channel values (the fills' colour test).
 GE_INLINE std::uint8_t abs_diff(std::uint8_t a, std::uint8_t b) noexcept {
   return static_cast<std::uint8_t>(a > b ? a - b : b - a);
+}
+
+// The start of the run of non-zero bytes that holds x (row[x] non-zero): the smallest
+// l <= x with row[l..x] all non-zero, eight bytes a word where the run is all 0xFF (the
+// fills' flag rows hold 0 or 255).
+GE_INLINE int start_of_set_run(const std::uint8_t* row, int x) noexcept {
+  while (x >= 8) {
+    std::uint64_t word;
+    std::memcpy(&word, row + x - 8, 8);
+    if (word != ~std::uint64_t{0}) break;
+    x -= 8;
+  }
+  while (x > 0 && row[x - 1] != 0) --x;
+  return x;
 }
 
 class RegionFiller {
