@@ -9,6 +9,7 @@
 //   DIR/robot.yaml           a 640 x 480 robot file whose camera.mount calibrate updates
 // Usage: ge_make_calibration_views DIR
 
+#include <cstddef>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +23,15 @@ bool write(const ge::test::GrayImage& img, const std::filesystem::path& path) {
   if (ge::test::write_png(img, path.string().c_str())) return true;
   std::fprintf(stderr, "ge_make_calibration_views: cannot write %s\n", path.string().c_str());
   return false;
+}
+
+// "<stem><n>.png", appended piece by piece: GCC 12 at -O3 reports a false -Wrestrict on
+// `"literal" + std::string&&` (GCC bug 105329), which breaks the release build under -Werror.
+std::string numbered_png(const char* stem, std::size_t n) {
+  std::string name = stem;
+  name += std::to_string(n);
+  name += ".png";
+  return name;
 }
 
 }  // namespace
@@ -44,12 +54,12 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < poses.size(); ++i) {
     noisy.seed = static_cast<std::uint32_t>(i + 1);
     ok &= write(render_board(camera, view_board(), poses[i], noisy),
-                dir / "views" / ("view" + std::to_string(i + 1) + ".png"));
+                dir / "views" / numbered_png("view", i + 1));
   }
   const auto flat = degenerate_poses();
   for (std::size_t i = 0; i < flat.size(); ++i) {
     ok &= write(render_board(camera, view_board(), flat[i]),
-                dir / "degenerate" / ("d" + std::to_string(i + 1) + ".png"));
+                dir / "degenerate" / numbered_png("d", i + 1));
   }
   // No board at all: the plain background.
   GrayImage blank;
@@ -57,7 +67,7 @@ int main(int argc, char** argv) {
   blank.height = static_cast<int>(camera.height);
   blank.pixels.assign(static_cast<std::size_t>(blank.width * blank.height), 110);
   for (int i = 1; i <= 3; ++i) {
-    ok &= write(blank, dir / "blank" / ("blank" + std::to_string(i) + ".png"));
+    ok &= write(blank, dir / "blank" / numbered_png("blank", static_cast<std::size_t>(i)));
   }
   const BoardPose floor = floor_board_pose(camera, kFloorBoardXmm, kFloorBoardYmm);
   ok &= write(render_board(camera, floor_board(), floor, noisy), dir / "floor.png");

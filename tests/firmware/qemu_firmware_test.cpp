@@ -316,8 +316,10 @@ TEST_F(QemuFirmwareTest, CorruptedFramesAreCountedAndNeverActedOn) {
   ASSERT_TRUE(before.has_value());
 
   std::vector<std::uint8_t> junk;
+  // Byte by byte: GCC 12 at -O3 reports a false -Warray-bounds on vector::insert of a span
+  // here, which breaks the release build under -Werror.
   const auto add = [&](std::span<const std::uint8_t> b) {
-    junk.insert(junk.end(), b.begin(), b.end());
+    for (const std::uint8_t c : b) junk.push_back(c);
   };
   // Broken stuffing: a COBS code byte that points past the frame's end.
   const std::array<std::uint8_t, 5> bad_cobs{0x00, 0x05, 0x01, 0x10, 0x00};
