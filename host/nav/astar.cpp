@@ -110,9 +110,34 @@ std::uint32_t AStar::heap_pop() noexcept {
   return top;
 }
 
-PlanResult AStar::plan(const CostGrid& grid, Cell start, Cell goal,
-                       std::span<Cell> path_out) noexcept {
+std::size_t AStar::write_path(std::int32_t last, std::span<Cell> path_out) const noexcept {
+  const auto w = static_cast<std::uint32_t>(last_width_);
+  std::size_t len = 0;
+  for (std::int32_t p = last; p >= 0; p = parent_[static_cast<std::size_t>(p)]) ++len;
+  len = std::min(len, path_out.size());
+  std::size_t i = len;
+  for (std::int32_t p = last; p >= 0 && i > 0; p = parent_[static_cast<std::size_t>(p)]) {
+    const auto u = static_cast<std::uint32_t>(p);
+    path_out[--i] = {static_cast<std::int32_t>(u % w), static_cast<std::int32_t>(u / w)};
+  }
+  return len;
+}
+
+std::size_t AStar::path_to(Cell c, std::span<Cell> path_out) const noexcept {
+  if (last_grid_ == nullptr || c.x < 0 || c.y < 0 || c.x >= last_width_ || c.y >= last_height_) {
+    return 0;
+  }
+  const std::uint32_t node =
+      static_cast<std::uint32_t>(c.y) * static_cast<std::uint32_t>(last_width_) +
+      static_cast<std::uint32_t>(c.x);
+  if (state_[node] != kClosed || last_grid_->at(c) == kInflated) return 0;
+  return write_path(static_cast<std::int32_t>(node), path_out);
+}
+
+PlanResult AStar::plan(const CostGrid& grid, Cell start, Cell goal, std::span<Cell> path_out,
+                       bool nearest_on_failure) noexcept {
   PlanResult r;
+  last_grid_ = nullptr;
   const auto w = grid.width, h = grid.height;
   const std::size_t n = static_cast<std::size_t>(std::max(w, 0)) * std::max(h, 0);
   if (n == 0 || n > config_.max_cells || grid.cells.size() < n) {
@@ -124,10 +149,15 @@ PlanResult AStar::plan(const CostGrid& grid, Cell start, Cell goal,
     return r;
   }
   r.goal_outside = !grid.inside(goal);
-  if (!r.goal_outside && (grid.at(goal) == kOccupied || grid.at(goal) == kInflated)) {
+  const bool goal_blocked =
+      !r.goal_outside && (grid.at(goal) == kOccupied || grid.at(goal) == kInflated);
+  if (goal_blocked && !nearest_on_failure) {
     r.status = PlanStatus::kNoPath;
     return r;
   }
+  last_grid_ = &grid;
+  last_width_ = w;
+  last_height_ = h;
   const auto virtual_goal = static_cast<std::uint32_t>(n);
   std::fill_n(state_.begin(), n + 1, kUnseen);
   heap_size_ = 0;
@@ -136,11 +166,19 @@ PlanResult AStar::plan(const CostGrid& grid, Cell start, Cell goal,
            static_cast<std::uint32_t>(c.x);
   };
   const std::uint32_t s = id(start);
-  const std::uint32_t target = r.goal_outside ? virtual_goal : id(goal);
+  // A blocked goal is never the target (a robot inside an inflated zone could otherwise
+  // reach an inflated goal through it): the search runs until the open list is empty.
+  const std::uint32_t target = r.goal_outside ? virtual_goal
+                               : goal_blocked ? virtual_goal + 1
+                                              : id(goal);
   g_[s] = 0;
   f_[s] = octile(start, goal);
   parent_[s] = -1;
   heap_push_or_decrease(s);
+  // The nearest reachable cell so far (nearest_on_failure): smallest h, then smallest g.
+  std::uint32_t best = s;
+  std::uint32_t best_h = f_[s];
+  bool best_standable = grid.at(start) != kInflated;
 
   auto relax = [&](std::uint32_t from, std::uint32_t to, std::uint32_t step, std::uint32_t hval) {
     if (state_[to] == kClosed) return;
@@ -164,6 +202,14 @@ PlanResult AStar::plan(const CostGrid& grid, Cell start, Cell goal,
     const Cell c{static_cast<std::int32_t>(cur % static_cast<std::uint32_t>(w)),
                  static_cast<std::int32_t>(cur / static_cast<std::uint32_t>(w))};
     const std::uint8_t here = grid.at(c);
+    if (nearest_on_failure && here != kInflated) {
+      const std::uint32_t hc = f_[cur] - g_[cur];
+      if (!best_standable || hc < best_h || (hc == best_h && g_[cur] < g_[best])) {
+        best = cur;
+        best_h = hc;
+        best_standable = true;
+      }
+    }
     if (r.goal_outside && here != kInflated &&
         (c.x == 0 || c.y == 0 || c.x == w - 1 || c.y == h - 1)) {
       relax(cur, virtual_goal, octile(c, goal), 0);
@@ -181,26 +227,26 @@ PlanResult AStar::plan(const CostGrid& grid, Cell start, Cell goal,
     }
   }
   if (!found) {
-    r.status = PlanStatus::kNoPath;
+    if (!nearest_on_failure) {
+      r.status = PlanStatus::kNoPath;
+      return r;
+    }
+    r.status = PlanStatus::kPartial;
+    r.cost = g_[best];
+    r.end = {static_cast<std::int32_t>(best % static_cast<std::uint32_t>(w)),
+             static_cast<std::int32_t>(best / static_cast<std::uint32_t>(w))};
+    r.end_h = best_h;
+    r.goal_outside = false;  // the path ends at r.end, not on the way out
+    r.length = write_path(static_cast<std::int32_t>(best), path_out);
     return r;
   }
   r.status = PlanStatus::kFound;
   r.cost = g_[target];
   // Walk back from the target (the virtual goal's parent is the border cell).
-  std::size_t len = 0;
-  for (std::int32_t p = r.goal_outside ? parent_[target] : static_cast<std::int32_t>(target);
-       p >= 0; p = parent_[static_cast<std::size_t>(p)]) {
-    ++len;
-  }
-  len = std::min(len, path_out.size());
-  std::size_t i = len;
-  for (std::int32_t p = r.goal_outside ? parent_[target] : static_cast<std::int32_t>(target);
-       p >= 0 && i > 0; p = parent_[static_cast<std::size_t>(p)]) {
-    const auto u = static_cast<std::uint32_t>(p);
-    path_out[--i] = {static_cast<std::int32_t>(u % static_cast<std::uint32_t>(w)),
-                     static_cast<std::int32_t>(u / static_cast<std::uint32_t>(w))};
-  }
-  r.length = len;
+  const std::int32_t last = r.goal_outside ? parent_[target] : static_cast<std::int32_t>(target);
+  r.length = write_path(last, path_out);
+  if (r.length > 0) r.end = path_out[r.length - 1];
+  r.end_h = r.goal_outside ? octile(r.end, goal) : 0;
   return r;
 }
 

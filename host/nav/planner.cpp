@@ -34,6 +34,7 @@ const PlannerConfig& validated(const PlannerConfig& c) {
   require(c.slip_right >= 0 && c.slip_right < 0.9, "slip_right", c.slip_right,
           "must be in [0, 0.9)");
   require(c.goal_tolerance_mm > 0, "goal_tolerance_mm", c.goal_tolerance_mm, "must be > 0");
+  require(c.goal_hysteresis_mm >= 0, "goal_hysteresis_mm", c.goal_hysteresis_mm, "must be >= 0");
   require(c.joystick_scale_mm > 0, "joystick_scale_mm", c.joystick_scale_mm, "must be > 0");
   require(c.joystick_deadband >= 0 && c.joystick_deadband < 1, "joystick_deadband",
           c.joystick_deadband, "must be in [0, 1)");
@@ -244,7 +245,6 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
   const bool near_goal = beside.has_value();
   const auto pull_back = [&] {
     target_ = *goal_;
-    target_pulled_back_ = false;
     const double dx = pose.x_mm - goal_->x_mm, dy = pose.y_mm - goal_->y_mm;
     const double len = std::hypot(dx, dy);
     const auto n = static_cast<std::int32_t>(std::ceil(len / (g.cell_mm / 2)));
@@ -254,33 +254,63 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
       if (!g.inside(c) || (g.at(c) != kInflated && g.at(c) != kOccupied)) {
         target_.x_mm += t * dx;
         target_.y_mm += t * dy;
-        target_pulled_back_ = i > 0;
         break;
       }
     }
   };
-  if (beside) {
-    target_ = *beside;
-    target_pulled_back_ = false;
-  } else {
-    pull_back();
-  }
+  const Cell start = g.cell_of(pose.x_mm, pose.y_mm);
+  const bool was_partial = partial_;
+  partial_ = false;
+  PlanResult r;
   if (pull_back_goal) {
+    pull_back();
     goal_ = target_;
     planned_goal_ = goal_;
-    target_pulled_back_ = false;
-  }
-  const Cell start = g.cell_of(pose.x_mm, pose.y_mm);
-  PlanResult r = astar_.plan(g, start, g.cell_of(target_.x_mm, target_.y_mm), path_cells_);
-  target_beside_goal_ = near_goal;
-  if (near_goal && r.status == PlanStatus::kNoPath) {
-    // The cell beside the goal lies in a pocket no path enters: the point before the goal.
-    pull_back();
-    target_beside_goal_ = false;
     r = astar_.plan(g, start, g.cell_of(target_.x_mm, target_.y_mm), path_cells_);
+  } else {
+    // Autonomous: the goal itself, or the cell beside it within the tolerance (above); when
+    // neither can be reached (no path, or a blocked goal with no free cell beside it, or one
+    // in a pocket no path enters), A*'s partial path to the reachable cell nearest the goal
+    // (astar.hpp kPartial; ROS navfn / Nav2's planner tolerance). The robot drives there and
+    // looks again from closer: the camera map changes as it sees the region (a false
+    // obstacle clears, a passage opens), and every replan tries the goal first again.
+    target_ = beside ? *beside : *goal_;
+    target_beside_goal_ = near_goal;
+    r = astar_.plan(g, start, g.cell_of(target_.x_mm, target_.y_mm), path_cells_, !goal_blocked);
+    if (goal_blocked && r.status == PlanStatus::kNoPath) {
+      target_ = *goal_;
+      target_beside_goal_ = false;
+      r = astar_.plan(g, start, goal_cell, path_cells_, true);
+    }
+    if (r.status == PlanStatus::kPartial) {
+      partial_ = true;
+      partial_reason_ = goal_blocked ? StopReason::kGoalBlocked : StopReason::kNoPath;
+      target_beside_goal_ = false;
+      const Cell aim = g.cell_of(goal_->x_mm, goal_->y_mm);
+      // No rocking between partial targets: the last one is kept while this search still
+      // reaches it (a cell the robot may stand in) and no reachable cell is nearer the goal
+      // by more than partial_switch_cells (octile, A*'s heuristic). Without the rule the
+      // nearest cell hopped between the two sides of an obstacle as the camera map changed
+      // by a cell here and there, and the robot turned back and forth between them.
+      if (was_partial && partial_target_) {
+        const Cell kept = g.cell_of(partial_target_->x_mm, partial_target_->y_mm);
+        constexpr std::uint32_t kSwitchCells = 2;
+        if (AStar::octile(kept, aim) <= r.end_h + kSwitchCells * AStar::kStraight) {
+          const std::size_t len = astar_.path_to(kept, path_cells_);
+          if (len > 0) {
+            r.length = len;
+            r.end = kept;
+          }
+        }
+      }
+      target_ = {g.centre_x_mm(r.end.x), g.centre_y_mm(r.end.y), 0.0};
+      partial_target_ = target_;
+    }
   }
+  if (!partial_) partial_target_.reset();
   switch (r.status) {
-    case PlanStatus::kFound: break;
+    case PlanStatus::kFound:
+    case PlanStatus::kPartial: break;
     case PlanStatus::kNoPath: plan_failure_ = StopReason::kNoPath; return false;
     case PlanStatus::kStartBlocked: plan_failure_ = StopReason::kStartBlocked; return false;
     case PlanStatus::kTooLarge: plan_failure_ = StopReason::kBadMap; return false;
@@ -378,6 +408,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   const bool joystick_mode = in.mode == ControlMode::kJoystick;
   if (joystick_mode && !in.joystick_connected) {
     goal_.reset();
+    reached_goal_.reset();
     last_joystick_.reset();
     return stop(StopReason::kJoystickDisconnected);
   }
@@ -391,6 +422,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   if (joystick_mode) {
     if (!in.joystick || !std::isfinite((*in.joystick)[0]) || !std::isfinite((*in.joystick)[1])) {
       goal_.reset();
+      reached_goal_.reset();
       last_joystick_.reset();
       return stop(in.joystick ? StopReason::kJoystickDisconnected : StopReason::kJoystickReleased);
     }
@@ -398,6 +430,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
     if (std::fabs(j[0]) <= config_.joystick_deadband &&
         std::fabs(j[1]) <= config_.joystick_deadband) {
       goal_.reset();
+      reached_goal_.reset();
       last_joystick_.reset();
       return stop(StopReason::kJoystickReleased);
     }
@@ -426,24 +459,65 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   } else {
     if (!in.goal || !finite(*in.goal)) {
       goal_.reset();
+      reached_goal_.reset();
       return stop(StopReason::kNoGoal);
     }
     goal_ = in.goal;
   }
   const double goal_dist = distance(*goal_, in.pose);
-  if (goal_dist <= config_.goal_tolerance_mm) return stop(StopReason::kGoalReached);
+  // Reached within the tolerance; latched until the robot is beyond the tolerance plus
+  // goal_hysteresis_mm or the goal moves by more than a cell. Without the latch, a robot
+  // that stopped on the circle's edge and coasted (or whose pose estimate moved) a few mm
+  // back out drove again and came in again: "goal reached" for a cycle at a time, never
+  // standing at rest with it. (Seed 1 trial 24 of `groundeye sim --trials 100`, 22 cycles of
+  // "goal reached", was not that: it came within the tolerance 0.7 s before the 30 s limit
+  // and stayed within it.)
+  if (reached_goal_ && (distance(*goal_, *reached_goal_) > config_.cell_mm ||
+                        goal_dist > config_.goal_tolerance_mm + config_.goal_hysteresis_mm)) {
+    reached_goal_.reset();
+  }
+  if (goal_dist <= config_.goal_tolerance_mm && !reached_goal_) reached_goal_ = goal_;
+  if (reached_goal_) return stop(StopReason::kGoalReached);
 
   // 3. Deliberative layer.
   const bool goal_moved = !planned_goal_ || distance(*goal_, *planned_goal_) > config_.cell_mm;
+  if (goal_moved) partial_target_.reset();  // the rule keeps a partial target for one goal
   const bool due = static_cast<double>(in.now_ns - last_plan_ns_) >= config_.replan_period_ms * 1e6;
   if (goal_moved || due || (!have_plan_ && !plan_failed_)) {
     (void)replan(*in.map, in.pose, in.now_ns, joystick_mode);
   }
   if (plan_failed_) return stop(plan_failure_);
-  // At the point before a goal the map still shows inside an obstacle: stand and say so
-  // (each replan looks again; a goal that clears is driven to).
-  if (target_pulled_back_ && distance(target_, in.pose) <= config_.goal_tolerance_mm) {
-    return stop(StopReason::kGoalBlocked);
+  // At the end of a partial plan (the reachable cell nearest a goal no path reaches, or
+  // inside an obstacle): stand and say so (each replan looks again; a goal that clears, or
+  // a nearer cell that opens, is driven to).
+  const double latency_s =
+      config_.latency_ms / 1e3 + static_cast<double>(std::max<core::Nanos>(age_ns, 0)) / 1e9;
+  const TrackParams tp{config_.track_width_mm, slip_.slip_left(), slip_.slip_right(),
+                       config_.max_speed_mm_s};
+  if (partial_ && distance(target_, in.pose) <= config_.goal_tolerance_mm) {
+    // Standing there it turns on the spot to face the goal (within kFaceGoalRad), when the
+    // footprint sweep finds the turn clear: the camera sees only a narrow view ahead, and
+    // what shuts the way lies toward the goal; arriving along a detour, the robot faced
+    // elsewhere and never looked at it again (seed 1 trial 71).
+    constexpr double kFaceGoalRad = 0.25;
+    const double to_goal = wrap_angle(
+        std::atan2(goal_->y_mm - in.pose.y_mm, goal_->x_mm - in.pose.x_mm) - in.pose.yaw_rad);
+    PlannerOutput out = stop(partial_reason_);
+    if (std::fabs(to_goal) <= kFaceGoalRad || config_.sweep_extra_s <= 0) return out;
+    const double turn =
+        std::copysign(std::clamp(config_.heading_gain * std::fabs(to_goal),
+                                 0.3 * config_.max_yaw_rate_rad_s, config_.max_yaw_rate_rad_s),
+                      to_goal);
+    sweep_.gather(in.map, in.pose, sweep_reach_mm_);
+    const FootprintSweep::Motion m{0.0, turn, latency_s, config_.max_decel_mm_s2,
+                                   config_.sweep_extra_s};
+    if (sweep_.first_contact_s(m) != FootprintSweep::kNever) return out;
+    const TrackSpeeds t = body_to_tracks({0.0, turn}, tp);
+    out.command = {static_cast<std::int32_t>(std::lround(t.left_mm_s)),
+                   static_cast<std::int32_t>(std::lround(t.right_mm_s))};
+    out.heading_rad = wrap_angle(in.pose.yaw_rad + to_goal);
+    last_command_ = out.command;
+    return out;
   }
 
   // 4. Look-ahead; 5. reactive layer.
@@ -463,16 +537,12 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   }
 
   // 6. Speed governor, heading control, eq. 11.
-  const double latency_s =
-      config_.latency_ms / 1e3 + static_cast<double>(std::max<core::Nanos>(age_ns, 0)) / 1e9;
-  const TrackParams tp{config_.track_width_mm, slip_.slip_left(), slip_.slip_right(),
-                       config_.max_speed_mm_s};
   const double u =
       in.measured_tracks ? tracks_to_body(*in.measured_tracks, tp).v_mm_s : last_forward_mm_s_;
   const double v_stop = governed_speed(fused.free_ahead_mm, config_.max_decel_mm_s2, latency_s,
                                        config_.stop_margin_mm, config_.max_speed_mm_s, u);
   // Slowing for the end of the plan: the goal, or the point the plan aims at instead.
-  const bool aiming_elsewhere = target_pulled_back_ || target_beside_goal_;
+  const bool aiming_elsewhere = partial_ || target_beside_goal_;
   const double v_goal = std::sqrt(2.0 * config_.max_decel_mm_s2 *
                                   (aiming_elsewhere ? distance(target_, in.pose) : goal_dist));
   double v = std::min({config_.max_speed_mm_s * fused.speed_factor, v_stop, v_goal});
@@ -562,7 +632,8 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
 
   PlannerOutput out;
   out.command = cmd;
-  out.stop = StopReason::kNone;
+  // Driving a partial plan: the goal cannot be reached yet, and the output says so.
+  out.stop = partial_ ? partial_reason_ : StopReason::kNone;
   out.heading_rad = wrap_angle(in.pose.yaw_rad + e);
   out.speed_mm_s = v;
   out.free_ahead_mm = fused.free_ahead_mm;

@@ -6,7 +6,10 @@
 //   2. goal: the autonomous goal, or HMMR eq. 8 from the joystick (each new input moves the
 //      goal; released = stop);
 //   3. deliberative: A* on the map inflated by robot radius + margin (Maier et al. VI.C),
-//      every replan_period_ms and whenever the goal moves; no path = stop;
+//      every replan_period_ms and whenever the goal moves; no path (or a goal inside an
+//      obstacle), autonomous mode: the partial path to the reachable cell nearest the goal,
+//      reported as kNoPath (kGoalBlocked) while driving it and standing at its end (facing
+//      the goal); joystick mode: no path = stop;
 //   4. look-ahead: the furthest path point within lookahead_mm that the straight segment
 //      reaches through free cells of the inflated grid (the line-of-sight shortcut; also
 //      HMMR's trajectory feasibility check against the floor map);
@@ -57,6 +60,11 @@ struct PlannerConfig {
   bool estimate_slip = true;
   // Goals.
   double goal_tolerance_mm = 150;
+  // A reached goal stays reached (the robot stands) until the robot is further than
+  // goal_tolerance_mm + this from it or the goal moves by more than a cell: stopping at the
+  // tolerance circle's edge, the robot (or its pose estimate) coasting a few mm back out must
+  // not set it driving again.
+  double goal_hysteresis_mm = 100;
   double joystick_scale_mm = 1500;  // HMMR eq. 8's s
   double joystick_deadband = 0.05;
   // Map and planning.
@@ -171,8 +179,14 @@ class Planner {
   std::optional<Pose> goal_;
   std::optional<Pose> planned_goal_;
   Pose target_;                      // what A* aims at: the goal, or the point before it
-  bool target_pulled_back_ = false;  // the goal's cell is inflated or occupied
   bool target_beside_goal_ = false;  // aiming at a free cell within the goal tolerance instead
+  // Autonomous mode, the goal cannot be reached: the plan is A*'s partial path to the
+  // reachable cell nearest the goal (astar.hpp kPartial), reported as partial_reason_
+  // (kNoPath or kGoalBlocked) while the robot drives it and when it stands at its end.
+  bool partial_ = false;
+  StopReason partial_reason_ = StopReason::kNoPath;
+  std::optional<Pose> partial_target_;  // the last partial target (world), kept by a rule
+  std::optional<Pose> reached_goal_;    // the goal reached (latched, goal_hysteresis_mm)
   std::optional<std::array<double, 2>> last_joystick_;
   core::Nanos last_joystick_goal_ns_ = 0;
   double joystick_yaw_rad_ = 0;  // the heading when the stick took its value (eq. 8's psi)

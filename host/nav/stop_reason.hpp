@@ -1,5 +1,7 @@
 #pragma once
-// Why the planner commands zero speed this cycle (kNone: it is driving).
+// Why the planner commands zero speed this cycle (kNone: it is driving), or, for kNoPath and
+// kGoalBlocked in autonomous mode, why it drives a partial plan instead of one to the goal:
+// the reason stays the same while it drives the partial path and when it stands at its end.
 
 #include <cstdint>
 
@@ -18,8 +20,8 @@ enum class StopReason : std::uint8_t {
   kMotorFault,            // the motor controller reports a fault
   kPoseNotFinite,         // pose or joystick holds NaN/inf
   kStartBlocked,          // the robot's own cell is inside an inflated obstacle
-  kNoPath,                // A* found no path to the goal
-  kGoalBlocked,           // at the nearest point before a goal the map shows in an obstacle
+  kNoPath,                // A* found no path to the goal (driving to the reachable cell nearest it)
+  kGoalBlocked,           // the goal is in an obstacle on the map (driving to the nearest cell)
   kNoSafeMove,            // every move it may make would touch an obstacle (footprint sweep)
 };
 

@@ -206,6 +206,94 @@ TEST(AStar, SameCostAsExhaustiveDijkstraOnRandomGrids) {
   EXPECT_GT(none, 20);
 }
 
+TEST(AStar, NoPathFallsBackToTheReachableCellNearestTheGoal) {
+  // nearest_on_failure against the exhaustive reference: when the goal cannot be reached
+  // (no path, or its cell inflated or occupied), the path ends on the reachable cell the
+  // robot may stand in (not kInflated) with the smallest octile distance to the goal (of
+  // equals the cheapest), and is an optimal path to it; a reachable goal is still kFound.
+  std::mt19937 rng(23);
+  const AStarConfig config{16 * 16, 3, 8, 5};
+  AStar astar(config);
+  std::vector<Cell> path(config.max_cells), other(config.max_cells);
+  int partial = 0, found = 0, kept = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::uniform_int_distribution<std::int32_t> size(2, 16);
+    const std::int32_t w = size(rng), h = size(rng);
+    std::vector<std::uint8_t> cells(static_cast<std::size_t>(w * h));
+    std::uniform_int_distribution<int> kind(0, 9);
+    for (auto& c : cells) {
+      const int k = kind(rng);
+      c = k < 4 ? kFree : (k < 6 ? kUnknown : (k < 7 ? kCaution : (k < 8 ? kInflated : kOccupied)));
+    }
+    CostGrid g{cells, w, h, 50, 0, 0};
+    std::uniform_int_distribution<std::int32_t> xs(0, w - 1), ys(0, h - 1);
+    const Cell start{xs(rng), ys(rng)}, goal{xs(rng), ys(rng)};
+    if (g.at(start) == kOccupied) continue;
+    const PlanResult r = astar.plan(g, start, goal, path, true);
+    const Reference ref = dijkstra(g, start, config);
+    const auto dist = [&](Cell c) { return ref.dist[static_cast<std::size_t>(c.y * w + c.x)]; };
+    const bool goal_ok = g.at(goal) == kFree || g.at(goal) == kUnknown || g.at(goal) == kCaution;
+    if (goal_ok && dist(goal) != Reference::kInf) {
+      ASSERT_EQ(r.status, PlanStatus::kFound) << "trial " << trial;
+      EXPECT_EQ(r.cost, dist(goal));
+      ++found;
+      continue;
+    }
+    ASSERT_EQ(r.status, PlanStatus::kPartial) << "trial " << trial;
+    // The reference's choice: smallest octile to the goal, then the smallest cost.
+    std::uint32_t want_h = std::numeric_limits<std::uint32_t>::max();
+    std::uint64_t want_cost = Reference::kInf;
+    for (std::int32_t y = 0; y < h; ++y) {
+      for (std::int32_t x = 0; x < w; ++x) {
+        if (dist({x, y}) == Reference::kInf || g.at({x, y}) == kInflated) continue;
+        const std::uint32_t hc = AStar::octile({x, y}, goal);
+        if (hc < want_h || (hc == want_h && dist({x, y}) < want_cost)) {
+          want_h = hc;
+          want_cost = dist({x, y});
+        }
+      }
+    }
+    if (want_cost == Reference::kInf) {  // only inflated cells reachable: the start itself
+      want_h = AStar::octile(start, goal);
+      want_cost = 0;
+    }
+    EXPECT_EQ(r.end_h, want_h) << "trial " << trial;
+    EXPECT_EQ(AStar::octile(r.end, goal), want_h) << "trial " << trial;
+    EXPECT_EQ(r.cost, want_cost) << "trial " << trial;
+    ASSERT_GE(r.length, 1u);
+    EXPECT_EQ(path[0], start);
+    EXPECT_EQ(path[r.length - 1], r.end);
+    EXPECT_EQ(path_cost(g, {path.data(), r.length}, config), want_cost) << "trial " << trial;
+    // path_to: the optimal path to any other reachable cell of that search; none to a cell
+    // it did not reach or one inside an inflated zone.
+    for (std::int32_t y = 0; y < h; ++y) {
+      for (std::int32_t x = 0; x < w; ++x) {
+        const std::size_t len = astar.path_to({x, y}, other);
+        if (dist({x, y}) == Reference::kInf || g.at({x, y}) == kInflated) {
+          EXPECT_EQ(len, 0u) << "trial " << trial << " cell " << x << "," << y;
+          continue;
+        }
+        ASSERT_GE(len, 1u) << "trial " << trial << " cell " << x << "," << y;
+        EXPECT_EQ(other[len - 1], (Cell{x, y}));
+        EXPECT_EQ(path_cost(g, {other.data(), len}, config), dist({x, y}));
+        ++kept;
+      }
+    }
+    ++partial;
+  }
+  EXPECT_GT(partial, 50);
+  EXPECT_GT(found, 50);
+  EXPECT_GT(kept, 500);
+  // Without the flag the same failure is kNoPath, as before.
+  std::vector<std::uint8_t> wall(100, kFree);
+  for (std::int32_t y = 0; y < 10; ++y) wall[static_cast<std::size_t>(y * 10 + 5)] = kOccupied;
+  CostGrid g{wall, 10, 10, 50, 0, 0};
+  EXPECT_EQ(astar.plan(g, {1, 1}, {8, 8}, path).status, PlanStatus::kNoPath);
+  const PlanResult r = astar.plan(g, {1, 1}, {8, 8}, path, true);
+  ASSERT_EQ(r.status, PlanStatus::kPartial);
+  EXPECT_EQ(r.end, (Cell{4, 8}));  // beside the wall, on the goal's row
+}
+
 TEST(AStar, GoalOutsideTheGridEndsOnTheBestBorderCell) {
   std::mt19937 rng(5);
   const AStarConfig config{12 * 12, 2, 8};

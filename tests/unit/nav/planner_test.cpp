@@ -102,9 +102,156 @@ TEST_F(PlannerTest, StopsWithoutAGoalAndAtTheGoal) {
   EXPECT_TRUE(out.goal_reached);
 }
 
-TEST_F(PlannerTest, StopsAndSaysSoWhenThereIsNoPath) {
+TEST_F(PlannerTest, NoPathDrivesToTheReachableCellNearestTheGoalAndSaysSo) {
   box(1500, -3000, 1600, 3000);  // a wall across the room
+  // The partial plan: to the cell nearest the goal the robot may stand in, before the wall
+  // (circumscribed radius 266 + margin 60 from its first cell centre, 1525), on the goal's
+  // row; the stop reason says there is no path while the robot drives it.
+  const PlannerOutput out = planner.step(in);
+  EXPECT_EQ(out.stop, StopReason::kNoPath);
+  EXPECT_GT(out.speed_mm_s, 0.0);
+  EXPECT_GT(out.command.left_mm_s, 0);
+  EXPECT_FALSE(out.goal_reached);
+  ASSERT_GE(out.path.size(), 2u);
+  EXPECT_NEAR(out.path.back().x_mm, 1175, 1e-9);
+  EXPECT_NEAR(out.path.back().y_mm, 25, 1e-9);
+  ASSERT_TRUE(out.goal.has_value());
+  EXPECT_DOUBLE_EQ(out.goal->x_mm, 2000.0);  // the goal itself is not moved
+  // At its end it stands, still saying so; a replan there finds the same cell.
+  in.pose = Pose{out.path.back().x_mm - 60, out.path.back().y_mm, 0};
+  in.now_ns += 600 * kMs;
+  in.map_stamp_ns = in.now_ns;
   expect_stopped(planner.step(in), StopReason::kNoPath);
+  // The wall clears (a false obstacle seen again from closer): the goal is driven to.
+  std::fill(cells.begin(), cells.end(), std::int8_t{0});
+  in.now_ns += 600 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  const PlannerOutput open = planner.step(in);
+  EXPECT_EQ(open.stop, StopReason::kNone);
+  EXPECT_NEAR(open.path.back().x_mm, 2025, 1e-9);
+}
+
+TEST_F(PlannerTest, AtTheEndOfAPartialPlanItTurnsToFaceTheGoalThenStands) {
+  // The camera looks ahead only: arriving facing away from the goal, the robot turns on the
+  // spot toward it (to look again at what shuts the way), still saying kNoPath; facing it
+  // within 0.25 rad, it stands.
+  box(1500, -3000, 1600, 3000);
+  in.pose = Pose{1175, 25, kPi / 2};  // the partial plan's end, facing north
+  const PlannerOutput turning = planner.step(in);
+  EXPECT_EQ(turning.stop, StopReason::kNoPath);
+  EXPECT_GT(turning.command.left_mm_s, 0);  // a right turn on the spot (toward the east)
+  EXPECT_LT(turning.command.right_mm_s, 0);
+  EXPECT_NEAR(turning.heading_rad, std::atan2(-25.0, 825.0), 1e-9);
+  in.pose.yaw_rad = 0.2;
+  in.now_ns += 50 * kMs;
+  expect_stopped(planner.step(in), StopReason::kNoPath);
+}
+
+TEST_F(PlannerTest, APartialTargetIsKeptUntilAnotherIsNearerTheGoalByMoreThanTwoCells) {
+  // The goal (a cell centre) inside a closed square ring, 4 cells thick, centred on it: no
+  // path. The reachable cells nearest it lie 18 cells away on each of the four sides; the
+  // near side (cheapest) is the partial target. Thinning the far side by one cell makes its
+  // outer edge one cell nearer the goal: the robot keeps its target (the rule: switching
+  // for a cell set it turning back and forth as the camera map changed). Thinning it by
+  // three cells does switch.
+  const auto ring = [&](double far_thickness_cells) {
+    std::fill(cells.begin(), cells.end(), std::int8_t{0});
+    box(2025 - 575, 25 - 575, 2025 - 400, 25 + 575);  // near side: centres 1475 .. 1625
+    box(2025 - 575, 25 + 400, 2025 + 575, 25 + 575);  // top
+    box(2025 - 575, 25 - 575, 2025 + 575, 25 - 400);  // bottom
+    box(2025 + 400, 25 - 575, 2025 + 400 + 50 * far_thickness_cells - 25, 25 + 575);
+  };
+  in.goal = Pose{2025, 25, 0};
+  ring(4);
+  const PlannerOutput first = planner.step(in);
+  EXPECT_EQ(first.stop, StopReason::kNoPath);
+  ASSERT_GE(first.path.size(), 2u);
+  EXPECT_NEAR(first.path.back().x_mm, 1125, 1e-9);  // 1475 - 326, the first free centre
+  EXPECT_NEAR(first.path.back().y_mm, 25, 1e-9);
+  ring(3);  // the far side's free edge now 17 cells from the goal
+  in.now_ns += 600 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  const PlannerOutput kept = planner.step(in);
+  EXPECT_EQ(kept.stop, StopReason::kNoPath);
+  ASSERT_GE(kept.path.size(), 2u);
+  EXPECT_NEAR(kept.path.back().x_mm, 1125, 1e-9);
+  ring(1);  // 15 cells: nearer by three
+  in.now_ns += 600 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  const PlannerOutput switched = planner.step(in);
+  EXPECT_EQ(switched.stop, StopReason::kNoPath);
+  ASSERT_GE(switched.path.size(), 2u);
+  EXPECT_GT(switched.path.back().x_mm, 2700.0);
+  // A fresh planner on the thinned map (no earlier target) goes to the far side at once.
+  ring(3);
+  Planner fresh(config);
+  const PlannerOutput direct = fresh.step(in);
+  ASSERT_GE(direct.path.size(), 2u);
+  EXPECT_GT(direct.path.back().x_mm, 2700.0);
+}
+
+TEST_F(PlannerTest, AReachedGoalStaysReachedWithinTheHysteresis) {
+  // Reached at 140 mm; coasting to 200 mm (within 150 + 100) it stays reached and stopped
+  // (it drove off again before, and came back: "goal reached" for a cycle at a time).
+  in.goal = Pose{140, 0, 0};
+  expect_stopped(planner.step(in), StopReason::kGoalReached);
+  in.pose.x_mm = -60;
+  in.now_ns += 50 * kMs;
+  const PlannerOutput coasted = planner.step(in);
+  expect_stopped(coasted, StopReason::kGoalReached);
+  EXPECT_TRUE(coasted.goal_reached);
+  // Beyond the tolerance plus the hysteresis it drives again.
+  in.pose.x_mm = -120;
+  in.now_ns += 50 * kMs;
+  EXPECT_EQ(planner.step(in).stop, StopReason::kNone);
+  // A new goal (moved by more than a cell) is not reached by the latch of the old one.
+  in.pose.x_mm = 0;
+  in.now_ns += 50 * kMs;
+  expect_stopped(planner.step(in), StopReason::kGoalReached);
+  in.goal = Pose{200, 0, 0};
+  in.now_ns += 50 * kMs;
+  EXPECT_EQ(planner.step(in).stop, StopReason::kNone);
+  in.goal.reset();
+  EXPECT_EQ(planner.step(in).stop, StopReason::kNoGoal);
+}
+
+TEST_F(PlannerTest, AGoalBesideABoxIsApproachedAroundItNotFromBehindIt) {
+  // Seed 1 trial 0 of `groundeye sim --trials 100`: the goal 175 mm beyond a box's far
+  // edge, in its inflation, with no free cell within the tolerance (the first is 175 mm
+  // off). The ray back toward the robot slid the goal back past the whole box, and the
+  // robot stood 1.4 m short of it with kGoalBlocked; the partial plan goes around the box
+  // to the reachable cell nearest the goal, still saying kGoalBlocked.
+  box(1000, -300, 1860, 300);  // cells 1025 .. 1825
+  const PlannerOutput out = planner.step(in);
+  EXPECT_EQ(out.stop, StopReason::kGoalBlocked);
+  EXPECT_GT(out.speed_mm_s, 0.0);
+  ASSERT_GE(out.path.size(), 2u);
+  const Pose end = out.path.back();
+  EXPECT_LT(std::hypot(end.x_mm - 2000, end.y_mm), 200.0);
+  EXPECT_GT(end.x_mm, 1860.0);  // beyond the box, not before it
+  const CostGrid& g = planner.inflated();
+  EXPECT_NE(g.at(g.cell_of(end.x_mm, end.y_mm)), kInflated);
+  ASSERT_TRUE(out.goal.has_value());
+  EXPECT_DOUBLE_EQ(out.goal->x_mm, 2000.0);
+  // There it stands and says so.
+  in.pose = Pose{end.x_mm, end.y_mm, kPi};
+  in.now_ns += 600 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  const PlannerOutput there = planner.step(in);
+  expect_stopped(there, StopReason::kGoalBlocked);
+  EXPECT_FALSE(there.goal_reached);
+  // Partial plans allocate nothing (a replan every cycle: the goal moves).
+  in.pose = Pose{};
+  test::expect_no_allocations(
+      [&] {
+        for (int k = 0; k < 20; ++k) {
+          in.now_ns += 50 * kMs;
+          in.map_stamp_ns = in.now_ns;
+          in.goal = Pose{2000.0 + 60 * (k % 2), 0, 0};
+          (void)planner.step(in);
+        }
+      },
+      "Planner::step with a partial plan");
 }
 
 TEST_F(PlannerTest, StopsOnAMapOfTheWrongCellSize) {
@@ -226,7 +373,7 @@ TEST_F(PlannerTest, JoystickTowardAWallSlidesTheGoalBackInsteadOfNoPath) {
   in.mode = ControlMode::kAutonomous;
   in.goal = Pose{1500, 0, 0};
   const PlannerOutput driving = autonomous.step(in);
-  EXPECT_EQ(driving.stop, StopReason::kNone);
+  EXPECT_EQ(driving.stop, StopReason::kGoalBlocked);  // driving the partial plan
   EXPECT_GT(driving.speed_mm_s, 0.0);
   ASSERT_TRUE(driving.goal.has_value());
   EXPECT_DOUBLE_EQ(driving.goal->x_mm, 1500.0);  // the goal itself is not moved
