@@ -162,6 +162,27 @@ std::uint64_t path_cost(const CostGrid& g, std::span<const Cell> p, const AStarC
   return cost;
 }
 
+// A random 2..16 x 2..16 grid of every cost class (40% free, 20% unknown, 10% caution,
+// inflated, occupied 10% and 20%), its cells in cells, and a random start and goal on it.
+struct PlanCase {
+  CostGrid grid;
+  Cell start, goal;
+};
+PlanCase random_plan_case(std::mt19937& rng, std::vector<std::uint8_t>& cells) {
+  std::uniform_int_distribution<std::int32_t> size(2, 16);
+  const std::int32_t w = size(rng), h = size(rng);
+  cells.assign(static_cast<std::size_t>(w * h), kFree);
+  std::uniform_int_distribution<int> kind(0, 9);
+  for (auto& c : cells) {
+    const int k = kind(rng);
+    c = k < 4 ? kFree : (k < 6 ? kUnknown : (k < 7 ? kCaution : (k < 8 ? kInflated : kOccupied)));
+  }
+  std::uniform_int_distribution<std::int32_t> xs(0, w - 1), ys(0, h - 1);
+  const Cell start{xs(rng), ys(rng)};
+  const Cell goal{xs(rng), ys(rng)};
+  return PlanCase{CostGrid{cells, w, h, 50, 0, 0}, start, goal};
+}
+
 TEST(AStar, SameCostAsExhaustiveDijkstraOnRandomGrids) {
   std::mt19937 rng(11);
   const AStarConfig config{16 * 16, 3, 8, 5};
@@ -169,17 +190,9 @@ TEST(AStar, SameCostAsExhaustiveDijkstraOnRandomGrids) {
   std::vector<Cell> path(config.max_cells);
   int found = 0, none = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    std::uniform_int_distribution<std::int32_t> size(2, 16);
-    const std::int32_t w = size(rng), h = size(rng);
-    std::vector<std::uint8_t> cells(static_cast<std::size_t>(w * h));
-    std::uniform_int_distribution<int> kind(0, 9);
-    for (auto& c : cells) {
-      const int k = kind(rng);
-      c = k < 4 ? kFree : (k < 6 ? kUnknown : (k < 7 ? kCaution : (k < 8 ? kInflated : kOccupied)));
-    }
-    CostGrid g{cells, w, h, 50, 0, 0};
-    std::uniform_int_distribution<std::int32_t> xs(0, w - 1), ys(0, h - 1);
-    const Cell start{xs(rng), ys(rng)}, goal{xs(rng), ys(rng)};
+    std::vector<std::uint8_t> cells;
+    const auto [g, start, goal] = random_plan_case(rng, cells);
+    const std::int32_t w = g.width;
     const PlanResult r = astar.plan(g, start, goal, path);
     if (g.at(start) == kOccupied) {
       EXPECT_EQ(r.status, PlanStatus::kStartBlocked);
@@ -217,17 +230,9 @@ TEST(AStar, NoPathFallsBackToTheReachableCellNearestTheGoal) {
   std::vector<Cell> path(config.max_cells), other(config.max_cells);
   int partial = 0, found = 0, kept = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    std::uniform_int_distribution<std::int32_t> size(2, 16);
-    const std::int32_t w = size(rng), h = size(rng);
-    std::vector<std::uint8_t> cells(static_cast<std::size_t>(w * h));
-    std::uniform_int_distribution<int> kind(0, 9);
-    for (auto& c : cells) {
-      const int k = kind(rng);
-      c = k < 4 ? kFree : (k < 6 ? kUnknown : (k < 7 ? kCaution : (k < 8 ? kInflated : kOccupied)));
-    }
-    CostGrid g{cells, w, h, 50, 0, 0};
-    std::uniform_int_distribution<std::int32_t> xs(0, w - 1), ys(0, h - 1);
-    const Cell start{xs(rng), ys(rng)}, goal{xs(rng), ys(rng)};
+    std::vector<std::uint8_t> cells;
+    const auto [g, start, goal] = random_plan_case(rng, cells);
+    const std::int32_t w = g.width, h = g.height;
     if (g.at(start) == kOccupied) continue;
     const PlanResult r = astar.plan(g, start, goal, path, true);
     const Reference ref = dijkstra(g, start, config);

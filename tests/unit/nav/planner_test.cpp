@@ -52,6 +52,23 @@ void expect_stopped(const PlannerOutput& out, StopReason why) {
   EXPECT_EQ(out.command.right_mm_s, 0);
 }
 
+// From the origin, 20 cycles 50 ms apart with the goal at (2000, 0) moved by 60 mm every
+// cycle (a replan each time) allocate nothing.
+void expect_replans_for_a_moving_goal_allocate_nothing(Planner& planner, PlannerInput& in,
+                                                       const char* what) {
+  in.pose = Pose{};
+  test::expect_no_allocations(
+      [&] {
+        for (int k = 0; k < 20; ++k) {
+          in.now_ns += 50 * kMs;
+          in.map_stamp_ns = in.now_ns;
+          in.goal = Pose{2000.0 + 60 * (k % 2), 0, 0};
+          (void)planner.step(in);
+        }
+      },
+      what);
+}
+
 using PlannerTest = Fixture;
 
 TEST_F(PlannerTest, DrivesTowardAFreeGoal) {
@@ -241,17 +258,8 @@ TEST_F(PlannerTest, AGoalBesideABoxIsApproachedAroundItNotFromBehindIt) {
   expect_stopped(there, StopReason::kGoalBlocked);
   EXPECT_FALSE(there.goal_reached);
   // Partial plans allocate nothing (a replan every cycle: the goal moves).
-  in.pose = Pose{};
-  test::expect_no_allocations(
-      [&] {
-        for (int k = 0; k < 20; ++k) {
-          in.now_ns += 50 * kMs;
-          in.map_stamp_ns = in.now_ns;
-          in.goal = Pose{2000.0 + 60 * (k % 2), 0, 0};
-          (void)planner.step(in);
-        }
-      },
-      "Planner::step with a partial plan");
+  expect_replans_for_a_moving_goal_allocate_nothing(planner, in,
+                                                    "Planner::step with a partial plan");
 }
 
 TEST_F(PlannerTest, StopsOnAMapOfTheWrongCellSize) {
@@ -413,17 +421,8 @@ TEST_F(PlannerTest, AGoalInsideAFalseObstacleIsReachedThroughTheFreeCellNearestI
   expect_stopped(there, StopReason::kGoalReached);
   EXPECT_TRUE(there.goal_reached);
   // The search beside the goal allocates nothing (a replan every cycle: the goal moves).
-  in.pose = Pose{};
-  test::expect_no_allocations(
-      [&] {
-        for (int k = 0; k < 20; ++k) {
-          in.now_ns += 50 * kMs;
-          in.map_stamp_ns = in.now_ns;
-          in.goal = Pose{2000.0 + 60 * (k % 2), 0, 0};
-          (void)planner.step(in);
-        }
-      },
-      "Planner::step with the goal inside an obstacle");
+  expect_replans_for_a_moving_goal_allocate_nothing(
+      planner, in, "Planner::step with the goal inside an obstacle");
 }
 
 TEST_F(PlannerTest, AnObstacleAtAFrontCornerTurnsTheRobotInsteadOfFreezingIt) {
