@@ -111,7 +111,7 @@ std::uint32_t AStar::heap_pop() noexcept {
 }
 
 std::size_t AStar::write_path(std::int32_t last, std::span<Cell> path_out) const noexcept {
-  const auto w = static_cast<std::uint32_t>(last_width_);
+  const auto w = static_cast<std::uint32_t>(last_grid_->width);
   std::size_t len = 0;
   for (std::int32_t p = last; p >= 0; p = parent_[static_cast<std::size_t>(p)]) ++len;
   len = std::min(len, path_out.size());
@@ -124,11 +124,11 @@ std::size_t AStar::write_path(std::int32_t last, std::span<Cell> path_out) const
 }
 
 std::size_t AStar::path_to(Cell c, std::span<Cell> path_out) const noexcept {
-  if (last_grid_ == nullptr || c.x < 0 || c.y < 0 || c.x >= last_width_ || c.y >= last_height_) {
+  if (last_grid_ == nullptr || !last_grid_->inside(c)) {
     return 0;
   }
   const std::uint32_t node =
-      static_cast<std::uint32_t>(c.y) * static_cast<std::uint32_t>(last_width_) +
+      static_cast<std::uint32_t>(c.y) * static_cast<std::uint32_t>(last_grid_->width) +
       static_cast<std::uint32_t>(c.x);
   if (state_[node] != kClosed || last_grid_->at(c) == kInflated) return 0;
   return write_path(static_cast<std::int32_t>(node), path_out);
@@ -156,8 +156,6 @@ PlanResult AStar::plan(const CostGrid& grid, Cell start, Cell goal, std::span<Ce
     return r;
   }
   last_grid_ = &grid;
-  last_width_ = w;
-  last_height_ = h;
   const auto virtual_goal = static_cast<std::uint32_t>(n);
   std::fill_n(state_.begin(), n + 1, kUnseen);
   heap_size_ = 0;

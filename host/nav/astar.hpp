@@ -100,7 +100,6 @@ class AStar {
   std::vector<std::uint32_t> heap_pos_;  // node -> index in heap_
   std::size_t heap_size_ = 0;
   const CostGrid* last_grid_ = nullptr;  // the grid of the last search (path_to)
-  std::int32_t last_width_ = 0, last_height_ = 0;
 };
 
 }  // namespace ge::nav
