@@ -293,6 +293,38 @@ void write_overlay(const pipeline::FrameRecord& f, const sim::GroundTruth& t, in
   if (!cv::imwrite(path, bgr)) throw std::runtime_error("cannot write " + path);
 }
 
+// A floor rectangle's corners, world mm, going round.
+std::vector<std::pair<double, double>> rect_corners(const sim::FloorRect& r) {
+  std::vector<std::pair<double, double>> pts;
+  for (const auto& [su, sw] :
+       {std::pair{1.0f, 1.0f}, {1.0f, -1.0f}, {-1.0f, -1.0f}, {-1.0f, 1.0f}}) {
+    pts.emplace_back(r.cx + su * r.half_length * r.ux - sw * r.half_width * r.uy,
+                     r.cy + su * r.half_length * r.uy + sw * r.half_width * r.ux);
+  }
+  return pts;
+}
+
+// The true obstacles' floor outlines for the map picture (circles as 24-gons): the parts the
+// robot can hit (a desk's legs, not its top).
+std::vector<MapPicture::Outline> true_outlines(const sim::SimWorld& world) {
+  std::vector<MapPicture::Outline> out;
+  for (const sim::Footprint& f : world.scene().footprints()) {
+    if (f.z0 >= world.base_model().height_mm) continue;
+    MapPicture::Outline o;
+    o.blue = world.world().obstacles[f.obstacle].floor_coloured;
+    if (f.circle) {
+      for (int k = 0; k < 24; ++k) {
+        const double a = 2 * kPi * k / 24;
+        o.points_mm.emplace_back(f.cx + f.radius * std::cos(a), f.cy + f.radius * std::sin(a));
+      }
+    } else {
+      o.points_mm = rect_corners(f.rect);
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
 // Top view: obstacles, the true path (green) and the odometry path (red), collisions.
 void write_trajectory(const sim::SimWorld& world, const std::vector<TrajectoryPoint>& path,
                       const NavigationResult& nav_result, const std::string& file) {
@@ -325,11 +357,7 @@ void write_trajectory(const sim::SimWorld& world, const std::vector<TrajectoryPo
   };
   auto corners = [&](const sim::FloorRect& r) {
     std::vector<cv::Point> pts;
-    for (const auto& [su, sw] :
-         {std::pair{1.0f, 1.0f}, {1.0f, -1.0f}, {-1.0f, -1.0f}, {-1.0f, 1.0f}}) {
-      pts.push_back(px(r.cx + su * r.half_length * r.ux - sw * r.half_width * r.uy,
-                       r.cy + su * r.half_length * r.uy + sw * r.half_width * r.ux));
-    }
+    for (const auto& [x, y] : rect_corners(r)) pts.push_back(px(x, y));
     return pts;
   };
   for (const sim::FloorRect& r : [&] {
@@ -398,7 +426,9 @@ void write_trajectory(const sim::SimWorld& world, const std::vector<TrajectoryPo
   if (nav_result.enabled && !nav_result.outcome.empty()) title += ": " + nav_result.outcome;
   cv::putText(img, title, cv::Point(6, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
               cv::LINE_AA);
-  cv::putText(img, "grey: obstacles, blue: floor-coloured, brown: ditch, x: collision; bar 1 m",
+  cv::putText(img,
+              "grey obstacle, tan floor-coloured, brown ditch, outline floor patch, x collision; "
+              "bar 1 m",
               cv::Point(6, 42), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1,
               cv::LINE_AA);
   cv::line(img, cv::Point(w - 10 - static_cast<int>(1000 * scale), 50), cv::Point(w - 10, 50),
@@ -426,7 +456,8 @@ struct Session {
 // robot, its camera's field of view and the sonar cones (host/app/map_files.hpp).
 // The local grid at the end of a run: <prefix>map.png, and with ros_files also the ROS
 // map_server files and the raw int8 array (a single world's report; trials write the PNG).
-void write_map_report(const Session& s, const pipeline::GridSnapshot& snap,
+void write_map_report(const Session& s, const sim::SimWorld& world,
+                      const pipeline::GridSnapshot& snap,
                       const std::vector<hal::RangeReading>& ranges, TrialResult& r,
                       const std::string& prefix, bool ros_files) {
   const std::span<const std::int8_t> cells(
@@ -470,11 +501,12 @@ void write_map_report(const Session& s, const pipeline::GridSnapshot& snap,
     pic.rangers.push_back(g);
   }
   pic.ranges = ranges;
+  pic.outlines = true_outlines(world);
   char caption[160];
   std::snprintf(caption, sizeof caption,
-                "occupancy grid at the end (%d x %d cells of %d mm), frame %u; robot, camera view, "
-                "sonar cones",
-                snap.info.width, snap.info.height, snap.info.cell_mm, snap.frame_sequence);
+                "grid at frame %u (%d x %d): robot, camera, sonars; true obstacles red "
+                "(floor-coloured blue)",
+                snap.frame_sequence, snap.info.width, snap.info.height);
   pic.caption = caption;
   write_grid_png(fs::path(s.out) / (prefix + "map.png"), cells, snap.info, pic);
   r.images.push_back(prefix + "map.png");
@@ -857,7 +889,7 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
     r.images.push_back(name);
     if (s.pipeline->has_grid() &&
         (s.pipeline->grid_channel().read(*grid_read, grid_cursor) || have_map)) {
-      write_map_report(s, grid_read->value, ranges, r, image_prefix, false);
+      write_map_report(s, sim_world, grid_read->value, ranges, r, image_prefix, false);
     }
   }
   if (trajectory) {
@@ -865,7 +897,7 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
     r.images.push_back("trajectory.png");
     if (s.pipeline->has_grid() &&
         (s.pipeline->grid_channel().read(*grid_read, grid_cursor) || have_map)) {
-      write_map_report(s, grid_read->value, ranges, r, "", true);
+      write_map_report(s, sim_world, grid_read->value, ranges, r, "", true);
     }
     if (world_map) {
       world_map->merge(s.pipeline->grid()->grid());

@@ -132,6 +132,12 @@ void write_grid_png(const std::filesystem::path& path, std::span<const std::int8
     }
     return pts;
   };
+  for (const MapPicture::Outline& o : pic.outlines) {
+    std::vector<cv::Point> pts;
+    for (const auto& [x, y] : o.points_mm) pts.push_back(px(x, y));
+    cv::polylines(img, pts, true, o.blue ? cv::Scalar(230, 120, 0) : cv::Scalar(0, 0, 255), 1,
+                  cv::LINE_AA);
+  }
   if (pic.has_camera) {
     const std::vector<cv::Point> fov = wedge(pic.camera_x_mm, pic.camera_y_mm, pic.camera_yaw_rad,
                                              pic.camera_hfov_rad / 2, pic.camera_range_mm);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hal/range_sensor.hpp"
@@ -49,6 +50,13 @@ struct MapPicture {
   double camera_range_mm = 3000;  // the trusted range
   std::vector<mapping::RangerGeometry> rangers;
   std::vector<hal::RangeReading> ranges;  // one per ranger, or empty
+  // Closed outlines in world mm drawn over the grid (the simulator's true obstacles, to see
+  // what the map missed): red, or blue where marked (floor-coloured ones).
+  struct Outline {
+    std::vector<std::pair<double, double>> points_mm;
+    bool blue = false;
+  };
+  std::vector<Outline> outlines;
   std::string caption;
 };
 // A PNG of the grid (unknown grey, free white, occupied from light to black by percent),

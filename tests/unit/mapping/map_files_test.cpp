@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -75,6 +79,39 @@ TEST(WriteRosMap, WritesBothFilesAndTheYamlNamesThePgmBesideIt) {
   write_grid_png(dir / "grid.png", kCells, kInfo, pic);
   EXPECT_GT(std::filesystem::file_size(dir / "grid.png"), 100u);
   std::filesystem::remove_all(dir);
+}
+
+TEST(WriteGridPng, DrawsTheOutlinesInWorldMillimetres) {
+  // 20 x 20 unknown cells of 50 mm from (-1500, 250), 8 pixels a cell (6.25 mm a pixel) under
+  // a 24-pixel caption; a red square and a blue one (a floor-coloured obstacle).
+  const mapping::GridInfo info{20, 20, 50, -1500.0, 250.0};
+  const std::vector<std::int8_t> unknown(400, -1);
+  MapPicture pic;
+  pic.robot = {-1000, 1000, 0};
+  pic.outlines.push_back({{{-1400, 350}, {-1100, 350}, {-1100, 650}, {-1400, 650}}, false});
+  pic.outlines.push_back({{{-800, 850}, {-600, 850}, {-600, 1050}, {-800, 1050}}, true});
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("ge_grid_png_" + std::to_string(::getpid()) + ".png");
+  write_grid_png(file, unknown, info, pic);
+  const cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
+  std::filesystem::remove(file);
+  ASSERT_EQ(img.cols, 160);
+  ASSERT_EQ(img.rows, 184);
+  auto pixel = [&](double x_mm, double y_mm) {  // the strongest-coloured pixel within 1
+    const int u = static_cast<int>((x_mm + 1500) / 6.25),
+              v = 24 + 160 - static_cast<int>((y_mm - 250) / 6.25);
+    cv::Vec3b best = img.at<cv::Vec3b>(v, u);
+    for (int dv = -1; dv <= 1; ++dv)
+      for (int du = -1; du <= 1; ++du) {
+        const cv::Vec3b p = img.at<cv::Vec3b>(v + dv, u + du);
+        if (std::abs(p[2] - p[0]) > std::abs(best[2] - best[0])) best = p;
+      }
+    return best;  // B, G, R
+  };
+  const cv::Vec3b red = pixel(-1250, 350), blue = pixel(-700, 1050), inside = pixel(-1250, 500);
+  EXPECT_GT(red[2], red[0] + 100) << "the red square's lower edge";
+  EXPECT_GT(blue[0], blue[2] + 100) << "the blue square's upper edge";
+  EXPECT_EQ(inside[0], inside[2]) << "inside: the grey of unknown cells";
 }
 
 TEST(WriteRosMap, AnEmptyGridIsRefusedWithAMessage) {
