@@ -281,9 +281,10 @@ Drivers make_drivers(const RobotConfig& c, const core::Clock& clock, const Drive
   } else if (c.rangers.driver == "sim") {
     std::vector<hal::sim::RangerModel> sensors;
     for (const RangerConfig& r : c.rangers.sensors) {
-      // At the camera's height: the HMMR paper mounts its sonars in the camera's plane.
-      sensors.push_back({r.x_mm, r.y_mm, c.camera.mount.height_mm, r.yaw_deg, r.beam_width_deg,
-                         r.min_mm, r.max_mm});
+      // At z_mm, by default the camera's height: the HMMR paper mounts its sonars in the
+      // camera's plane.
+      sensors.push_back(
+          {r.x_mm, r.y_mm, c.ranger_z_mm(r), r.yaw_deg, r.beam_width_deg, r.min_mm, r.max_mm});
     }
     d.rangers = std::make_unique<hal::sim::SimRangeSensorArray>(
         sim_world(c, options, "rangers.driver"), std::move(sensors));

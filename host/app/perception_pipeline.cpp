@@ -55,8 +55,8 @@ pipeline::GridStageConfig grid_stage_config(const RobotConfig& c,
   g.footprint_half_length_mm = static_cast<std::int32_t>(c.base.length_mm / 2);
   g.footprint_half_width_mm = static_cast<std::int32_t>(c.base.width_mm / 2);
   for (const RangerConfig& r : c.rangers.sensors) {
-    g.rangers.push_back(
-        {r.x_mm, r.y_mm, r.yaw_deg * kDegToRad, r.beam_width_deg * kDegToRad, r.min_mm, r.max_mm});
+    g.rangers.push_back({r.x_mm, r.y_mm, r.yaw_deg * kDegToRad, r.beam_width_deg * kDegToRad,
+                         r.min_mm, r.max_mm, c.ranger_z_mm(r)});
   }
   return g;
 }

@@ -776,6 +776,9 @@ constexpr auto visit_ranger = [](auto& v, RangerConfig& r) {
           "Shortest range the sensor measures; less than max_mm.");
   v.field("max_mm", r.max_mm, Whole{1, 10000}, Presence::kOptional,
           "Longest range; no echo within it means free space up to it.");
+  v.field("z_mm", r.z_mm, Real{0.0, 5000.0}, Presence::kOptional,
+          "Height of the beam axis above the floor; 0: at camera.mount.height_mm (where the "
+          "simulator mounts its rangers).");
   v.field("gpio_chip", r.gpio_chip, Text{}, Presence::kOptional,
           "hcsr04: the GPIO chip of the trigger and echo lines (name or /dev path).");
   v.field("trigger_line", r.trigger_line, Whole{-1, 1023, Whole::kAny, "-1: not wired"},

@@ -116,6 +116,10 @@ struct RangerConfig {
   double beam_width_deg = 15;   // full cone angle (HC-SR04 class sonar: about 15 degrees)
   std::uint32_t min_mm = 20;    // readings below are "too close"
   std::uint32_t max_mm = 4500;  // no echo within this means free space (HMMR sonars: 450 cm)
+  // Height of the beam's axis above the floor; 0: at camera.mount.height_mm (the HMMR paper
+  // mounts its sonars in the camera's plane, and so does the simulator). The grid uses it to
+  // keep a low obstacle the beam passes over (mapping::RangerGeometry::z_mm).
+  double z_mm = 0.0;
   // hcsr04 driver: the GPIO chip and line offsets of the trigger and echo pins.
   std::string gpio_chip = "gpiochip0";
   std::int32_t trigger_line = -1;  // -1: not wired (the hcsr04 driver needs both lines)
@@ -232,6 +236,11 @@ struct RobotConfig {
   // camera resolution / working resolution: 1, 2 or 4 after a successful load.
   [[nodiscard]] std::uint32_t decimation() const noexcept {
     return pipeline.working_width == 0 ? 0 : camera.width / pipeline.working_width;
+  }
+  // A ranger's beam height above the floor: its z_mm, or 0 there: the camera's mount height
+  // (the simulator's rangers and the grid's low-obstacle rule both take this).
+  [[nodiscard]] double ranger_z_mm(const RangerConfig& r) const noexcept {
+    return r.z_mm > 0 ? r.z_mm : camera.mount.height_mm;
   }
   bool operator==(const RobotConfig&) const = default;
 };

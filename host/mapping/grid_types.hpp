@@ -61,6 +61,12 @@ struct GridConfig {
   // 15 of 19 either way; 1.0 lost goals on seeds 3 and 7 (the arc spans the cone's width).
   double sonar_echo_weight_where_camera_sees = 0.5;
   double clamp_probability = 0.99;  // saturation of the log-odds, both ways
+  // Low obstacles (see RangerGeometry::z_mm and OccupancyGrid::integrate_sonar): a camera miss
+  // on a cell a ranger echoed on (the echo mark set) does not take it below the occupied
+  // threshold until this many consecutive camera misses on it (a floor-coloured obstacle
+  // reads as floor; once the beam passes over it no echo refreshes the cell). 0: off (the
+  // camera's miss always counts in full, the rule before).
+  std::int32_t camera_misses_to_overrule_echo = 30;
 };
 
 // Where the exported array sits in the world (ROS nav_msgs/MapMetaData, in mm).
@@ -70,11 +76,17 @@ struct GridInfo {
   double origin_x_mm = 0, origin_y_mm = 0;  // world position of cell (0,0)'s lower-left corner
 };
 
-// One ranger on the robot (as pipeline::RangerPlacement, plus the minimum range).
+// One ranger on the robot (as pipeline::RangerPlacement, plus the minimum range and the
+// mount height).
 struct RangerGeometry {
   double x_mm = 0, y_mm = 0, yaw_rad = 0;  // robot frame
   double beam_width_rad = 0.26;            // full cone angle
   std::uint32_t min_mm = 20, max_mm = 4500;
+  // Height of the beam's axis above the floor. A cone of half-angle a at height z passes over
+  // anything lower than z - sqrt((d tan a)^2 - s^2) at distance d along the axis and s beside
+  // it, so its free space does not clear what an echo found there (integrate_sonar).
+  // 0: not known, the cone is taken as reaching the floor everywhere (the rule before).
+  double z_mm = 0;
 };
 
 }  // namespace ge::mapping

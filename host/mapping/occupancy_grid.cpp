@@ -57,7 +57,9 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config)
       sonar_echo_seen_weight_q8_(static_cast<std::int32_t>(
           std::lround(std::clamp(config.sonar_echo_weight_where_camera_sees, 0.0, 1.0) * 256.0))),
       obstacle_fraction_q8_(static_cast<std::int32_t>(
-          std::lround(std::clamp(config.obstacle_fraction, 0.0, 1.0) * 256.0))) {
+          std::lround(std::clamp(config.obstacle_fraction, 0.0, 1.0) * 256.0))),
+      camera_overrule_(static_cast<std::uint8_t>(
+          std::clamp<std::int32_t>(config.camera_misses_to_overrule_echo, 0, 255))) {
   if (config.size_cells < 4 || config.size_cells > 1024) {
     throw std::invalid_argument(
         "occupancy grid: size_cells = " + std::to_string(config.size_cells) +
@@ -79,6 +81,8 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config)
   }
   cells_.assign(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), kUnknown);
   marks_.assign(cells_.size(), 0);
+  echo_top_.assign(cells_.size(), 0);
+  echo_misses_.assign(cells_.size(), 0);
   percent_table_.resize(static_cast<std::size_t>(2 * max_q8_ + 1));
   for (std::int32_t l = -max_q8_; l <= max_q8_; ++l) {
     const double p = 1.0 / (1.0 + std::exp(-l / 256.0));
@@ -90,6 +94,8 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config)
 void OccupancyGrid::clear() noexcept {
   std::fill(cells_.begin(), cells_.end(), kUnknown);
   std::fill(marks_.begin(), marks_.end(), std::uint8_t{0});
+  std::fill(echo_top_.begin(), echo_top_.end(), std::uint8_t{0});
+  std::fill(echo_misses_.begin(), echo_misses_.end(), std::uint8_t{0});
 }
 
 std::uint32_t OccupancyGrid::clear_footprint(const Pose2D& robot, std::int32_t half_length_mm,
@@ -120,6 +126,8 @@ std::uint32_t OccupancyGrid::clear_footprint(const Pose2D& robot, std::int32_t h
       const auto k = static_cast<std::size_t>(wrap(wy) * n_ + wrap(wx));
       cells_[k] = static_cast<std::int16_t>(-max_q8_);
       marks_[k] = 0;
+      echo_top_[k] = 0;
+      echo_misses_[k] = 0;
       ++n;
     }
   }
@@ -128,14 +136,19 @@ std::uint32_t OccupancyGrid::clear_footprint(const Pose2D& robot, std::int32_t h
 
 void OccupancyGrid::clear_storage_column(std::int32_t sc) noexcept {
   for (std::int32_t r = 0; r < n_; ++r) {
-    cells_[static_cast<std::size_t>(r * n_ + sc)] = kUnknown;
-    marks_[static_cast<std::size_t>(r * n_ + sc)] = 0;
+    const auto k = static_cast<std::size_t>(r * n_ + sc);
+    cells_[k] = kUnknown;
+    marks_[k] = 0;
+    echo_top_[k] = 0;
+    echo_misses_[k] = 0;
   }
 }
 
 void OccupancyGrid::clear_storage_row(std::int32_t sr) noexcept {
   std::fill_n(cells_.begin() + static_cast<std::ptrdiff_t>(sr) * n_, n_, kUnknown);
   std::fill_n(marks_.begin() + static_cast<std::ptrdiff_t>(sr) * n_, n_, std::uint8_t{0});
+  std::fill_n(echo_top_.begin() + static_cast<std::ptrdiff_t>(sr) * n_, n_, std::uint8_t{0});
+  std::fill_n(echo_misses_.begin() + static_cast<std::ptrdiff_t>(sr) * n_, n_, std::uint8_t{0});
 }
 
 void OccupancyGrid::recentre(const Pose2D& robot) noexcept {
@@ -206,12 +219,17 @@ void OccupancyGrid::integrate_camera(const CameraObservation& cam, const Pose2D&
   for (std::int32_t wr = r0; wr <= r1; ++wr) {
     std::int32_t u = u00 + (wr - r0) * sq;
     std::int32_t v = v00 + (wr - r0) * cq;
-    std::int16_t* const row = cells_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
-    std::uint8_t* const mark_row = marks_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
+    const std::ptrdiff_t row0 = static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
+    std::int16_t* const row = cells_.data() + row0;
+    std::uint8_t* const mark_row = marks_.data() + row0;
+    std::uint8_t* const top_row = echo_top_.data() + row0;
+    std::uint8_t* const miss_row = echo_misses_.data() + row0;
     std::int32_t sc = wrap(c0);
     for (std::int32_t wc = c0; wc <= c1; ++wc, u += cq, v -= sq) {
       std::int16_t& cell_value = row[sc];
       std::uint8_t& mark = mark_row[sc];
+      std::uint8_t& misses = miss_row[sc];
+      std::uint8_t& top = top_row[sc];
       if (++sc == n_) sc = 0;
       const std::int32_t iu = u >> 16, iv = v >> 16;  // floor
       if (iu < -1 || iv < -1 || iu >= cols || iv >= rows) continue;
@@ -234,9 +252,24 @@ void OccupancyGrid::integrate_camera(const CameraObservation& cam, const Pose2D&
       const bool occupied = weighted > obstacle_fraction_q8_ * known;
       if (!occupied) {
         mark = static_cast<std::uint8_t>(mark & kEchoMark);  // the run of hits ends
+        const std::int16_t before = cell_value;
         cell_value = updated(cell_value, camera_miss_q8_, max_q8_);
+        if ((mark & kEchoMark) != 0 && camera_overrule_ != 0) {
+          // A ranger echoed here and no beam that would have met the obstacle has read it
+          // free since (integrate_sonar). The camera's "floor" may be a floor-coloured
+          // obstacle, so until camera_overrule_ consecutive misses it does not take an
+          // occupied cell below the threshold; then the mark goes and the camera decides.
+          if (++misses >= camera_overrule_) {
+            mark = 0;
+            top = 0;
+            misses = 0;
+          } else if (before != kUnknown && before >= occupied_q8_ && cell_value < occupied_q8_) {
+            cell_value = occupied_q8_;
+          }
+        }
         continue;
       }
+      misses = 0;
       const int run = std::min<int>(mark >> 1, kMaxRun - 1) + 1;  // this hit included
       mark = static_cast<std::uint8_t>((mark & kEchoMark) | (run << 1));
       // Flicker filter (grid_types.hpp): the camera's word alone takes the weaker step, unless
@@ -281,6 +314,29 @@ void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
     const std::int64_t tan_half_q16 = q16(std::tan(std::clamp(0.5 * g.beam_width_rad, 0.0, 1.4)));
     const auto sxi = static_cast<std::int32_t>(std::lround(sx));
     const auto syi = static_cast<std::int32_t>(std::lround(sy));
+    // Low obstacles. The beam is a circular cone of half-angle a about its axis at height z,
+    // so at a cell a distance d along the axis and s beside it, it spans the heights
+    // z -+ sqrt((d tan a)^2 - s^2): its lowest point there is e = z - sqrt((d tan a)^2 - s^2)
+    // (z - d tan a on the axis; a 15 degree beam at 300 mm reaches the floor at 2.3 m).
+    // (1) An echo at range D came from something inside the beam at D, so an obstacle on a
+    //     cell of the echo's arc reaches at least h = max(0, z - D tan a): the cell's
+    //     echo_top_ (the largest such h of the echoes since the mark was set; rounded down,
+    //     so never more than was shown).
+    // (2) A later free cone proves the cell empty only if the beam there would have met an
+    //     obstacle of that height, e <= h. Where e > h the beam can pass over what echoed
+    //     (seed 1 trial 80: a 150-500 mm floor-coloured box echoes from afar, but within
+    //     (z - h) / tan a the beam passes over it), so the cone neither lowers the cell nor
+    //     clears its mark. In integers: e > h <=> sqrt(w^2 - s^2) < z - h with w = d tan a,
+    //     compared squared in Q14 mm (no square root; w^2 - s^2 >= 0 inside the cone).
+    // Such a cell is cleared by a beam low enough there (from farther away, or a lower
+    // ranger), by the footprint clearing (the robot stands on it), or by the camera seeing
+    // floor on it camera_misses_to_overrule_echo frames running (integrate_camera). z_mm = 0
+    // (height not known): e <= h always, the rule before.
+    const double z_mm = std::isfinite(g.z_mm) ? std::clamp(g.z_mm, 0.0, 10000.0) : 0.0;
+    const double tan_half = std::tan(std::clamp(0.5 * g.beam_width_rad, 0.0, 1.4));
+    const auto echo_top = static_cast<std::uint8_t>(std::clamp(
+        std::floor((z_mm - static_cast<double>(range) * tan_half) / kTopUnitMm), 0.0, 255.0));
+    const auto z_q14 = static_cast<std::int64_t>(std::llround(z_mm * 16384.0));
     const std::int64_t reach = echo ? range + arc : range;
     const std::int64_t free2 = echo ? (range - arc) * (range - arc) : range * range;
     const std::int64_t hit_lo2 = echo ? free2 : 0;
@@ -298,14 +354,19 @@ void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
         origin_row_ + n_ - 1,
         static_cast<std::int32_t>(std::floor((sy + static_cast<double>(reach)) / cell)));
     for (std::int32_t wr = r0; wr <= r1; ++wr) {
-      std::int16_t* const row = cells_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
-      std::uint8_t* const mark_row = marks_.data() + static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
+      const std::ptrdiff_t row0 = static_cast<std::ptrdiff_t>(wrap(wr)) * n_;
+      std::int16_t* const row = cells_.data() + row0;
+      std::uint8_t* const mark_row = marks_.data() + row0;
+      std::uint8_t* const top_row = echo_top_.data() + row0;
+      std::uint8_t* const miss_row = echo_misses_.data() + row0;
       const std::int32_t cy = wr * cell + cell / 2;
       const std::int64_t dy = cy - syi;
       std::int32_t sc = wrap(c0);
       for (std::int32_t wc = c0; wc <= c1; ++wc) {
         std::int16_t& cell_value = row[sc];
         std::uint8_t& mark = mark_row[sc];
+        std::uint8_t& top = top_row[sc];
+        std::uint8_t& misses = miss_row[sc];
         if (++sc == n_) sc = 0;
         const std::int32_t cx = wc * cell + cell / 2;
         const std::int64_t dx = cx - sxi;
@@ -316,11 +377,25 @@ void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
         const std::int64_t d2 = dx * dx + dy * dy;
         std::int32_t delta = 0;
         if (d2 < free2) {
+          if ((mark & kEchoMark) != 0) {
+            // (2) above: passes over what echoed here when sqrt(w^2 - s^2) < z - h.
+            const std::int64_t rise = z_q14 - static_cast<std::int64_t>(top) * kTopUnitMm * 16384;
+            if (rise > 0) {
+              const std::int64_t w = along * tan_half_q16 >> 16;  // Q14 mm
+              const std::int64_t half2 = w * w - across * across;
+              if (half2 < rise * rise) continue;
+            }
+          }
           delta = sonar_miss_q8_;  // free before the echo (or to max range without one)
           mark = static_cast<std::uint8_t>(mark & ~kEchoMark);
+          top = 0;
+          misses = 0;
         } else if (echo && d2 >= hit_lo2 && d2 <= hit_hi2) {
-          delta = sonar_hit_q8_;                               // the echo's arc
-          mark = static_cast<std::uint8_t>(mark | kEchoMark);  // camera hits keep full weight
+          delta = sonar_hit_q8_;  // the echo's arc; camera hits keep full weight
+          // (1) above: the lowest top shown since the mark was set.
+          top = (mark & kEchoMark) != 0 ? std::max(top, echo_top) : echo_top;
+          mark = static_cast<std::uint8_t>(mark | kEchoMark);
+          misses = 0;
         } else {
           continue;
         }

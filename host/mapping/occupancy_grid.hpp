@@ -42,7 +42,9 @@ class OccupancyGrid {
   void integrate_camera(const CameraObservation& camera, const Pose2D& robot) noexcept;
   // One reading per ranger (extra entries of either span are ignored). kValid: free to the
   // echo, occupied on the arc at it; kNoEcho: free to max_mm; other states: no update.
-  // camera_seen: this frame's camera cells, or null.
+  // A free cone leaves alone a cell an echo marked where the beam can pass over what echoed
+  // (RangerGeometry::z_mm; the derivation is in the .cpp). camera_seen: this frame's camera
+  // cells, or null.
   void integrate_sonar(std::span<const hal::RangeReading> ranges,
                        std::span<const RangerGeometry> rangers, const Pose2D& robot,
                        const CameraObservation* camera_seen) noexcept;
@@ -115,6 +117,13 @@ class OccupancyGrid {
   // bits 1-7: consecutive camera hits on the cell, saturating at kMaxRun.
   std::vector<std::uint8_t> marks_;
   static constexpr std::uint8_t kEchoMark = 1, kMaxRun = 15;
+  // n x n as cells_, meaningful while the echo mark is set (0 otherwise): echo_top_ the
+  // lowest top, in kTopUnitMm, that an obstacle on the cell must have reached into the beam
+  // that echoed there (integrate_sonar); echo_misses_ the consecutive camera misses on it.
+  std::vector<std::uint8_t> echo_top_;
+  std::vector<std::uint8_t> echo_misses_;
+  static constexpr std::int32_t kTopUnitMm = 4;
+  std::uint8_t camera_overrule_;            // camera_misses_to_overrule_echo, at most 255
   std::vector<std::int8_t> percent_table_;  // index l + max_q8 -> 0..100
 };
 

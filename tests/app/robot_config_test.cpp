@@ -238,6 +238,20 @@ TEST(RobotConfigDefaults, UnnamedRangersAreNamedByIndex) {
   EXPECT_EQ(c.rangers.sensors[1].beam_width_deg, 15.0);
 }
 
+TEST(RobotConfigDefaults, RangerHeightDefaultsToTheCameraMount) {
+  // The simulator's rangers and the grid's low-obstacle rule take this height.
+  const RobotConfig c =
+      load(with_extra("rangers:\n  driver: mock\n  sensors:\n"
+                      "    - { x_mm: 100 }\n    - { x_mm: 100, z_mm: 120 }\n"));
+  ASSERT_EQ(c.rangers.sensors.size(), 2u);
+  EXPECT_EQ(c.rangers.sensors[0].z_mm, 0.0);
+  EXPECT_EQ(c.ranger_z_mm(c.rangers.sensors[0]), c.camera.mount.height_mm);
+  EXPECT_EQ(c.ranger_z_mm(c.rangers.sensors[1]), 120.0);
+  const std::string message = error_of(
+      with_extra("rangers:\n  driver: mock\n  sensors:\n    - name: front\n      z_mm: -3\n"));
+  EXPECT_THAT(message, HasSubstr("rangers.sensors[0].z_mm: -3 is not allowed"));
+}
+
 TEST(RobotConfigDefaults, DifferentialBaseIsRead) {
   const RobotConfig c = load(with_extra("base:\n  kind: differential\n"));
   EXPECT_EQ(c.base.kind, BaseKind::kDifferential);
