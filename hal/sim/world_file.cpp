@@ -12,9 +12,11 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <span>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "hal/sim/default_world_yaml.hpp"
@@ -514,6 +516,167 @@ World read_world(const Ctx& ctx, const YAML::Node& root, const BaseModel& robot)
 }
 
 }  // namespace
+
+namespace {
+
+// world_yaml()'s pieces: numbers shortest-exact (std::to_chars, read back by from_chars),
+// text double-quoted with YAML's escapes.
+std::string exact(double v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : number(v);
+}
+
+std::string quoted(std::string_view t) {
+  std::string q = "\"";
+  for (const char c : t) {
+    if (c == '"' || c == '\\') {
+      q += '\\';
+      q += c;
+    } else if (c == '\n') {
+      q += "\\n";
+    } else {
+      q += c;
+    }
+  }
+  return q + "\"";
+}
+
+std::string rgb(const Rgb& c) {
+  return "[" + std::to_string(c.r) + ", " + std::to_string(c.g) + ", " + std::to_string(c.b) + "]";
+}
+
+// "{ k: v, ... }" from key/value pairs, values already formatted.
+std::string flow(std::initializer_list<std::pair<std::string_view, std::string>> items) {
+  std::string t = "{ ";
+  bool first = true;
+  for (const auto& [k, v] : items) {
+    if (!first) t += ", ";
+    first = false;
+    t += std::string(k) + ": " + v;
+  }
+  return t + " }";
+}
+
+std::string material_flow(const FloorMaterial& f) {
+  return flow({{"texture", std::string(kTextureNames[static_cast<int>(f.texture)])},
+               {"colour", rgb(f.colour)},
+               {"colour2", rgb(f.colour2)},
+               {"scale_mm", exact(f.scale_mm)},
+               {"contrast", exact(f.contrast)}});
+}
+
+std::string obstacle_flow(const Obstacle& o) {
+  std::string t = "{ kind: " + std::string(kObstacleNames[static_cast<int>(o.kind)]) +
+                  ", name: " + quoted(o.name) + ", x_mm: " + exact(o.x_mm) +
+                  ", y_mm: " + exact(o.y_mm) + ", yaw_deg: " + exact(o.yaw_deg) +
+                  ", colour: " + rgb(o.colour) +
+                  ", floor_coloured: " + (o.floor_coloured ? "true" : "false");
+  for (std::string_view key : keys_of(o.kind).keys) {
+    const double v = key == "length_mm"   ? o.length_mm
+                     : key == "width_mm"  ? o.width_mm
+                     : key == "height_mm" ? o.height_mm
+                     : key == "radius_mm" ? o.radius_mm
+                     : key == "depth_mm"  ? o.depth_mm
+                     : key == "to_x_mm"   ? o.to_x_mm
+                     : key == "to_y_mm"   ? o.to_y_mm
+                                          : o.speed_mm_s;
+    t += ", " + std::string(key) + ": " + exact(v);
+  }
+  return t + " }";
+}
+
+}  // namespace
+
+std::string world_yaml(const World& w) {
+  std::string y =
+      "# Written by groundeye (hal/sim world_yaml()); hal/sim/worlds/README.md shows every key.\n";
+  y += "world:\n  name: " + quoted(w.name) + "\n  description: " + quoted(w.description) +
+       "\n  seed: " + std::to_string(w.seed) + "\n  duration_s: " + exact(w.duration_s) +
+       "\n  view_range_mm: " + exact(w.view_range_mm) + "\n  background: " + rgb(w.background) +
+       "\n\nfloor: " + material_flow(w.floor) + "\n";
+  if (!w.patches.empty()) {
+    y += "\npatches:\n";
+    for (const FloorPatch& p : w.patches) {
+      y += "  - " +
+           flow({{"kind", std::string(kPatchNames[static_cast<int>(p.kind)])},
+                 {"x_mm", exact(p.x_mm)},
+                 {"y_mm", exact(p.y_mm)},
+                 {"length_mm", exact(p.length_mm)},
+                 {"width_mm", exact(p.width_mm)},
+                 {"yaw_deg", exact(p.yaw_deg)},
+                 {"colour", rgb(p.colour)},
+                 {"material", material_flow(p.material)},
+                 {"gloss", exact(p.gloss)}}) +
+           "\n";
+    }
+  }
+  if (!w.obstacles.empty()) {
+    y += "\nobstacles:\n";
+    for (const Obstacle& o : w.obstacles) y += "  - " + obstacle_flow(o) + "\n";
+  }
+  const Lighting& l = w.lighting;
+  y += "\nlighting:\n  brightness: " + exact(l.brightness) +
+       "\n  gradient_x_per_m: " + exact(l.gradient_x_per_m) +
+       "\n  gradient_y_per_m: " + exact(l.gradient_y_per_m) + "\n";
+  if (!l.changes.empty()) {
+    y += "  changes:\n";
+    for (const LightChange& c : l.changes) {
+      y += "    - " + flow({{"at_s", exact(c.at_s)}, {"brightness", exact(c.brightness)}}) + "\n";
+    }
+  }
+  y += std::string("  auto_exposure: ") + (l.auto_exposure ? "true" : "false") +
+       "\n  exposure_time_constant_s: " + exact(l.exposure_time_constant_s) +
+       "\n  target_luma: " + exact(l.target_luma) +
+       "\n  white_balance_drift: " + exact(l.white_balance_drift) +
+       "\n  white_balance_period_s: " + exact(l.white_balance_period_s) + "\n";
+  y += "\ncamera: " +
+       flow({{"noise", exact(w.camera.noise)},
+             {"motion_blur", w.camera.motion_blur ? "true" : "false"},
+             {"exposure_ms", exact(w.camera.exposure_ms)}}) +
+       "\nsonar: " +
+       flow({{"noise_mm", exact(w.sonar.noise_mm)},
+             {"dropout", exact(w.sonar.dropout)},
+             {"period_ms", exact(w.sonar.period_ms)}}) +
+       "\nimu: " +
+       flow({{"gyro_noise_mrad_s", exact(w.imu.gyro_noise_mrad_s)},
+             {"gyro_bias_mrad_s", exact(w.imu.gyro_bias_mrad_s)},
+             {"accel_noise_mm_s2", exact(w.imu.accel_noise_mm_s2)},
+             {"accel_bias_mm_s2", exact(w.imu.accel_bias_mm_s2)},
+             {"attitude_noise_mrad", exact(w.imu.attitude_noise_mrad)}}) +
+       "\nbase: " +
+       flow({{"slip_left", exact(w.base.slip_left)},
+             {"slip_right", exact(w.base.slip_right)},
+             {"encoder_noise", exact(w.base.encoder_noise)},
+             {"counts_per_m", exact(w.base.counts_per_m)}}) +
+       "\n\nrobot_start: " +
+       flow({{"x_mm", exact(w.start.x_mm)},
+             {"y_mm", exact(w.start.y_mm)},
+             {"yaw_deg", exact(w.start.yaw_deg)}}) +
+       "\n";
+  if (!w.path.empty()) {
+    y += "\npath:\n";
+    for (const PathSegment& s : w.path) {
+      y += "  - " +
+           flow({{"left_mm_s", exact(s.left_mm_s)},
+                 {"right_mm_s", exact(s.right_mm_s)},
+                 {"duration_s", exact(s.duration_s)}}) +
+           "\n";
+    }
+  }
+  if (w.goal) {
+    y += "\ngoal: " + flow({{"x_mm", exact(w.goal->x_mm)}, {"y_mm", exact(w.goal->y_mm)}}) + "\n";
+  }
+  if (!w.joystick.empty()) {
+    y += "\njoystick:\n";
+    for (const JoystickStep& s : w.joystick) {
+      y += "  - " +
+           flow({{"jx", exact(s.jx)}, {"jy", exact(s.jy)}, {"duration_s", exact(s.duration_s)}}) +
+           "\n";
+    }
+  }
+  return y;
+}
 
 World load_world_string(std::string_view yaml, std::string_view source_name,
                         const BaseModel& robot) {

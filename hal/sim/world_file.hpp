@@ -27,6 +27,12 @@ class WorldError : public std::runtime_error {
 [[nodiscard]] World load_world_string(std::string_view yaml, std::string_view source_name,
                                       const BaseModel& robot);
 
+// The world as a world file that load_world_string() reads back to the same world: every
+// key the world uses, numbers in their shortest exact form (a random trial's room, e.g., to
+// rerun or edit it with `groundeye sim -w`). Keys an obstacle's kind does not take are left
+// out (the loader's defaults stand there).
+[[nodiscard]] std::string world_yaml(const World& world);
+
 // hal/sim/worlds/default.yaml, embedded at build time, and the world it describes.
 [[nodiscard]] std::string_view default_world_yaml() noexcept;
 [[nodiscard]] World default_world(const BaseModel& robot);

@@ -1134,6 +1134,23 @@ void write_metrics(const Session& s, const std::string& world_name, std::uint64_
   if (!f) throw std::runtime_error("cannot write " + path + ": check that the folder is writable");
 }
 
+// --trial K: the room as <prefix>world.yaml (sim::world_yaml(): every key it uses, exact),
+// for `groundeye sim -w` to rerun or edit it.
+void write_trial_world(const Session& s, const sim::World& w, const std::string& prefix,
+                       TrialResult& r) {
+  const std::string name = prefix + "world.yaml";
+  const std::string file = (fs::path(s.out) / name).string();
+  std::ofstream f(file);
+  f << "# groundeye sim --trial: " << w.name << (w.goal ? ", the drive to its goal" : ", its views")
+    << "; rerun with: groundeye sim -w " << name << "\n"
+    << (w.goal ? "# (from time 0: the trial's drive started after its 10 views, so lighting "
+                 "changes and sensor noise fall differently and the outcome can differ)\n"
+               : "# (driven along its path at the camera's rate, not as 10 views)\n")
+    << sim::world_yaml(w);
+  if (!f) throw std::runtime_error("cannot write " + file + ": check that the folder is writable");
+  r.images.push_back(name);
+}
+
 int run_sim(const SimArgs& a) {
   Session s;
   s.config = load_config(a.config);
@@ -1200,6 +1217,7 @@ int run_sim(const SimArgs& a) {
       results.push_back(run_world(s, w, opt.views, interval, views_written,
                                   std::string(prefix) + "view", RunReport::kNone, nullptr));
       results.back().scenarios = scenario_tags(w);
+      if (a.only_trial && a.no_navigation) write_trial_world(s, w, prefix, results.back());
       if (!a.no_navigation) {
         // The same room, driven by the planner from the start to a goal 3-5 m ahead
         // (issue 8's trials), at the camera's rate; the segmentation figures stay those of
@@ -1210,6 +1228,11 @@ int run_sim(const SimArgs& a) {
           core::ManualClock probe_clock;
           const sim::SimWorld probe(drive, s.base, probe_clock);
           drive.goal = choose_goal(drive, true_map(probe, s.planner.cell_mm), s.planner);
+        }
+        if (a.only_trial) {
+          // The room as a world file, to rerun or edit the drive with -w.
+          drive.duration_s = a.trial_seconds;
+          write_trial_world(s, drive, prefix, results.back());
         }
         if (drive.goal) {
           const auto nav_frames = static_cast<std::uint64_t>(
@@ -1364,7 +1387,8 @@ Command add_sim_command(CLI::App& app) {
   cmd->add_option("--trial", args->only_trial,
                   "With --trials N: run only room K (0-based) of those N, the same room as in the\n"
                   "full run (to look into one trial's outcome); writes --overlays of its 10\n"
-                  "views (trialNNN_viewFFFF.png) instead of the last one alone.")
+                  "views (trialNNN_viewFFFF.png) instead of the last one alone, and the room as\n"
+                  "trialNNN_world.yaml (with its goal) to edit or rerun with -w.")
       ->needs(trials);
   cmd->add_flag("-q,--quiet", args->quiet, "Print only the summary line.");
   return {cmd, [args] { return run_sim(*args); }};

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "hal/sim/random_world.hpp"
 #include "hal/sim/world_file.hpp"
 
 namespace ge::hal::sim {
@@ -112,11 +113,47 @@ TEST(SimWorldFile, TheDefaultWorldLoads) {
   EXPECT_FALSE(w.obstacles.empty());
 }
 
+TEST(SimWorldFile, ARandomTrialsRoomWritesBackExactly) {
+  // `groundeye sim --trials N --trial K` writes its room so: every key the room uses, read
+  // back to the same value (the text of the read-back world is the same to the byte); keys
+  // a kind does not take take the loader's defaults.
+  for (const std::uint64_t seed : {1u, 3u}) {
+    for (std::uint32_t trial = 0; trial < 40; ++trial) {
+      const World w = random_world(seed, trial, BaseModel{});
+      const std::string text = world_yaml(w);
+      World back;
+      ASSERT_NO_THROW(back = load_world_string(text, "trial.yaml", BaseModel{}))
+          << "seed " << seed << " trial " << trial << "\n"
+          << text;
+      ASSERT_EQ(world_yaml(back), text) << "seed " << seed << " trial " << trial;
+      EXPECT_EQ(back.obstacles.size(), w.obstacles.size());
+      EXPECT_EQ(back.patches, w.patches);
+      EXPECT_EQ(back.lighting, w.lighting);
+      EXPECT_EQ(back.start, w.start);
+    }
+  }
+}
+
+TEST(SimWorldFile, NamesWithQuotesAndBackslashesWriteBack) {
+  World w;
+  w.name = "say \"hi\"";
+  w.description = "a\\b: c # d\nsecond line";
+  const World back = load_world_string(world_yaml(w), "names.yaml", BaseModel{});
+  EXPECT_EQ(back.name, w.name);
+  EXPECT_EQ(back.description, w.description);
+}
+
 class ShippedWorld : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedWorld, Loads) {
   const World w = load_world_file(std::string(GE_SIM_WORLDS_DIR) + "/" + GetParam(), BaseModel{});
   EXPECT_FALSE(w.name.empty());
+}
+
+TEST_P(ShippedWorld, WritesBackToTheSameWorld) {
+  const World w = load_world_file(std::string(GE_SIM_WORLDS_DIR) + "/" + GetParam(), BaseModel{});
+  const std::string text = world_yaml(w);
+  EXPECT_EQ(load_world_string(text, "written.yaml", BaseModel{}), w) << text;
 }
 
 std::vector<std::string> shipped_worlds() {
