@@ -311,7 +311,8 @@ void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
     const double sy = robot.y_mm + rs * g.x_mm + rc * g.y_mm;
     const double yaw = robot.yaw_rad + g.yaw_rad;
     const std::int32_t ux = q14(std::cos(yaw)), uy = q14(std::sin(yaw));
-    const std::int64_t tan_half_q16 = q16(std::tan(std::clamp(0.5 * g.beam_width_rad, 0.0, 1.4)));
+    const double tan_half = std::tan(std::clamp(0.5 * g.beam_width_rad, 0.0, 1.4));
+    const std::int64_t tan_half_q16 = q16(tan_half);
     const auto sxi = static_cast<std::int32_t>(std::lround(sx));
     const auto syi = static_cast<std::int32_t>(std::lround(sy));
     // Low obstacles. The beam is a circular cone of half-angle a about its axis at height z,
@@ -333,7 +334,6 @@ void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
     // floor on it camera_misses_to_overrule_echo frames running (integrate_camera). z_mm = 0
     // (height not known): e <= h always, the rule before.
     const double z_mm = std::isfinite(g.z_mm) ? std::clamp(g.z_mm, 0.0, 10000.0) : 0.0;
-    const double tan_half = std::tan(std::clamp(0.5 * g.beam_width_rad, 0.0, 1.4));
     const auto echo_top = static_cast<std::uint8_t>(std::clamp(
         std::floor((z_mm - static_cast<double>(range) * tan_half) / kTopUnitMm), 0.0, 255.0));
     const auto z_q14 = static_cast<std::int64_t>(std::llround(z_mm * 16384.0));
