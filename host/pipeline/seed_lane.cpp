@@ -96,17 +96,15 @@ SeedState SeedLane::compute(std::span<const hal::RangeReading> ranges, const hal
     if (usable && std::abs(pts[0]->x - pts[1]->x) >= 1.0) {
       s.has_base_line = true;
       s.base_line = vision::BaseLine{vision::to_q4(*pts[0]), vision::to_q4(*pts[1])};
-      // The obstacle band: the image columns of both cones' edges at their echo ranges.
-      bool both_echo = true;
-      double x_min = 1e9, x_max = -1e9;
+      // The echo bands, when both cones echo: per cone, the image columns of its edges at
+      // its echo range, above the base line through both echoes.
+      const bool both_echo = ranges[forward_[0]].status == hal::RangeStatus::kValid &&
+                             ranges[forward_[1]].status == hal::RangeStatus::kValid;
       for (int k = 0; k < 2 && both_echo; ++k) {
         const std::size_t idx = forward_[static_cast<std::size_t>(k)];
         const RangerPlacement& p = config_.rangers[idx];
         const hal::RangeReading& r = ranges[idx];
-        if (r.status != hal::RangeStatus::kValid) {
-          both_echo = false;
-          break;
-        }
+        double x_min = 1e9, x_max = -1e9;
         for (const double side : {-0.5, 0.5}) {
           const double a = p.yaw_rad + side * p.beam_width_rad;
           const auto q = project_floor_point(g, p.x_mm + r.range_mm * std::cos(a),
@@ -115,12 +113,10 @@ SeedState SeedLane::compute(std::span<const hal::RangeReading> ranges, const hal
           x_min = std::min(x_min, q->x);
           x_max = std::max(x_max, q->x);
         }
-      }
-      if (both_echo && x_max > x_min) {
-        s.has_obstacle_band = true;
-        s.obstacle_band =
-            vision::ObstacleBand{s.base_line, static_cast<std::int32_t>(std::lround(x_min * 16)),
-                                 static_cast<std::int32_t>(std::lround(x_max * 16))};
+        if (x_max > x_min)
+          s.echo_bands[s.echo_band_count++] =
+              vision::ObstacleBand{s.base_line, static_cast<std::int32_t>(std::lround(x_min * 16)),
+                                   static_cast<std::int32_t>(std::lround(x_max * 16))};
       }
     }
   }

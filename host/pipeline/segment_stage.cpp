@@ -29,7 +29,8 @@ core::StepResult SegmentStage::step() noexcept {
     const SeedState& s = seed_read_.value;
     in.safe_region = !s.obstacle_close;
     if (s.has_base_line) in.sonar_base_line = s.base_line;
-    if (s.has_obstacle_band) in.obstacle_band = s.obstacle_band;
+    in.echo_bands = std::span<const vision::ObstacleBand>(
+        s.echo_bands.data(), std::min<std::size_t>(s.echo_band_count, SeedState::kMaxEchoBands));
     in.bands = std::span<const vision::ObstacleBand>(
         s.bands.data(), std::min<std::size_t>(s.band_count, SeedState::kMaxBands));
     in.ground_points = std::span<const vision::ImagePoint>(

@@ -26,12 +26,15 @@ struct SeedState {
   bool obstacle_close = false;  // a ranger sees something inside the safe distance
   bool has_base_line = false;   // two sonar base points projected (HMMR eq. 1)
   vision::BaseLine base_line{};
-  // Where the rangers' echoes say an obstacle stands: image columns [x0, x1] of their cones
-  // at the echo range, above the base line there is no floor (the obstacle, or what it hides).
-  bool has_obstacle_band = false;
-  vision::ObstacleBand obstacle_band{};
-  // More bands, each used like obstacle_band: the horizon over every column (above the
-  // image of the floor 100 m ahead nothing is floor; seed_lane.hpp).
+  // Where the rangers' echoes say an obstacle stands, one band per forward cone when both
+  // echo: image columns [x0, x1] of the cone at its echo range; above the base line there is
+  // no floor (the obstacle, or what it hides) unless the mask shows the obstacle that echoed
+  // (vision::mask_explains_band()).
+  static constexpr std::size_t kMaxEchoBands = 2;
+  std::uint32_t echo_band_count = 0;
+  std::array<vision::ObstacleBand, kMaxEchoBands> echo_bands{};
+  // More bands, each clearing above its line always: the horizon over every column (above
+  // the image of the floor 100 m ahead nothing is floor; seed_lane.hpp).
   static constexpr std::size_t kMaxBands = 8;
   std::uint32_t band_count = 0;
   std::array<vision::ObstacleBand, kMaxBands> bands{};

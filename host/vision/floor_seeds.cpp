@@ -150,6 +150,28 @@ void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
   }
 }
 
+bool mask_explains_band(const ConstPlaneView& mask, const ObstacleBand& band,
+                        std::int32_t margin_px, std::int32_t rows_above, std::int32_t rows_below,
+                        std::int32_t min_columns) noexcept {
+  const auto [x0, x1] = band_columns(band, mask.width);
+  if (x0 > x1 || mask.height <= 0) return false;
+  BandLineRows line(band.line, x0);
+  std::int32_t columns = 0;
+  for (int x = x0; x <= x1; ++x, line.next()) {
+    const std::int64_t at = line.row();
+    // The window's rows clipped to the image (empty when it lies wholly outside).
+    const int lo = static_cast<int>(std::max<std::int64_t>(at - margin_px - rows_above, 0));
+    const int hi = static_cast<int>(std::min<std::int64_t>(at + rows_below, mask.height - 1));
+    for (int y = lo; y <= hi; ++y) {
+      if (mask.row(y)[x] == 0) {
+        if (++columns >= min_columns) return true;
+        break;
+      }
+    }
+  }
+  return false;
+}
+
 void seed_points(const PlaneView& weight, std::span<const ImagePoint> points,
                  std::int32_t radius_px) noexcept {
   const std::int32_t r2 = radius_px * radius_px;

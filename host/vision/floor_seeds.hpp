@@ -75,6 +75,19 @@ struct BandColumns {
 // Clears mask above the band's line (by more than margin_px) within its columns.
 void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
                       std::int32_t margin_px) noexcept;
+// Whether the camera already sees what a sonar cone's echo came from: in at least
+// min_columns of the band's columns, the mask (255 floor) has a non-floor pixel within rows
+// [line - margin_px - rows_above, line + rows_below] of the band's line, i.e. an obstacle
+// whose base lies at the echo's range. An echo is the nearest reflector in the cone, and
+// the band's line is that range on the floor; an obstacle the mask shows standing there is
+// the reflector. The band then has nothing to add: the obstacle is in the mask already, and
+// the rest of the cone's columns above the line are floor beside or behind it that the
+// mask has right (the cone is 15 to 30 degrees wide, the obstacle often a part of it).
+// When no column shows one, the reflector is invisible to the camera (floor-coloured) and
+// the band clears the cone as before. Empty or off-image bands explain nothing.
+[[nodiscard]] bool mask_explains_band(const ConstPlaneView& mask, const ObstacleBand& band,
+                                      std::int32_t margin_px, std::int32_t rows_above,
+                                      std::int32_t rows_below, std::int32_t min_columns) noexcept;
 // tanh(t) for t = i / 32, i = 0..255 (t up to 8, where tanh is 1 to 8 digits), in Q8: the
 // eq. 2 lookup table.
 [[nodiscard]] const std::array<std::uint8_t, 256>& tanh_q8_table() noexcept;

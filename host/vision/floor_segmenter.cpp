@@ -256,7 +256,21 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   }
   // The rangers' echoes overrule appearance above the obstacle's base (sensor fusion in the
   // spirit of HMMR III: the sonar finds what the camera cannot tell from the floor).
-  if (in.obstacle_band) clear_above_band(raw, *in.obstacle_band, params_.band_margin_px);
+  // An echo band the mask already explains (the obstacle that echoed is in it) adds nothing
+  // but the floor beside that obstacle; it is left out (SegmenterParams). Each band is
+  // judged on the mask before any band clears (one cone's band must not explain the other).
+  const std::size_t echoes = std::min<std::size_t>(in.echo_bands.size(), 32);
+  std::uint32_t apply = 0;  // bit k: echo band k clears
+  for (std::size_t k = 0; k < echoes; ++k) {
+    const bool explained =
+        params_.echo_explain_min_columns > 0 &&
+        mask_explains_band(raw, in.echo_bands[k], params_.band_margin_px,
+                           params_.echo_explain_rows_above, params_.echo_explain_rows_below,
+                           params_.echo_explain_min_columns);
+    if (!explained) apply |= 1u << k;
+  }
+  for (std::size_t k = 0; k < echoes; ++k)
+    if ((apply >> k) & 1u) clear_above_band(raw, in.echo_bands[k], params_.band_margin_px);
   for (const ObstacleBand& b : in.bands) clear_above_band(raw, b, params_.band_margin_px);
   result.floor_pixels = filler_.keep_connected(view(raw_), view(seeds_), params_.connect_min_seed,
                                                mask, {seed_rows_.lo, seed_rows_.hi});

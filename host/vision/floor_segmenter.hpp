@@ -100,6 +100,21 @@ struct SegmenterParams {
   // face as seed. Rows below both points are below every measured obstacle base.
   std::uint32_t line_model_gain_q8 = 64;
   std::int32_t band_margin_px = 2;  // obstacle band: floor may reach this far above its line
+  // An echo band is not applied where the mask, before the bands, already shows the
+  // obstacle that echoed (mask_explains_band(), floor_seeds.hpp): non-floor in at least
+  // echo_explain_min_columns of the cone's columns within rows_above above the line (less
+  // the margin) to rows_below below it. The cone is wider than most obstacles in it; applied
+  // whole, the band took the floor beside and behind the obstacle, 17% of all false-obstacle
+  // pixels on `groundeye sim --trials 100 --no-navigation --no-distance` seed 1 (559 k of
+  // the base floor's 1.53 M). With the rule, seed 1 / seed 3: false obstacle 0.0610 /
+  // 0.0609 -> 0.0487 / 0.0508, obstacle miss 0.0232 / 0.0339 -> 0.0249 / 0.0371, mean
+  // Tanimoto 0.9278 / 0.9225 -> 0.9401 / 0.9321. rows_above 4 / 16 and min_columns 5 moved
+  // those by at most 0.0016; rows_below 0 / 6 by less than 0.0005. Clearing only the
+  // columns that show the obstacle (first to last) instead: 0.0526 / 0.0546 false obstacle,
+  // 0.0245 / 0.0357 miss (a worse Tanimoto, 0.9363 / 0.9287). 0 columns: every band clears.
+  std::int32_t echo_explain_rows_above = 8;
+  std::int32_t echo_explain_rows_below = 2;
+  std::int32_t echo_explain_min_columns = 2;
   // Sampling step of the seed histogram (every step-th pixel of every step-th row) and of
   // the recall histogram of the final floor (HMMR eq. 5's F_p). The final floor is tens of
   // thousands of pixels, a sixteenth of them estimates its distribution as well: recall step
@@ -140,8 +155,8 @@ inline constexpr int kMaxCarriedDecals = 8;
 struct SeedInputs {
   bool safe_region = true;                    // false when a ranger sees an obstacle close by
   std::optional<BaseLine> sonar_base_line;    // from two sonar ranges (ground_projection.hpp)
-  std::optional<ObstacleBand> obstacle_band;  // where valid echoes put an obstacle
-  std::span<const ObstacleBand> bands;        // more of them (the seed lane's horizon)
+  std::span<const ObstacleBand> echo_bands;   // where valid echoes put an obstacle, per cone
+  std::span<const ObstacleBand> bands;        // always cleared (the seed lane's horizon)
   std::span<const ImagePoint> ground_points;  // from the motion lane, working-resolution pixels
 };
 

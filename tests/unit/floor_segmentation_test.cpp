@@ -1380,6 +1380,100 @@ TEST(ObstacleBand, FixedPointRowsMatchTheFloatReference) {
   }
 }
 
+TEST(ObstacleBand, AnObstacleStandingAtTheEchoRangeExplainsTheBand) {
+  // Line at row 20 over columns 10..30, margin 2, window 8 rows above and 2 below: rows
+  // 10..22 of each column are looked at.
+  const ObstacleBand band{{{10 * 16, 20 * 16}, {30 * 16, 20 * 16}}, 10 * 16, 30 * 16};
+  auto explains = [&](const Plane& m, int min_columns = 2) {
+    return mask_explains_band(m.cview(), band, 2, 8, 2, min_columns);
+  };
+  Plane m(40, 30, 255);
+  EXPECT_FALSE(explains(m)) << "all floor: the echo came from something the camera misses";
+  for (int y = 4; y < 19; ++y) m.at(12, y) = m.at(13, y) = 0;  // a post, base at row 18
+  EXPECT_TRUE(explains(m));
+  EXPECT_FALSE(explains(m, 3)) << "two columns are not three";
+  Plane one(40, 30, 255);
+  for (int y = 4; y < 19; ++y) one.at(12, y) = 0;
+  EXPECT_FALSE(explains(one)) << "one column of non-floor is speckle, not an obstacle";
+  Plane beside(40, 30, 255);
+  for (int y = 4; y < 19; ++y) beside.at(5, y) = beside.at(6, y) = beside.at(35, y) = 0;
+  EXPECT_FALSE(explains(beside)) << "outside the cone's columns";
+  Plane far(40, 30, 255);
+  for (int y = 0; y < 10; ++y) far.at(12, y) = far.at(13, y) = 0;  // base at row 9
+  EXPECT_FALSE(explains(far)) << "beyond the echo range: not what echoed";
+  for (int y = 0; y < 11; ++y) far.at(12, y) = far.at(13, y) = 0;  // base at row 10
+  EXPECT_TRUE(explains(far)) << "row 10 is the window's top";
+  Plane near(40, 30, 255);
+  for (int y = 23; y < 30; ++y) near.at(12, y) = near.at(13, y) = 0;
+  EXPECT_FALSE(explains(near)) << "nearer than the echo: the mask's own (the cone saw floor)";
+  near.at(12, 22) = near.at(13, 22) = 0;
+  EXPECT_TRUE(explains(near)) << "row 22 is the window's bottom";
+}
+
+TEST(ObstacleBand, BandsOutsideTheImageExplainNothing) {
+  Plane m(40, 30, 0);  // nothing is floor
+  const ObstacleBand below{{{0, 60 * 16}, {39 * 16, 60 * 16}}, 0, 39 * 16};
+  EXPECT_FALSE(mask_explains_band(m.cview(), below, 2, 8, 2, 1)) << "window below the image";
+  const ObstacleBand above{{{0, -20 * 16}, {39 * 16, -20 * 16}}, 0, 39 * 16};
+  EXPECT_FALSE(mask_explains_band(m.cview(), above, 2, 8, 2, 1)) << "window above the image";
+  const ObstacleBand left{{{0, 20 * 16}, {39 * 16, 20 * 16}}, -30 * 16, -5 * 16};
+  EXPECT_FALSE(mask_explains_band(m.cview(), left, 2, 8, 2, 1)) << "columns left of the image";
+  const ObstacleBand empty{{{0, 20 * 16}, {39 * 16, 20 * 16}}, 20 * 16, 10 * 16};
+  EXPECT_FALSE(mask_explains_band(m.cview(), empty, 2, 8, 2, 1)) << "x1 < x0";
+}
+
+TEST(ObstacleBand, ExplainedMatchesADoubleReferenceOnRandomMasks) {
+  // The reference: the line's row per column in double, the window and the count as
+  // documented. Trials where a line row lies within 1e-6 of an integer are skipped (the
+  // double may round it to the row above; the integer rule is exact).
+  std::mt19937 rng(57);
+  const int w = 64, h = 48;
+  int compared = 0, explained = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    auto coord = [&](int lo, int hi) { return lo + static_cast<int>(rng() % (hi - lo)); };
+    ObstacleBand band{
+        {{coord(-200, 1200), coord(-100, 900)}, {coord(-200, 1200), coord(-100, 900)}},
+        coord(-100, 1000),
+        0};
+    band.x1_q4 = band.x0_q4 + coord(0, 800);
+    if (band.line.b.x_q4 == band.line.a.x_q4) continue;
+    Plane m(w, h, 255);
+    const int blobs = coord(0, 5);
+    for (int k = 0; k < blobs; ++k) {
+      const int bx = coord(0, w), by = coord(0, h), bw = coord(1, 5), bh = coord(1, 12);
+      for (int y = by; y < std::min(h, by + bh); ++y)
+        for (int x = bx; x < std::min(w, bx + bw); ++x) m.at(x, y) = 0;
+    }
+    const int margin = coord(0, 4), above = coord(0, 12), below = coord(0, 5),
+              min_cols = coord(1, 4);
+    const double ax = band.line.a.x_q4 / 16.0, ay = band.line.a.y_q4 / 16.0;
+    const double slope = (band.line.b.y_q4 - band.line.a.y_q4) /
+                         static_cast<double>(band.line.b.x_q4 - band.line.a.x_q4);
+    const int x0 = std::max(0, static_cast<int>(std::floor(band.x0_q4 / 16.0)));
+    const int x1 = std::min(w - 1, static_cast<int>(std::ceil(band.x1_q4 / 16.0)));
+    bool ambiguous = false;
+    int columns = 0;
+    for (int x = x0; x <= x1; ++x) {
+      const double line_y = ay + (x - ax) * slope;
+      if (std::abs(line_y - std::round(line_y)) < 1e-6) ambiguous = true;
+      const int row = static_cast<int>(std::floor(line_y));
+      bool hit = false;
+      for (int y = std::max(0, row - margin - above); y <= std::min(h - 1, row + below); ++y)
+        hit = hit || m.at(x, y) == 0;
+      columns += hit ? 1 : 0;
+    }
+    if (ambiguous) continue;
+    const bool want = columns >= min_cols;
+    ASSERT_EQ(mask_explains_band(m.cview(), band, margin, above, below, min_cols), want)
+        << "trial " << trial;
+    ++compared;
+    explained += want ? 1 : 0;
+  }
+  EXPECT_GT(compared, 200);
+  EXPECT_GT(explained, 20) << "both outcomes must be exercised";
+  EXPECT_LT(explained, compared - 20);
+}
+
 namespace session4 {
 
 // DecalFiller of session 4: every member test made pixel by pixel as the fill goes.
@@ -1667,7 +1761,14 @@ class ReferenceSegmenter {
       }
       carried_ = next;
     }
-    if (in.obstacle_band) clear_above_band(raw_.view(), *in.obstacle_band, p_.band_margin_px);
+    std::vector<bool> apply;
+    for (const ObstacleBand& b : in.echo_bands)
+      apply.push_back(p_.echo_explain_min_columns <= 0 ||
+                      !mask_explains_band(raw_.cview(), b, p_.band_margin_px,
+                                          p_.echo_explain_rows_above, p_.echo_explain_rows_below,
+                                          p_.echo_explain_min_columns));
+    for (std::size_t k = 0; k < in.echo_bands.size(); ++k)
+      if (apply[k]) clear_above_band(raw_.view(), in.echo_bands[k], p_.band_margin_px);
     r.floor_pixels =
         filler_.keep_connected(raw_.cview(), seeds_.cview(), p_.connect_min_seed, mask.view());
     r.seed_pixels = static_cast<std::uint32_t>(
@@ -1728,8 +1829,12 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
       if (frame >= 1 && frame != 7) in.ground_points = pts;
       if (frame == 2) in.safe_region = false;  // seeds from the ground points alone
       if (frame >= 3) in.sonar_base_line = BaseLine{{0, 70 * 16}, {159 * 16, 64 * 16}};
-      if (frame == 4)
-        in.obstacle_band = ObstacleBand{{{0, 50 * 16}, {159 * 16, 50 * 16}}, 0, 80 * 16};
+      // Two cones: the left one sees floor up to its line (it clears), the right one's
+      // window holds the box's base (rows 61..89): explained, it clears nothing.
+      const ObstacleBand echoes[] = {
+          ObstacleBand{{{0, 100 * 16}, {159 * 16, 100 * 16}}, 0, 60 * 16},
+          ObstacleBand{{{0, 95 * 16}, {159 * 16, 95 * 16}}, 85 * 16, 115 * 16}};
+      if (frame == 4) in.echo_bands = echoes;
       const SegmentResult a =
           seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
       const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
@@ -1768,9 +1873,13 @@ TEST(FloorSegmenter, IsBitIdenticalToTheSession4KernelsAtSeveralSizes) {
       SeedInputs in;
       in.ground_points = pts;
       if (frame == 2) in.sonar_base_line = BaseLine{{0, (h * 3 / 4) * 16}, {(w - 1) * 16, h * 15}};
-      if (frame == 3)
-        in.obstacle_band =
-            ObstacleBand{{{0, (h / 2) * 16}, {(w - 1) * 16, (h / 2) * 16}}, 0, (w / 2) * 16};
+      // A cone over floor (clears) and one whose window holds the box's base (explained).
+      const ObstacleBand echoes[] = {
+          ObstacleBand{{{0, (h / 2) * 16}, {(w - 1) * 16, (h / 2) * 16}}, 0, (w / 2) * 16},
+          ObstacleBand{{{0, (h * 3 / 4 + 3) * 16}, {(w - 1) * 16, (h * 3 / 4 + 3) * 16}},
+                       (w / 2 + 1) * 16,
+                       (w * 3 / 4 - 1) * 16}};
+      if (frame == 3) in.echo_bands = echoes;
       const SegmentResult a =
           seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
       const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
@@ -1961,11 +2070,55 @@ TEST(FloorSegmenter, AnObstacleBandRemovesFloorColouredObstacleAboveItsBase) {
   seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
   EXPECT_EQ(mask.at(20, 20), 255) << "without the band the floor-coloured wall reads as floor";
   SeedInputs in;
-  in.obstacle_band = ObstacleBand{{{0, 48 * 16}, {159 * 16, 48 * 16}}, 0, 159 * 16};
+  const ObstacleBand echoes[] = {ObstacleBand{{{0, 48 * 16}, {159 * 16, 48 * 16}}, 0, 159 * 16}};
+  in.echo_bands = echoes;
   seg.reset();
   seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
   EXPECT_EQ(mask.at(20, 20), 0);
   EXPECT_EQ(mask.at(20, 100), 255);
+}
+
+TEST(FloorSegmenter, AnEchoBandTheMaskExplainsLeavesTheFloorBesideTheObstacle) {
+  // make_scene's box (columns 81..119, rows 61..89) stands in a cone over columns 60..140
+  // whose echo puts the obstacle's base at row 92: the mask shows it, so the floor beside it
+  // in the cone stays floor. The same cone over a floor-coloured box clears (the band is
+  // all the robot knows of it).
+  const ObstacleBand echoes[] = {
+      ObstacleBand{{{0, 92 * 16}, {159 * 16, 92 * 16}}, 60 * 16, 140 * 16}};
+  SeedInputs in;
+  in.echo_bands = echoes;
+  Plane mask(160, 120), conf(160, 120);
+  {
+    const Scene s = make_scene(160, 120, 6, false);
+    FloorSegmenter seg(160, 120);
+    seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    EXPECT_EQ(mask.at(100, 75), 0) << "the box";
+    EXPECT_EQ(mask.at(66, 75), 255) << "floor beside the box, above the echo's line";
+    EXPECT_EQ(mask.at(132, 75), 255);
+    SegmenterParams always;
+    always.echo_explain_min_columns = 0;  // the old rule: every echo band clears
+    FloorSegmenter old(160, 120, always);
+    old.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    EXPECT_EQ(mask.at(66, 75), 0) << "the test must tell the rules apart";
+  }
+  {
+    Scene s = make_scene(160, 120, 6, false);
+    for (int yy = 61; yy < 90; ++yy)
+      for (int x = 81; x < 120; ++x) {
+        s.y.at(x, yy) = s.y.at(x, 100);
+        s.u.at(x, yy) = s.u.at(x, 100);
+        s.v.at(x, yy) = s.v.at(x, 100);
+      }
+    FloorSegmenter seg(160, 120);
+    seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+    ASSERT_EQ(mask.at(100, 75), 255) << "without the band the floor-coloured box reads as floor";
+    seg.reset();
+    seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    EXPECT_EQ(mask.at(100, 75), 0) << "unexplained echo: the band clears the cone";
+    EXPECT_EQ(mask.at(66, 75), 0);
+    EXPECT_EQ(mask.at(30, 75), 255) << "outside the cone";
+    EXPECT_EQ(mask.at(100, 100), 255) << "below the line";
+  }
 }
 
 TEST(FloorSegmenter, ExtraBandsClearAboveTheirLinesLikeTheObstacleBand) {

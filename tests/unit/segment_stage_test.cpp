@@ -173,15 +173,22 @@ TEST(SeedLane, FaultyRangerGivesNoBaseLine) {
 namespace ge::pipeline {
 namespace {
 
-TEST(SeedLane, TwoEchoesGiveAnObstacleBandAroundTheCentre) {
+TEST(SeedLane, TwoEchoesGiveOneBandPerConeAroundTheCentre) {
   const SeedLane lane(two_front_sonars());
   const hal::RangeReading r[] = {{1500, hal::RangeStatus::kValid, 0},
                                  {1500, hal::RangeStatus::kValid, 0},
                                  {4000, hal::RangeStatus::kValid, 0}};
   const SeedState s = lane.compute(r, nullptr, {}, 0);
-  ASSERT_TRUE(s.has_obstacle_band);
-  EXPECT_LT(s.obstacle_band.x0_q4, 160 * 16);
-  EXPECT_GT(s.obstacle_band.x1_q4, 160 * 16);
+  ASSERT_EQ(s.echo_band_count, 2u);
+  const vision::ObstacleBand& a = s.echo_bands[0];
+  const vision::ObstacleBand& b = s.echo_bands[1];
+  EXPECT_LT(std::min(a.x0_q4, b.x0_q4), 160 * 16);
+  EXPECT_GT(std::max(a.x1_q4, b.x1_q4), 160 * 16);
+  EXPECT_LT(a.x0_q4, a.x1_q4);
+  EXPECT_LT(b.x0_q4, b.x1_q4);
+  EXPECT_NE(a.x0_q4, b.x0_q4) << "each cone has its own columns";
+  EXPECT_EQ(a.line.a.y_q4, s.base_line.a.y_q4) << "both above the base line";
+  EXPECT_EQ(b.line.b.y_q4, s.base_line.b.y_q4);
 }
 
 TEST(SeedLane, NoEchoGivesNoObstacleBand) {
@@ -191,7 +198,7 @@ TEST(SeedLane, NoEchoGivesNoObstacleBand) {
                                  {4000, hal::RangeStatus::kValid, 0}};
   const SeedState s = lane.compute(r, nullptr, {}, 0);
   EXPECT_TRUE(s.has_base_line);
-  EXPECT_FALSE(s.has_obstacle_band);
+  EXPECT_EQ(s.echo_band_count, 0u);
 }
 
 // The float reference of the horizon: the image of a floor point 10^9 mm ahead.
