@@ -41,7 +41,8 @@ if(NOT TARGET ge_hal_modbus OR NOT TARGET ge_hal_gpiod)
   message(FATAL_ERROR "libmodbus or libgpiod not found (the zlac_modbus and hcsr04 drivers): "
                       "run ./scripts/setup (installs libmodbus-dev, libgpiod-dev)")
 endif()
-add_library(ge_app STATIC drivers.cpp perception_pipeline.cpp run_report.cpp image_files.cpp)
+add_library(ge_app STATIC drivers.cpp perception_pipeline.cpp run_report.cpp image_files.cpp
+                           sim_ground_features.cpp)
 target_link_libraries(ge_app PUBLIC ge_config ge_pipeline ge_hal_mock ge_hal_sim
                       ge_hal_linux ge_hal_modbus ge_hal_gpiod
                       PUBLIC ge::opencv_core ge::opencv_imgproc ge::opencv_imgcodecs ge::opencv_videoio

@@ -32,6 +32,7 @@
 #include "host/app/map_files.hpp"
 #include "host/app/perception_pipeline.hpp"
 #include "host/app/robot_config.hpp"
+#include "host/app/sim_ground_features.hpp"
 #include "host/app/sim_navigation.hpp"
 #include "host/core/clock.hpp"
 #include "host/mapping/world_map.hpp"
@@ -70,6 +71,7 @@ struct SimArgs {
   std::uint64_t frames = 0;
   std::uint32_t overlays = 6;
   std::uint32_t ground_points = 16;
+  std::string ground_features = "uniform";
   bool quiet = false;
   bool no_navigation = false;
   bool no_distance = false;
@@ -445,6 +447,7 @@ struct Session {
   std::unique_ptr<PerceptionPipeline> pipeline;
   std::string out;
   std::uint32_t ground_points = 16;
+  FeatureChoice ground_features = FeatureChoice::kUniform;
   bool quiet = false;
   bool tty = false;
   nav::PlannerConfig planner;                 // from the robot file (sim_navigation.hpp)
@@ -510,29 +513,6 @@ void write_map_report(const Session& s, const sim::SimWorld& world,
   pic.caption = caption;
   write_grid_png(fs::path(s.out) / (prefix + "map.png"), cells, snap.info, pic);
   r.images.push_back(prefix + "map.png");
-}
-
-// Stand-in for the motion lane (a later issue): ground feature points are floor pixels of
-// the previous frame's ground truth, taken only where a 9 x 9 neighbourhood is all floor so
-// that a point still lies on the floor after the robot has moved for one frame. Returned at
-// working resolution; deterministic from the world's seed.
-void sample_ground_points(const sim::GroundTruth& t, int width, int height, int factor,
-                          std::uint32_t wanted, std::uint64_t& rng_state,
-                          std::vector<vision::ImagePoint>& out) {
-  out.clear();
-  auto floor_at = [&](int x, int y) {
-    return t.labels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                    static_cast<std::size_t>(x)] == static_cast<std::uint8_t>(sim::Label::kFloor);
-  };
-  for (std::uint32_t attempt = 0; attempt < wanted * 8 && out.size() < wanted; ++attempt) {
-    rng_state = rng_state * 6364136223846793005ULL + 1442695040888963407ULL;  // PCG step
-    const int x = 4 + static_cast<int>((rng_state >> 33) % static_cast<std::uint64_t>(width - 8));
-    const int y = 4 + static_cast<int>((rng_state >> 17) % static_cast<std::uint64_t>(height - 8));
-    bool interior = true;
-    for (int dy = -4; dy <= 4 && interior; dy += 2)
-      for (int dx = -4; dx <= 4 && interior; dx += 2) interior = floor_at(x + dx, y + dy);
-    if (interior) out.push_back({x / factor, y / factor});
-  }
 }
 
 // The pose the planner and the grid stage get: dead reckoning from the encoders' travel
@@ -628,7 +608,8 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   const pipeline::SeedLane seed_lane(seed_lane_config(s.config));
   std::vector<vision::ImagePoint> ground_points;
   ground_points.reserve(s.ground_points);
-  std::uint64_t point_rng = world.seed * 2654435761ULL + 1;
+  SimGroundFeatures features(camera->model(), static_cast<int>(s.config.decimation()),
+                             s.ground_points, s.ground_features, world.seed * 2654435761ULL + 1);
   std::vector<TrajectoryPoint> trail;
   trail.reserve(frames + 1);
   trail.push_back({sim_world.base().x_mm, sim_world.base().y_mm, sim_world.odometry().x_mm,
@@ -715,8 +696,13 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
     dead_reckoning.update(sim_world.odometry(), imu_sample, slip_l, slip_r);
     const nav::Pose pose = dead_reckoning.pose();
     // The sensor lane, in lockstep: sonar base line (HMMR eq. 1-2), safe-region switch,
-    // ground points, published for the segment stage of the frame captured next; the pose
-    // and the ranges for the grid stage.
+    // ground points (the last frame's features, tracked to where the camera sees them now),
+    // published for the segment stage of the frame captured next; the pose and the ranges
+    // for the grid stage.
+    if (s.ground_points > 0) {
+      features.track(sim_world.scene(), sim_world.base().x_mm, sim_world.base().y_mm,
+                     sim_world.base().yaw_rad, ground_points);
+    }
     s.pipeline->seed_channel().publish(seed_lane.compute(
         ranges, imu_sample ? &*imu_sample : nullptr, ground_points, s.clock.now_ns()));
     s.pipeline->pose_channel().publish(
@@ -740,10 +726,7 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
         // Frames without a floor model count too (their mask is empty), so a failure to
         // segment is never left out of the figures.
         score_frame(*f, *t, width, factor, r.segmentation);
-        if (s.ground_points > 0) {
-          sample_ground_points(*t, width, height, factor, s.ground_points, point_rng,
-                               ground_points);
-        }
+        if (s.ground_points > 0) features.select(f->plane(pipeline::FrameRecord::Plane::kY), *t);
         const std::uint64_t k = r.frames - 1;
         const bool save = overlays > 0 && (k * overlays) / frames != ((k + 1) * overlays) / frames;
         if (save) {
@@ -1171,6 +1154,8 @@ int run_sim(const SimArgs& a) {
   s.out = a.out;
   s.quiet = a.quiet;
   s.ground_points = a.ground_points;
+  s.ground_features =
+      a.ground_features == "corners" ? FeatureChoice::kCorners : FeatureChoice::kUniform;
   s.tty = isatty(STDERR_FILENO) != 0;
   s.planner = planner_config(s.config);
   s.rangers = ranger_placements(s.config);
@@ -1371,9 +1356,16 @@ Command add_sim_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out, "Report folder.")->capture_default_str();
   cmd->add_option("--ground-points", args->ground_points,
-                  "Ground feature points per frame handed to the segmentation (sampled from the\n"
-                  "previous frame's true floor, standing in for the motion lane); 0: none.")
+                  "Ground feature points per frame handed to the segmentation, standing in for\n"
+                  "the motion lane: the previous frame's strongest corners on its true floor,\n"
+                  "tracked to where the camera sees them now; 0: none.")
       ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  cmd->add_option("--ground-features", args->ground_features,
+                  "Which floor pixels the motion-lane stand-in takes as features: uniform\n"
+                  "(random ones) or corners (the strongest, as Gittoes & Green III.A select\n"
+                  "them; they gather on tape and seams, and next to obstacles' bases).")
+      ->check(CLI::IsMember({"uniform", "corners"}))
       ->capture_default_str();
   cmd->add_flag("--no-navigation", args->no_navigation,
                 "Trials: score the segmentation views only, without the drive to a goal.");

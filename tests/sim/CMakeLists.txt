@@ -9,7 +9,8 @@ gtest_discover_tests(ge_sim_tests PROPERTIES LABELS "sim" DISCOVERY_MODE PRE_TES
                      DISCOVERY_TIMEOUT 60)
 
 if(TARGET ge_hal_sim_yaml AND TARGET ge_app)
-  add_executable(ge_sim_app_tests sim_world_file_test.cpp sim_pipeline_test.cpp)
+  add_executable(ge_sim_app_tests sim_world_file_test.cpp sim_pipeline_test.cpp
+                                  sim_ground_features_test.cpp)
   target_link_libraries(ge_sim_app_tests PRIVATE ge_hal_sim_yaml ge_app ge_alloc_guard gtest_main
                         ge_warnings)
   gtest_discover_tests(ge_sim_app_tests PROPERTIES LABELS "sim" DISCOVERY_MODE PRE_TEST

@@ -1,0 +1,68 @@
+#pragma once
+// The simulator's stand-in for the motion lane (a later issue), which hands the segmentation
+// its ground feature points (floor_segmenter.hpp: seeds and the decal fill's start points).
+// The motion lane will be Gittoes & Green III.A: the image's strongest corners by the
+// smaller eigenvalue of the gradient matrix, global maxima no two of which share an 8 pixel
+// neighbourhood, tracked into the next frame (Lucas-Kanade); a feature is on the ground when
+// its tracked motion matches the ground plane's (within 4 cm). Here:
+//   - select() takes a frame's features on its true floor: only pixels whose 9 x 9
+//     capture-pixel neighbourhood is all floor (a feature on an obstacle's outline would fail
+//     the ground test). Which pixels (FeatureChoice): uniformly random ones (the default), or
+//     the paper's corners (OpenCV's goodFeaturesToTrack: the same minimum-eigenvalue rule,
+//     minDistance 8, on the luma at working resolution). Corners gather where the floor has
+//     texture, tape and seams (the paper's section V), but also next to obstacles' bases,
+//     and the segmentation is not ready for that: on `scripts/trials --seed 1` (100 rooms)
+//     the navigation reached 74/99 goals with 5 collision trials, against 81/99 and 2 with
+//     uniform points; on the segmentation views (seeds 1 / 3) false obstacle 0.0514 /
+//     0.0544 against 0.0502 / 0.0527 (session 11 note on issue 4).
+//   - track(): each feature's floor point (the pixel's ray met with the floor plane) is seen
+//     again from the next frame's true camera pose (a perfect tracker) and dropped when it
+//     leaves the image or an obstacle hides it (a tracker loses a covered patch). Without it
+//     a point was the last frame's pixel, and `--trials` views are 0.3 s apart: points had
+//     slid onto obstacle faces (obstacle miss, seeds 1 / 3: 0.0249 / 0.0371 stale,
+//     0.0232 / 0.0339 tracked; false obstacle 0.0487 / 0.0508 and 0.0502 / 0.0527).
+// Not on the robot's per-frame path (it is the simulator's, like the renderer): it allocates
+// at start-up and reuses its buffers.
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "hal/sim/camera_model.hpp"
+#include "hal/sim/scene.hpp"
+#include "hal/sim/sim_camera.hpp"
+#include "host/vision/floor_seeds.hpp"
+#include "host/vision/image.hpp"
+
+namespace ge::app {
+
+enum class FeatureChoice : std::uint8_t { kUniform, kCorners };
+
+class SimGroundFeatures {
+ public:
+  // model: the capture camera; factor: capture pixels per working pixel; wanted: features
+  // per frame (at most); seed: of the uniform choice's generator (deterministic runs).
+  SimGroundFeatures(const hal::sim::CameraModel& model, int factor, std::uint32_t wanted,
+                    FeatureChoice choice = FeatureChoice::kUniform, std::uint64_t seed = 1);
+
+  // After a frame: its features on the true floor, kept as floor points in the world frame.
+  // luma at working resolution; truth (capture resolution) of the same frame.
+  void select(const vision::ConstPlaneView& luma, const hal::sim::GroundTruth& truth);
+  // Before the next frame: where the kept points are seen from the camera of the robot at
+  // (x_mm, y_mm, yaw_rad), in working pixels; out is cleared first.
+  void track(const hal::sim::Scene& scene, double x_mm, double y_mm, double yaw_rad,
+             std::vector<vision::ImagePoint>& out) const;
+  [[nodiscard]] const std::vector<hal::sim::Vec3>& floor_points() const noexcept { return points_; }
+
+ private:
+  hal::sim::CameraModel model_;
+  int factor_;
+  std::uint32_t wanted_;
+  FeatureChoice choice_;
+  std::uint64_t rng_;
+  std::vector<hal::sim::Vec3> points_;
+  cv::Mat floor_, interior_, mask_;  // capture-resolution floor, eroded; working mask
+  std::vector<cv::Point2f> corners_;
+};
+
+}  // namespace ge::app

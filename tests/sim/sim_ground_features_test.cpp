@@ -1,0 +1,198 @@
+// The simulator's motion-lane stand-in (host/app/sim_ground_features.hpp): corners on the
+// true floor, gathered where the floor has texture (tape), and tracked to the next pose.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "hal/sim/sim_camera.hpp"
+#include "hal/sim/sim_world.hpp"
+#include "host/app/sim_ground_features.hpp"
+#include "sim_test_support.hpp"
+
+namespace ge::app {
+namespace {
+
+namespace sim = hal::sim;
+
+// A plain floor with a dark tape strip across the view 900 mm ahead and a box beside it.
+sim::World taped_world() {
+  sim::World w = test::quiet_world();
+  sim::FloorPatch tape;
+  tape.kind = sim::PatchKind::kTape;
+  tape.x_mm = 900;
+  tape.y_mm = 0;
+  tape.length_mm = 800;
+  tape.width_mm = 60;
+  tape.yaw_deg = 90;
+  w.patches.push_back(tape);
+  w.obstacles.push_back(test::box_at(1600, 450, 300, 300, 400));
+  return w;
+}
+
+struct Frame {
+  std::vector<std::uint8_t> luma;
+  sim::GroundTruth truth;
+};
+
+Frame capture(const sim::World& w, const sim::CameraModel& m) {
+  core::ManualClock clock;
+  sim::SimWorld world(w, {}, clock);
+  sim::SimCamera cam(world, m, 0);
+  EXPECT_TRUE(cam.start().ok());
+  std::vector<std::uint8_t> yuyv(cam.format().frame_bytes());
+  const core::Result<hal::FrameInfo> f = cam.capture(yuyv, 0);
+  EXPECT_TRUE(f.ok());
+  Frame out;
+  out.luma.resize(yuyv.size() / 2);
+  for (std::size_t i = 0; i < out.luma.size(); ++i) out.luma[i] = yuyv[2 * i];
+  out.truth = *cam.truth(f->sequence);
+  return out;
+}
+
+vision::ConstPlaneView view_of(const Frame& f, const sim::CameraModel& m) {
+  const int w = static_cast<int>(m.width), h = static_cast<int>(m.height);
+  return vision::ConstPlaneView{f.luma.data(), w, h, w};
+}
+
+bool floor_at(const Frame& f, const sim::CameraModel& m, vision::ImagePoint p) {
+  return f.truth.labels[static_cast<std::size_t>(p.y) * m.width + static_cast<std::size_t>(p.x)] ==
+         static_cast<std::uint8_t>(sim::Label::kFloor);
+}
+
+TEST(SimGroundFeatures, CornersLieOnTheTrueFloorAndGatherOnTheTape) {
+  const sim::World w = taped_world();
+  const sim::CameraModel m = test::small_camera();
+  const Frame f = capture(w, m);
+  SimGroundFeatures features(m, 1, 16, FeatureChoice::kCorners);
+  features.select(view_of(f, m), f.truth);
+  const std::vector<sim::Vec3>& pts = features.floor_points();
+  ASSERT_GE(pts.size(), 4u) << "the tape's edges and ends are corners";
+  auto on_tape = [](const sim::Vec3& p) {  // within ~40 mm of the tape's outline
+    return std::abs(p.x - 900) < 30 + 40 && std::abs(p.y) < 400 + 40;
+  };
+  for (const sim::Vec3& p : pts) {
+    EXPECT_EQ(p.z, 0.0f);
+    EXPECT_FALSE(std::abs(p.x - 1600) < 150 + 20 && std::abs(p.y - 450) < 150 + 20)
+        << "not under the box: " << p.x << ", " << p.y;
+  }
+  // The strongest corners come first (goodFeaturesToTrack's order): the tape's ends. The
+  // weaker ones on this noise-free floor are its shading's 8-bit steps.
+  EXPECT_TRUE(on_tape(pts[0])) << pts[0].x << ", " << pts[0].y;
+  EXPECT_TRUE(on_tape(pts[1])) << pts[1].x << ", " << pts[1].y;
+}
+
+TEST(SimGroundFeatures, UniformPointsSpreadOverTheTrueFloorAndFollowTheirSeed) {
+  const sim::World w = taped_world();
+  const sim::CameraModel m = test::small_camera();
+  const Frame f = capture(w, m);
+  SimGroundFeatures a(m, 1, 16, FeatureChoice::kUniform, 7),
+      b(m, 1, 16, FeatureChoice::kUniform, 7);
+  SimGroundFeatures other(m, 1, 16, FeatureChoice::kUniform, 8);
+  a.select(view_of(f, m), f.truth);
+  b.select(view_of(f, m), f.truth);
+  other.select(view_of(f, m), f.truth);
+  ASSERT_EQ(a.floor_points().size(), 16u) << "a mostly free view gives all it wants";
+  int near = 0, far = 0, left = 0, right = 0;
+  for (std::size_t k = 0; k < 16; ++k) {
+    const sim::Vec3& p = a.floor_points()[k];
+    EXPECT_EQ(p.x, b.floor_points()[k].x) << "same seed, same points";
+    EXPECT_FALSE(std::abs(p.x - 1600) < 170 && std::abs(p.y - 450) < 170) << "not under the box";
+    (p.x < 900 ? near : far) += 1;
+    (p.y > 0 ? left : right) += 1;
+  }
+  EXPECT_GT(near, 0);
+  EXPECT_GT(far, 0);
+  EXPECT_GT(left, 0);
+  EXPECT_GT(right, 0);
+  EXPECT_NE(a.floor_points()[0].x, other.floor_points()[0].x) << "another seed, other points";
+}
+
+TEST(SimGroundFeatures, TrackedPointsFollowTheCameraAndVanishWhenHiddenOrOutOfView) {
+  const sim::World w = taped_world();
+  const sim::CameraModel m = test::small_camera();
+  const Frame f = capture(w, m);
+  SimGroundFeatures features(m, 1, 16);
+  features.select(view_of(f, m), f.truth);
+  const std::size_t n = features.floor_points().size();
+  ASSERT_GE(n, 4u);
+  core::ManualClock clock;
+  const sim::SimWorld world(w, {}, clock);
+  std::vector<vision::ImagePoint> here, ahead;
+  features.track(world.scene(), 0, 0, 0, here);
+  ASSERT_EQ(here.size(), n) << "from where they were found, every point is in view";
+  for (const vision::ImagePoint& p : here) EXPECT_TRUE(floor_at(f, m, p)) << p.x << "," << p.y;
+  // 200 mm back: the same floor points, farther, appear higher in the image; 600 mm on,
+  // those nearer than the view's lowest ray (about 320 mm ahead) have left it.
+  features.track(world.scene(), -200, 0, 0, ahead);
+  ASSERT_EQ(ahead.size(), n);
+  for (std::size_t k = 0; k < n; ++k) {
+    EXPECT_LE(ahead[k].y, here[k].y) << "point " << k;
+    if (features.floor_points()[k].x < 3000) {
+      EXPECT_LT(ahead[k].y, here[k].y) << "point " << k;
+    }
+  }
+  features.track(world.scene(), 600, 0, 0, ahead);
+  std::size_t beyond = 0;
+  for (const sim::Vec3& p : features.floor_points()) beyond += p.x > 600 + 330 ? 1 : 0;
+  EXPECT_LE(ahead.size(), beyond) << "none nearer than the lowest ray (some beside the view)";
+  EXPECT_LT(beyond, n);
+  // Turned around: none in view.
+  features.track(world.scene(), 0, 0, M_PI, ahead);
+  EXPECT_TRUE(ahead.empty());
+  // A wall 450..550 mm ahead hides every point beyond it (the tape's among them).
+  sim::World walled = w;
+  walled.obstacles.push_back(test::box_at(500, 0, 100, 3000, 1000));
+  const sim::SimWorld walled_world(walled, {}, clock);
+  features.track(walled_world.scene(), 0, 0, 0, ahead);
+  std::size_t before_wall = 0;
+  for (const sim::Vec3& p : features.floor_points()) before_wall += p.x < 450 ? 1 : 0;
+  EXPECT_EQ(ahead.size(), before_wall) << "points seen through a wall";
+  EXPECT_LT(before_wall, n);
+}
+
+TEST(SimGroundFeatures, NoneWantedOrNoTruthGivesNone) {
+  const sim::World w = taped_world();
+  const sim::CameraModel m = test::small_camera();
+  const Frame f = capture(w, m);
+  SimGroundFeatures none(m, 1, 0);
+  none.select(view_of(f, m), f.truth);
+  EXPECT_TRUE(none.floor_points().empty());
+  SimGroundFeatures wrong_size(m, 2, 16);  // expects 80 x 60 luma
+  wrong_size.select(view_of(f, m), f.truth);
+  EXPECT_TRUE(wrong_size.floor_points().empty());
+  SimGroundFeatures some(m, 1, 16);
+  sim::GroundTruth invalid = f.truth;
+  invalid.valid = false;
+  some.select(view_of(f, m), invalid);
+  EXPECT_TRUE(some.floor_points().empty());
+}
+
+TEST(SimGroundFeatures, WorkingResolutionPointsAreCapturePointsOverTheFactor) {
+  const sim::World w = taped_world();
+  const sim::CameraModel m = test::small_camera();
+  const Frame f = capture(w, m);
+  // The luma at half resolution (every other pixel of every other row).
+  std::vector<std::uint8_t> half(80 * 60);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x) half[y * 80 + x] = f.luma[(2 * y) * 160 + 2 * x];
+  SimGroundFeatures features(m, 2, 16);
+  features.select(vision::ConstPlaneView{half.data(), 80, 60, 80}, f.truth);
+  ASSERT_FALSE(features.floor_points().empty());
+  core::ManualClock clock;
+  const sim::SimWorld world(w, {}, clock);
+  std::vector<vision::ImagePoint> pts;
+  features.track(world.scene(), 0, 0, 0, pts);
+  ASSERT_EQ(pts.size(), features.floor_points().size());
+  for (const vision::ImagePoint& p : pts) {
+    EXPECT_GE(p.x, 0);
+    EXPECT_LT(p.x, 80);
+    EXPECT_GE(p.y, 0);
+    EXPECT_LT(p.y, 60);
+    EXPECT_TRUE(floor_at(f, m, {p.x * 2 + 1, p.y * 2 + 1}));
+  }
+}
+
+}  // namespace
+}  // namespace ge::app
