@@ -61,10 +61,15 @@ bool floor_at(const Frame& f, const sim::CameraModel& m, vision::ImagePoint p) {
          static_cast<std::uint8_t>(sim::Label::kFloor);
 }
 
-TEST(SimGroundFeatures, CornersLieOnTheTrueFloorAndGatherOnTheTape) {
+// Every test looks at the taped world's first frame from the start pose.
+class SimGroundFeaturesTest : public ::testing::Test {
+ protected:
   const sim::World w = taped_world();
   const sim::CameraModel m = test::small_camera();
   const Frame f = capture(w, m);
+};
+
+TEST_F(SimGroundFeaturesTest, CornersLieOnTheTrueFloorAndGatherOnTheTape) {
   SimGroundFeatures features(m, 1, 16, FeatureChoice::kCorners);
   features.select(view_of(f, m), f.truth);
   const std::vector<sim::Vec3>& pts = features.floor_points();
@@ -83,10 +88,7 @@ TEST(SimGroundFeatures, CornersLieOnTheTrueFloorAndGatherOnTheTape) {
   EXPECT_TRUE(on_tape(pts[1])) << pts[1].x << ", " << pts[1].y;
 }
 
-TEST(SimGroundFeatures, UniformPointsSpreadOverTheTrueFloorAndFollowTheirSeed) {
-  const sim::World w = taped_world();
-  const sim::CameraModel m = test::small_camera();
-  const Frame f = capture(w, m);
+TEST_F(SimGroundFeaturesTest, UniformPointsSpreadOverTheTrueFloorAndFollowTheirSeed) {
   SimGroundFeatures a(m, 1, 16, FeatureChoice::kUniform, 7),
       b(m, 1, 16, FeatureChoice::kUniform, 7);
   SimGroundFeatures other(m, 1, 16, FeatureChoice::kUniform, 8);
@@ -109,10 +111,7 @@ TEST(SimGroundFeatures, UniformPointsSpreadOverTheTrueFloorAndFollowTheirSeed) {
   EXPECT_NE(a.floor_points()[0].x, other.floor_points()[0].x) << "another seed, other points";
 }
 
-TEST(SimGroundFeatures, TrackedPointsFollowTheCameraAndVanishWhenHiddenOrOutOfView) {
-  const sim::World w = taped_world();
-  const sim::CameraModel m = test::small_camera();
-  const Frame f = capture(w, m);
+TEST_F(SimGroundFeaturesTest, TrackedPointsFollowTheCameraAndVanishWhenHiddenOrOutOfView) {
   SimGroundFeatures features(m, 1, 16);
   features.select(view_of(f, m), f.truth);
   const std::size_t n = features.floor_points().size();
@@ -152,10 +151,7 @@ TEST(SimGroundFeatures, TrackedPointsFollowTheCameraAndVanishWhenHiddenOrOutOfVi
   EXPECT_LT(before_wall, n);
 }
 
-TEST(SimGroundFeatures, NoneWantedOrNoTruthGivesNone) {
-  const sim::World w = taped_world();
-  const sim::CameraModel m = test::small_camera();
-  const Frame f = capture(w, m);
+TEST_F(SimGroundFeaturesTest, NoneWantedOrNoTruthGivesNone) {
   SimGroundFeatures none(m, 1, 0);
   none.select(view_of(f, m), f.truth);
   EXPECT_TRUE(none.floor_points().empty());
@@ -169,10 +165,7 @@ TEST(SimGroundFeatures, NoneWantedOrNoTruthGivesNone) {
   EXPECT_TRUE(some.floor_points().empty());
 }
 
-TEST(SimGroundFeatures, WorkingResolutionPointsAreCapturePointsOverTheFactor) {
-  const sim::World w = taped_world();
-  const sim::CameraModel m = test::small_camera();
-  const Frame f = capture(w, m);
+TEST_F(SimGroundFeaturesTest, WorkingResolutionPointsAreCapturePointsOverTheFactor) {
   // The luma at half resolution (every other pixel of every other row).
   std::vector<std::uint8_t> half(80 * 60);
   for (int y = 0; y < 60; ++y)
