@@ -1357,8 +1357,8 @@ Command add_sim_command(CLI::App& app) {
   cmd->add_option("-o,--out", args->out, "Report folder.")->capture_default_str();
   cmd->add_option("--ground-points", args->ground_points,
                   "Ground feature points per frame handed to the segmentation, standing in for\n"
-                  "the motion lane: the previous frame's strongest corners on its true floor,\n"
-                  "tracked to where the camera sees them now; 0: none.")
+                  "the motion lane: features of the previous frame's true floor (see\n"
+                  "--ground-features), tracked to where the camera sees them now; 0: none.")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   cmd->add_option("--ground-features", args->ground_features,
