@@ -72,6 +72,7 @@ struct SimArgs {
   std::uint32_t overlays = 6;
   std::uint32_t ground_points = 16;
   std::string ground_features = "uniform";
+  double ground_test_baseline_mm = GroundTest{}.baseline_mm;
   bool quiet = false;
   bool no_navigation = false;
   bool no_distance = false;
@@ -448,6 +449,7 @@ struct Session {
   std::string out;
   std::uint32_t ground_points = 16;
   FeatureChoice ground_features = FeatureChoice::kUniform;
+  GroundTest ground_test;
   bool quiet = false;
   bool tty = false;
   nav::PlannerConfig planner;                 // from the robot file (sim_navigation.hpp)
@@ -609,7 +611,8 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   std::vector<vision::ImagePoint> ground_points;
   ground_points.reserve(s.ground_points);
   SimGroundFeatures features(camera->model(), static_cast<int>(s.config.decimation()),
-                             s.ground_points, s.ground_features, world.seed * 2654435761ULL + 1);
+                             s.ground_points, s.ground_features, world.seed * 2654435761ULL + 1,
+                             s.ground_test);
   std::vector<TrajectoryPoint> trail;
   trail.reserve(frames + 1);
   trail.push_back({sim_world.base().x_mm, sim_world.base().y_mm, sim_world.odometry().x_mm,
@@ -1156,6 +1159,7 @@ int run_sim(const SimArgs& a) {
   s.ground_points = a.ground_points;
   s.ground_features =
       a.ground_features == "corners" ? FeatureChoice::kCorners : FeatureChoice::kUniform;
+  s.ground_test.baseline_mm = a.ground_test_baseline_mm;
   s.tty = isatty(STDERR_FILENO) != 0;
   s.planner = planner_config(s.config);
   s.rangers = ranger_placements(s.config);
@@ -1357,8 +1361,9 @@ Command add_sim_command(CLI::App& app) {
   cmd->add_option("-o,--out", args->out, "Report folder.")->capture_default_str();
   cmd->add_option("--ground-points", args->ground_points,
                   "Ground feature points per frame handed to the segmentation, standing in for\n"
-                  "the motion lane: features of the previous frame's true floor (see\n"
-                  "--ground-features), tracked to where the camera sees them now; 0: none.")
+                  "the motion lane: features of the previous frame that pass its ground test\n"
+                  "(see --ground-features and --ground-test-baseline-mm), tracked to where the\n"
+                  "camera sees them now; 0: none.")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   cmd->add_option("--ground-features", args->ground_features,
@@ -1366,6 +1371,14 @@ Command add_sim_command(CLI::App& app) {
                   "(random ones) or corners (the strongest, as Gittoes & Green III.A select\n"
                   "them; they gather on tape and seams, and next to obstacles' bases).")
       ->check(CLI::IsMember({"uniform", "corners"}))
+      ->capture_default_str();
+  cmd->add_option("--ground-test-baseline-mm", args->ground_test_baseline_mm,
+                  "The motion lane's ground test (Gittoes & Green III.A: a feature's motion\n"
+                  "over this much camera travel matches the floor's within 40 mm) also passes\n"
+                  "features low on obstacles, under 40 H / (B + 40) mm for a camera H mm up:\n"
+                  "the stand-in hands those to the segmentation too, as wrong ground points.\n"
+                  "0: a perfect test, true floor points only.")
+      ->check(CLI::Range(0.0, 10000.0))
       ->capture_default_str();
   cmd->add_flag("--no-navigation", args->no_navigation,
                 "Trials: score the segmentation views only, without the drive to a goal.");

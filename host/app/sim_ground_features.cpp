@@ -1,5 +1,6 @@
 #include "host/app/sim_ground_features.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -8,19 +9,29 @@ namespace ge::app {
 
 namespace sim = hal::sim;
 
+bool GroundTest::passes(double h_mm, double camera_z_mm) const noexcept {
+  if (h_mm == 0.0) return true;
+  if (baseline_mm <= 0.0 || h_mm >= camera_z_mm) return false;
+  // b |h| / (H - h) < e, without the division.
+  return baseline_mm * std::abs(h_mm) < threshold_mm * (camera_z_mm - h_mm);
+}
+
 SimGroundFeatures::SimGroundFeatures(const sim::CameraModel& model, int factor,
-                                     std::uint32_t wanted, FeatureChoice choice, std::uint64_t seed)
+                                     std::uint32_t wanted, FeatureChoice choice, std::uint64_t seed,
+                                     GroundTest test)
     : model_(model),
       factor_(factor < 1 ? 1 : factor),
       wanted_(wanted),
       choice_(choice),
       rng_(seed),
+      test_(test),
       floor_(static_cast<int>(model.height), static_cast<int>(model.width), CV_8UC1),
       interior_(floor_.size(), CV_8UC1),
       mask_(static_cast<int>(model.height) / factor_, static_cast<int>(model.width) / factor_,
             CV_8UC1) {
   points_.reserve(wanted);
   corners_.reserve(wanted);
+  point_at_.resize(static_cast<std::size_t>(mask_.rows) * static_cast<std::size_t>(mask_.cols));
 }
 
 void SimGroundFeatures::select(const vision::ConstPlaneView& luma, const sim::GroundTruth& truth) {
@@ -40,10 +51,38 @@ void SimGroundFeatures::select(const vision::ConstPlaneView& luma, const sim::Gr
   cv::erode(floor_, interior_, cv::getStructuringElement(cv::MORPH_RECT, {9, 9}), {-1, -1}, 1,
             cv::BORDER_CONSTANT, cv::Scalar(0));
   const int half = factor_ / 2;
+  const sim::CameraPose pose = sim::camera_pose(model_, truth.x_mm, truth.y_mm, truth.yaw_rad);
+  const bool with_depth = truth.depth_mm.size() == truth.labels.size();
   for (int y = 0; y < mask_.rows; ++y) {
     std::uint8_t* m = mask_.ptr<std::uint8_t>(y);
-    const std::uint8_t* in = interior_.ptr<std::uint8_t>(y * factor_ + half);
-    for (int x = 0; x < mask_.cols; ++x) m[x] = in[x * factor_ + half];
+    const int v = y * factor_ + half;
+    const std::uint8_t* in = interior_.ptr<std::uint8_t>(v);
+    const std::uint8_t* label = truth.labels.data() + static_cast<std::size_t>(v) * w;
+    for (int x = 0; x < mask_.cols; ++x) {
+      const int u = x * factor_ + half;
+      m[x] = 0;
+      const bool floor = in[u] != 0;
+      const bool obstacle = label[u] == static_cast<std::uint8_t>(sim::Label::kObstacle);
+      if (!floor && !(obstacle && with_depth && test_.baseline_mm > 0.0)) continue;
+      // The pixel's ray: the floor plane for a floor pixel, the rendered depth otherwise.
+      double xn = 0, yn = 0;
+      sim::undistort(model_, (u - model_.cx) / model_.fx, (v - model_.cy) / model_.fy, xn, yn);
+      const sim::Vec3 dir =
+          pose.forward + static_cast<float>(xn) * pose.right + static_cast<float>(yn) * pose.down;
+      sim::Vec3 p;
+      if (floor) {
+        if (dir.z >= -1e-6f) continue;  // at or above the horizon: no floor point
+        p = pose.origin + (-pose.origin.z / dir.z) * dir;
+        p.z = 0.0f;
+      } else {
+        const std::uint16_t d = truth.depth_mm[static_cast<std::size_t>(v) * w + u];
+        if (d == 0 || d == 65535) continue;
+        p = pose.origin + static_cast<float>(d) * dir;
+        if (!test_.passes(p.z, pose.origin.z)) continue;
+      }
+      point_at_[static_cast<std::size_t>(y) * mask_.cols + x] = p;
+      m[x] = 255;
+    }
   }
   corners_.clear();
   if (choice_ == FeatureChoice::kCorners) {
@@ -59,19 +98,11 @@ void SimGroundFeatures::select(const vision::ConstPlaneView& luma, const sim::Gr
         corners_.emplace_back(static_cast<float>(x), static_cast<float>(y));
     }
   }
-  const sim::CameraPose pose = sim::camera_pose(model_, truth.x_mm, truth.y_mm, truth.yaw_rad);
   for (const cv::Point2f& c : corners_) {
-    // The capture pixel at the working pixel's centre, its ray, the floor plane z = 0.
-    const int u = static_cast<int>(std::lround(c.x)) * factor_ + half;
-    const int v = static_cast<int>(std::lround(c.y)) * factor_ + half;
-    double xn = 0, yn = 0;
-    sim::undistort(model_, (u - model_.cx) / model_.fx, (v - model_.cy) / model_.fy, xn, yn);
-    const sim::Vec3 dir =
-        pose.forward + static_cast<float>(xn) * pose.right + static_cast<float>(yn) * pose.down;
-    if (dir.z >= -1e-6f) continue;  // at or above the horizon: no floor point
-    const float t = -pose.origin.z / dir.z;
-    const sim::Vec3 p = pose.origin + t * dir;
-    points_.push_back({p.x, p.y, 0.0f});
+    const int x = std::clamp(static_cast<int>(std::lround(c.x)), 0, mask_.cols - 1);
+    const int y = std::clamp(static_cast<int>(std::lround(c.y)), 0, mask_.rows - 1);
+    if (mask_.at<std::uint8_t>(y, x) == 0) continue;
+    points_.push_back(point_at_[static_cast<std::size_t>(y) * mask_.cols + x]);
   }
 }
 
@@ -85,9 +116,13 @@ void SimGroundFeatures::track(const sim::Scene& scene, double x_mm, double y_mm,
     if (!sim::project(model_, pose, p, u, v)) continue;
     if (!(u >= 0 && v >= 0 && u < w && v < h)) continue;
     // Hidden when an obstacle lies between the camera and the point (t in (0, 1) along the
-    // segment from the camera to it).
+    // segment from the camera to it). A point on an obstacle lies on its surface: the cast
+    // stops 10 mm short of it, or the surface itself would hide it.
     sim::Hit hit;
-    if (scene.cast_obstacles(pose.origin, p - pose.origin, 0.999f, hit)) continue;
+    const sim::Vec3 d = p - pose.origin;
+    const float len = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    const float max_t = p.z == 0.0f ? 0.999f : std::max(0.0f, 1.0f - 10.0f / std::max(len, 10.0f));
+    if (scene.cast_obstacles(pose.origin, d, max_t, hit)) continue;
     out.push_back({static_cast<std::int32_t>(u) / factor_, static_cast<std::int32_t>(v) / factor_});
   }
 }

@@ -15,6 +15,15 @@
 //     the navigation reached 74/99 goals with 5 collision trials, against 81/99 and 2 with
 //     uniform points; on the segmentation views (seeds 1 / 3) false obstacle 0.0514 /
 //     0.0544 against 0.0502 / 0.0527 (session 11 note on issue 4).
+//   - the ground test is not perfect, and select() says so: a feature at height h on an
+//     obstacle (or -h in a ditch) projects onto the floor from the camera (height H) at
+//     C + (P - C) H / (H - h), which moves with the camera centre C; over a baseline of b
+//     of travel its projected motion is off the floor's by b |h| / (H - h), so the paper's
+//     test (within e = 40 mm) passes every obstacle feature with b |h| / (H - h) < e, the
+//     feet of boxes, walls and legs (about 35 mm at b = 300 mm, the paper's one-second
+//     vectors at 300 mm/s, H = 300 mm). GroundTest sets b and e; b = 0 takes the true floor
+//     alone (a perfect test). Such a feature is kept as its 3D point and tracked like the
+//     rest: it is a wrong ground point the segmentation must survive.
 //   - track(): each feature's floor point (the pixel's ray met with the floor plane) is seen
 //     again from the next frame's true camera pose (a perfect tracker) and dropped when it
 //     leaves the image or an obstacle hides it (a tracker loses a covered patch). Without it
@@ -38,20 +47,31 @@ namespace ge::app {
 
 enum class FeatureChoice : std::uint8_t { kUniform, kCorners };
 
+// The motion lane's ground test (Gittoes & Green III.A, above).
+struct GroundTest {
+  double baseline_mm = 300.0;  // camera travel between the two views compared; 0: perfect test
+  double threshold_mm = 40.0;  // the paper's 4 cm
+  // Whether a feature at height h_mm (negative in a ditch), seen from camera_z_mm, passes.
+  [[nodiscard]] bool passes(double h_mm, double camera_z_mm) const noexcept;
+};
+
 class SimGroundFeatures {
  public:
   // model: the capture camera; factor: capture pixels per working pixel; wanted: features
   // per frame (at most); seed: of the uniform choice's generator (deterministic runs).
   SimGroundFeatures(const hal::sim::CameraModel& model, int factor, std::uint32_t wanted,
-                    FeatureChoice choice = FeatureChoice::kUniform, std::uint64_t seed = 1);
+                    FeatureChoice choice = FeatureChoice::kUniform, std::uint64_t seed = 1,
+                    GroundTest test = {});
 
-  // After a frame: its features on the true floor, kept as floor points in the world frame.
-  // luma at working resolution; truth (capture resolution) of the same frame.
+  // After a frame: its features that pass the ground test (the true floor's, and the
+  // obstacles' that the test cannot tell from it), kept as points in the world frame.
+  // luma at working resolution; truth (capture resolution, with depth) of the same frame.
   void select(const vision::ConstPlaneView& luma, const hal::sim::GroundTruth& truth);
   // Before the next frame: where the kept points are seen from the camera of the robot at
   // (x_mm, y_mm, yaw_rad), in working pixels; out is cleared first.
   void track(const hal::sim::Scene& scene, double x_mm, double y_mm, double yaw_rad,
              std::vector<vision::ImagePoint>& out) const;
+  // The kept points (z = 0 on the floor, the obstacles' heights otherwise).
   [[nodiscard]] const std::vector<hal::sim::Vec3>& floor_points() const noexcept { return points_; }
 
  private:
@@ -60,8 +80,11 @@ class SimGroundFeatures {
   std::uint32_t wanted_;
   FeatureChoice choice_;
   std::uint64_t rng_;
+  GroundTest test_;
   std::vector<hal::sim::Vec3> points_;
   cv::Mat floor_, interior_, mask_;  // capture-resolution floor, eroded; working mask
+  // Per working pixel: its point (P = origin + depth * ray), valid where mask_ is set.
+  std::vector<hal::sim::Vec3> point_at_;
   std::vector<cv::Point2f> corners_;
 };
 

@@ -1,9 +1,11 @@
 // The simulator's motion-lane stand-in (host/app/sim_ground_features.hpp): corners on the
-// true floor, gathered where the floor has texture (tape), and tracked to the next pose.
+// true floor, gathered where the floor has texture (tape), and tracked to the next pose; the
+// ground test's wrong points, low on obstacles.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "hal/sim/sim_camera.hpp"
@@ -62,6 +64,9 @@ bool floor_at(const Frame& f, const sim::CameraModel& m, vision::ImagePoint p) {
 }
 
 // Every test looks at the taped world's first frame from the start pose.
+// The tests of the floor points take the perfect ground test (no obstacle features).
+constexpr GroundTest kPerfect{0.0, 40.0};
+
 class SimGroundFeaturesTest : public ::testing::Test {
  protected:
   const sim::World w = taped_world();
@@ -70,7 +75,7 @@ class SimGroundFeaturesTest : public ::testing::Test {
 };
 
 TEST_F(SimGroundFeaturesTest, CornersLieOnTheTrueFloorAndGatherOnTheTape) {
-  SimGroundFeatures features(m, 1, 16, FeatureChoice::kCorners);
+  SimGroundFeatures features(m, 1, 16, FeatureChoice::kCorners, 1, kPerfect);
   features.select(view_of(f, m), f.truth);
   const std::vector<sim::Vec3>& pts = features.floor_points();
   ASSERT_GE(pts.size(), 4u) << "the tape's edges and ends are corners";
@@ -89,9 +94,9 @@ TEST_F(SimGroundFeaturesTest, CornersLieOnTheTrueFloorAndGatherOnTheTape) {
 }
 
 TEST_F(SimGroundFeaturesTest, UniformPointsSpreadOverTheTrueFloorAndFollowTheirSeed) {
-  SimGroundFeatures a(m, 1, 16, FeatureChoice::kUniform, 7),
-      b(m, 1, 16, FeatureChoice::kUniform, 7);
-  SimGroundFeatures other(m, 1, 16, FeatureChoice::kUniform, 8);
+  SimGroundFeatures a(m, 1, 16, FeatureChoice::kUniform, 7, kPerfect),
+      b(m, 1, 16, FeatureChoice::kUniform, 7, kPerfect);
+  SimGroundFeatures other(m, 1, 16, FeatureChoice::kUniform, 8, kPerfect);
   a.select(view_of(f, m), f.truth);
   b.select(view_of(f, m), f.truth);
   other.select(view_of(f, m), f.truth);
@@ -112,7 +117,7 @@ TEST_F(SimGroundFeaturesTest, UniformPointsSpreadOverTheTrueFloorAndFollowTheirS
 }
 
 TEST_F(SimGroundFeaturesTest, TrackedPointsFollowTheCameraAndVanishWhenHiddenOrOutOfView) {
-  SimGroundFeatures features(m, 1, 16);
+  SimGroundFeatures features(m, 1, 16, FeatureChoice::kUniform, 1, kPerfect);
   features.select(view_of(f, m), f.truth);
   const std::size_t n = features.floor_points().size();
   ASSERT_GE(n, 4u);
@@ -170,7 +175,7 @@ TEST_F(SimGroundFeaturesTest, WorkingResolutionPointsAreCapturePointsOverTheFact
   std::vector<std::uint8_t> half(80 * 60);
   for (int y = 0; y < 60; ++y)
     for (int x = 0; x < 80; ++x) half[y * 80 + x] = f.luma[(2 * y) * 160 + 2 * x];
-  SimGroundFeatures features(m, 2, 16);
+  SimGroundFeatures features(m, 2, 16, FeatureChoice::kUniform, 1, kPerfect);
   features.select(vision::ConstPlaneView{half.data(), 80, 60, 80}, f.truth);
   ASSERT_FALSE(features.floor_points().empty());
   core::ManualClock clock;
@@ -185,6 +190,107 @@ TEST_F(SimGroundFeaturesTest, WorkingResolutionPointsAreCapturePointsOverTheFact
     EXPECT_LT(p.y, 60);
     EXPECT_TRUE(floor_at(f, m, {p.x * 2 + 1, p.y * 2 + 1}));
   }
+}
+
+// The ground test's bound against its derivation done numerically: a point P at height h
+// projects from the camera centre C (height H) onto the floor at C + (P - C) H / (H - h);
+// after the camera moves by b, the projection has moved by (the floor point would not
+// move at all) the error whose size the test compares with e.
+TEST(GroundTest, PassesWhatTheFloorProjectionsMotionCannotTellFromTheFloor) {
+  const GroundTest t{300.0, 40.0};
+  EXPECT_TRUE(t.passes(0.0, 300.0));
+  EXPECT_TRUE(t.passes(35.0, 300.0)) << "bound 40 * 300 / 340 = 35.3 mm";
+  EXPECT_FALSE(t.passes(36.0, 300.0));
+  EXPECT_TRUE(t.passes(-46.0, 300.0)) << "in a ditch: 40 * 300 / 260 = 46.2 mm";
+  EXPECT_FALSE(t.passes(-47.0, 300.0));
+  EXPECT_FALSE(t.passes(300.0, 300.0)) << "at or above the camera";
+  EXPECT_FALSE(t.passes(500.0, 300.0));
+  const GroundTest perfect{0.0, 40.0};
+  EXPECT_TRUE(perfect.passes(0.0, 300.0));
+  EXPECT_FALSE(perfect.passes(1.0, 300.0));
+  EXPECT_FALSE(perfect.passes(-1.0, 300.0));
+
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int passed = 0, failed = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double cam_h = 200 + 300 * u01(rng), b = 50 + 600 * u01(rng), e = 10 + 60 * u01(rng);
+    const double h = -100 + 250 * u01(rng);
+    if (h >= cam_h) continue;
+    const double px = 3000 * u01(rng) - 1500, py = 500 + 3000 * u01(rng);
+    const double a = 2 * M_PI * u01(rng);
+    const double cx0 = 0, cy0 = 0, cx1 = b * std::cos(a), cy1 = b * std::sin(a);
+    auto proj = [&](double cx, double cy, double& gx, double& gy) {
+      const double s = cam_h / (cam_h - h);
+      gx = cx + (px - cx) * s;
+      gy = cy + (py - cy) * s;
+    };
+    double g0x, g0y, g1x, g1y;
+    proj(cx0, cy0, g0x, g0y);
+    proj(cx1, cy1, g1x, g1y);
+    const double err = std::hypot(g1x - g0x, g1y - g0y);
+    if (std::abs(err - e) < 1e-6 * e) continue;  // on the bound itself
+    const bool want = err < e;
+    EXPECT_EQ((GroundTest{b, e}.passes(h, cam_h)), want)
+        << "h " << h << " H " << cam_h << " b " << b;
+    (want ? passed : failed) += 1;
+  }
+  EXPECT_GT(passed, 100);
+  EXPECT_GT(failed, 100);
+}
+
+// A wide box 700 mm ahead, its foot large in the view: the test's default baseline passes
+// features on its lowest 35 mm, kept as points on its face and tracked like the floor's.
+TEST(SimGroundFeaturesObstacles, TheTestPassesFeaturesLowOnAnObstacleAndTheyAreTracked) {
+  sim::World w = test::quiet_world();
+  w.obstacles.push_back(test::box_at(800, 0, 200, 1200, 400));  // near face at x = 700
+  const sim::CameraModel m = test::small_camera();
+  const Frame f = capture(w, m);
+  const GroundTest t;  // 300 mm, 40 mm
+  SimGroundFeatures features(m, 1, 64, FeatureChoice::kUniform, 3, t);
+  features.select(view_of(f, m), f.truth);
+  const std::vector<sim::Vec3>& pts = features.floor_points();
+  ASSERT_EQ(pts.size(), 64u);
+  std::size_t on_box = 0;
+  for (const sim::Vec3& p : pts) {
+    if (p.z == 0.0f) {
+      EXPECT_LT(p.x, 700.0f) << "floor points before the box";
+      continue;
+    }
+    ++on_box;
+    EXPECT_GT(p.z, 0.0f);
+    EXPECT_LT(p.z, 40.0 * 300 / 340 + 1.0) << "only the lowest 35 mm pass";
+    EXPECT_NEAR(p.x, 700.0f, 3.0f) << "on the box's near face";
+    EXPECT_LE(std::abs(p.y), 600.0f + 3.0f);
+  }
+  EXPECT_GT(on_box, 0u) << "the foot strip is a few percent of the floor-and-foot pixels";
+  EXPECT_LT(on_box, pts.size() / 4);
+
+  // Tracked: from the same pose every point is where it was found (the box's own face does
+  // not hide its points).
+  core::ManualClock clock;
+  const sim::SimWorld world(w, {}, clock);
+  std::vector<vision::ImagePoint> here;
+  features.track(world.scene(), 0, 0, 0, here);
+  ASSERT_EQ(here.size(), pts.size());
+  std::size_t on_box_pixels = 0;
+  for (const vision::ImagePoint& p : here)
+    on_box_pixels +=
+        f.truth.labels[static_cast<std::size_t>(p.y) * m.width + static_cast<std::size_t>(p.x)] ==
+                static_cast<std::uint8_t>(sim::Label::kObstacle)
+            ? 1
+            : 0;
+  EXPECT_GE(on_box_pixels + 2, on_box) << "the box's points fall on its pixels";
+  // 2 m on, past the box and turned to face it, the near face looks away: its points
+  // are hidden (behind the box), the floor points before it are out of view.
+  std::vector<vision::ImagePoint> behind;
+  features.track(world.scene(), 2000, 0, M_PI, behind);
+  EXPECT_TRUE(behind.empty()) << behind.size() << " seen through the box";
+
+  // The perfect test takes none of them.
+  SimGroundFeatures perfect(m, 1, 64, FeatureChoice::kUniform, 3, kPerfect);
+  perfect.select(view_of(f, m), f.truth);
+  for (const sim::Vec3& p : perfect.floor_points()) EXPECT_EQ(p.z, 0.0f);
 }
 
 }  // namespace
