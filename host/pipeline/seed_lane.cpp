@@ -69,11 +69,7 @@ SeedState SeedLane::compute(std::span<const hal::RangeReading> ranges, const hal
     // The horizon (horizon_band()). On `groundeye sim --trials 20 --no-navigation
     // --no-distance`, seeds 3 / 11: obstacle miss 0.104 / 0.055 -> 0.095 / 0.039, mean
     // Tanimoto 0.865 / 0.922 -> 0.868 / 0.927, false obstacle unchanged (0.076 / 0.058).
-    if (const auto band = horizon_band(g)) {
-      s.bands[s.band_count++] = *band;
-      s.has_horizon = true;
-      s.horizon = band->line;
-    }
+    if (const auto band = horizon_band(g)) s.bands[s.band_count++] = *band;
   }
   if (config_.camera && forward_.size() == 2 && ranges.size() >= config_.rangers.size()) {
     vision::CameraGeometry g = *config_.camera;
