@@ -14,7 +14,8 @@
 //     and the segmentation is not ready for that: on `scripts/trials --seed 1` (100 rooms)
 //     the navigation reached 74/99 goals with 5 collision trials, against 81/99 and 2 with
 //     uniform points; on the segmentation views (seeds 1 / 3) false obstacle 0.0514 /
-//     0.0544 against 0.0502 / 0.0527 (session 11 note on issue 4).
+//     0.0544 against 0.0502 / 0.0527 (session 11 note on issue 4; both with the perfect
+//     ground test, before the wrong points below).
 //   - the ground test is not perfect, and select() says so: a feature at height h on an
 //     obstacle (or -h in a ditch) projects onto the floor from the camera (height H) at
 //     C + (P - C) H / (H - h), which moves with the camera centre C; over a baseline of b
