@@ -52,7 +52,17 @@ void SimGroundFeatures::select(const vision::ConstPlaneView& luma, const sim::Gr
             cv::BORDER_CONSTANT, cv::Scalar(0));
   const int half = factor_ / 2;
   const sim::CameraPose pose = sim::camera_pose(model_, truth.x_mm, truth.y_mm, truth.yaw_rad);
-  const bool with_depth = truth.depth_mm.size() == truth.labels.size();
+  // The ray of the capture pixel at working pixel (x, y)'s centre.
+  auto ray = [&](int x, int y) {
+    const int u = x * factor_ + half, v = y * factor_ + half;
+    double xn = 0, yn = 0;
+    sim::undistort(model_, (u - model_.cx) / model_.fx, (v - model_.cy) / model_.fy, xn, yn);
+    return pose.forward + static_cast<float>(xn) * pose.right + static_cast<float>(yn) * pose.down;
+  };
+  // Candidates: the floor's interior (its point, the ray met with z = 0, is found for the
+  // chosen pixels only), and obstacle pixels whose rendered point passes the ground test
+  // (found here: the test needs it).
+  const bool obstacles = truth.depth_mm.size() == truth.labels.size() && test_.baseline_mm > 0.0;
   for (int y = 0; y < mask_.rows; ++y) {
     std::uint8_t* m = mask_.ptr<std::uint8_t>(y);
     const int v = y * factor_ + half;
@@ -60,28 +70,15 @@ void SimGroundFeatures::select(const vision::ConstPlaneView& luma, const sim::Gr
     const std::uint8_t* label = truth.labels.data() + static_cast<std::size_t>(v) * w;
     for (int x = 0; x < mask_.cols; ++x) {
       const int u = x * factor_ + half;
-      m[x] = 0;
-      const bool floor = in[u] != 0;
-      const bool obstacle = label[u] == static_cast<std::uint8_t>(sim::Label::kObstacle);
-      if (!floor && !(obstacle && with_depth && test_.baseline_mm > 0.0)) continue;
-      // The pixel's ray: the floor plane for a floor pixel, the rendered depth otherwise.
-      double xn = 0, yn = 0;
-      sim::undistort(model_, (u - model_.cx) / model_.fx, (v - model_.cy) / model_.fy, xn, yn);
-      const sim::Vec3 dir =
-          pose.forward + static_cast<float>(xn) * pose.right + static_cast<float>(yn) * pose.down;
-      sim::Vec3 p;
-      if (floor) {
-        if (dir.z >= -1e-6f) continue;  // at or above the horizon: no floor point
-        p = pose.origin + (-pose.origin.z / dir.z) * dir;
-        p.z = 0.0f;
-      } else {
-        const std::uint16_t d = truth.depth_mm[static_cast<std::size_t>(v) * w + u];
-        if (d == 0 || d == 65535) continue;
-        p = pose.origin + static_cast<float>(d) * dir;
-        if (!test_.passes(p.z, pose.origin.z)) continue;
-      }
+      m[x] = in[u];
+      if (m[x] != 0 || !obstacles || label[u] != static_cast<std::uint8_t>(sim::Label::kObstacle))
+        continue;
+      const std::uint16_t d = truth.depth_mm[static_cast<std::size_t>(v) * w + u];
+      if (d == 0 || d == 65535) continue;
+      const sim::Vec3 p = pose.origin + static_cast<float>(d) * ray(x, y);
+      if (!test_.passes(p.z, pose.origin.z)) continue;
       point_at_[static_cast<std::size_t>(y) * mask_.cols + x] = p;
-      m[x] = 255;
+      m[x] = 128;  // an obstacle's point
     }
   }
   corners_.clear();
@@ -101,8 +98,16 @@ void SimGroundFeatures::select(const vision::ConstPlaneView& luma, const sim::Gr
   for (const cv::Point2f& c : corners_) {
     const int x = std::clamp(static_cast<int>(std::lround(c.x)), 0, mask_.cols - 1);
     const int y = std::clamp(static_cast<int>(std::lround(c.y)), 0, mask_.rows - 1);
-    if (mask_.at<std::uint8_t>(y, x) == 0) continue;
-    points_.push_back(point_at_[static_cast<std::size_t>(y) * mask_.cols + x]);
+    const std::uint8_t kind = mask_.at<std::uint8_t>(y, x);
+    if (kind == 0) continue;
+    if (kind == 128) {
+      points_.push_back(point_at_[static_cast<std::size_t>(y) * mask_.cols + x]);
+      continue;
+    }
+    const sim::Vec3 dir = ray(x, y);
+    if (dir.z >= -1e-6f) continue;  // at or above the horizon: no floor point
+    const sim::Vec3 p = pose.origin + (-pose.origin.z / dir.z) * dir;
+    points_.push_back({p.x, p.y, 0.0f});
   }
 }
 

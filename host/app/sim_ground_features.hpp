@@ -84,7 +84,8 @@ class SimGroundFeatures {
   GroundTest test_;
   std::vector<hal::sim::Vec3> points_;
   cv::Mat floor_, interior_, mask_;  // capture-resolution floor, eroded; working mask
-  // Per working pixel: its point (P = origin + depth * ray), valid where mask_ is set.
+  // Per working pixel: an obstacle candidate's point (P = origin + depth * ray), valid where
+  // mask_ is 128 (255: the floor's interior, 0: no candidate).
   std::vector<hal::sim::Vec3> point_at_;
   std::vector<cv::Point2f> corners_;
 };
