@@ -1344,6 +1344,28 @@ void clear_above_band_ref(Plane& m, const ObstacleBand& band, int margin_px) {
   }
 }
 
+// A random band for the double-reference tests: both line points within [x_lo, x_hi) x
+// [y_lo, y_hi) (Q4), columns from x0 in [x0_lo, x0_hi) up to width_max on. coord(lo, hi)
+// draws in [lo, hi); the draws are made in this order.
+template <typename Coord>
+ObstacleBand random_band(Coord& coord, int x_lo, int x_hi, int y_lo, int y_hi, int x0_lo, int x0_hi,
+                         int width_max) {
+  ObstacleBand band{
+      {{coord(x_lo, x_hi), coord(y_lo, y_hi)}, {coord(x_lo, x_hi), coord(y_lo, y_hi)}},
+      coord(x0_lo, x0_hi),
+      0};
+  band.x1_q4 = band.x0_q4 + coord(0, width_max);
+  return band;
+}
+
+// The band line's y at column x in double (a vertical line: level through a).
+double line_y_ref(const BaseLine& l, int x) {
+  const double ax = l.a.x_q4 / 16.0, ay = l.a.y_q4 / 16.0;
+  const double dx = (l.b.x_q4 - l.a.x_q4) / 16.0;
+  const double slope = std::abs(dx) < 1e-9 ? 0.0 : (l.b.y_q4 - l.a.y_q4) / 16.0 / dx;
+  return ay + (x - ax) * slope;
+}
+
 TEST(ObstacleBand, FixedPointRowsMatchTheFloatReference) {
   // Tolerance: the integer rule is exact; the double reference may round a line row that is
   // an exact integer (or within 1e-9 of one) to the row above, so there its column may
@@ -1352,26 +1374,18 @@ TEST(ObstacleBand, FixedPointRowsMatchTheFloatReference) {
   const int w = 90, h = 70;
   for (int trial = 0; trial < 300; ++trial) {
     auto coord = [&](int lo, int hi) { return lo + static_cast<int>(rng() % (hi - lo)); };
-    ObstacleBand band{
-        {{coord(-400, 1800), coord(-300, 1400)}, {coord(-400, 1800), coord(-300, 1400)}},
-        coord(-200, 1500),
-        0};
-    band.x1_q4 = band.x0_q4 + coord(0, 1200);
+    ObstacleBand band = random_band(coord, -400, 1800, -300, 1400, -200, 1500, 1200);
     if (trial % 10 == 0) band.line.b.x_q4 = band.line.a.x_q4;  // vertical: level through a
     if (trial % 10 == 1) band.line.b.y_q4 = band.line.a.y_q4;  // level
     const int margin = coord(0, 4);
     Plane got(w, h, 255), ref(w, h, 255);
     clear_above_band(got.view(), band, margin);
     clear_above_band_ref(ref, band, margin);
-    const double ax = band.line.a.x_q4 / 16.0, ay = band.line.a.y_q4 / 16.0;
-    const double dx = (band.line.b.x_q4 - band.line.a.x_q4) / 16.0;
-    const double slope =
-        std::abs(dx) < 1e-9 ? 0.0 : (band.line.b.y_q4 - band.line.a.y_q4) / 16.0 / dx;
     for (int x = 0; x < w; ++x) {
       int rows_got = 0, rows_ref = 0;
       while (rows_got < h && got.at(x, rows_got) == 0) ++rows_got;
       while (rows_ref < h && ref.at(x, rows_ref) == 0) ++rows_ref;
-      const double line_y = ay + (x - ax) * slope;
+      const double line_y = line_y_ref(band.line, x);
       const bool on_a_row = std::abs(line_y - std::round(line_y)) < 1e-9;
       ASSERT_LE(std::abs(rows_got - rows_ref), on_a_row ? 1 : 0)
           << "trial " << trial << " column " << x << " line row " << line_y;
@@ -1431,11 +1445,7 @@ TEST(ObstacleBand, ExplainedMatchesADoubleReferenceOnRandomMasks) {
   int compared = 0, explained = 0;
   for (int trial = 0; trial < 400; ++trial) {
     auto coord = [&](int lo, int hi) { return lo + static_cast<int>(rng() % (hi - lo)); };
-    ObstacleBand band{
-        {{coord(-200, 1200), coord(-100, 900)}, {coord(-200, 1200), coord(-100, 900)}},
-        coord(-100, 1000),
-        0};
-    band.x1_q4 = band.x0_q4 + coord(0, 800);
+    const ObstacleBand band = random_band(coord, -200, 1200, -100, 900, -100, 1000, 800);
     if (band.line.b.x_q4 == band.line.a.x_q4) continue;
     Plane m(w, h, 255);
     const int blobs = coord(0, 5);
@@ -1446,15 +1456,12 @@ TEST(ObstacleBand, ExplainedMatchesADoubleReferenceOnRandomMasks) {
     }
     const int margin = coord(0, 4), above = coord(0, 12), below = coord(0, 5),
               min_cols = coord(1, 4);
-    const double ax = band.line.a.x_q4 / 16.0, ay = band.line.a.y_q4 / 16.0;
-    const double slope = (band.line.b.y_q4 - band.line.a.y_q4) /
-                         static_cast<double>(band.line.b.x_q4 - band.line.a.x_q4);
     const int x0 = std::max(0, static_cast<int>(std::floor(band.x0_q4 / 16.0)));
     const int x1 = std::min(w - 1, static_cast<int>(std::ceil(band.x1_q4 / 16.0)));
     bool ambiguous = false;
     int columns = 0;
     for (int x = x0; x <= x1; ++x) {
-      const double line_y = ay + (x - ax) * slope;
+      const double line_y = line_y_ref(band.line, x);
       if (std::abs(line_y - std::round(line_y)) < 1e-6) ambiguous = true;
       const int row = static_cast<int>(std::floor(line_y));
       bool hit = false;
