@@ -734,7 +734,9 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
         const bool save = overlays > 0 && (k * overlays) / frames != ((k + 1) * overlays) / frames;
         if (save) {
           char name[64];
-          std::snprintf(name, sizeof name, "%s%04llu.png", image_prefix.c_str(),
+          // A trial's drive names its overlays trialNNN_driveFFFF.png.
+          std::snprintf(name, sizeof name, "%s%s%04llu.png", image_prefix.c_str(),
+                        report == RunReport::kTrajectory ? "drive" : "",
                         static_cast<unsigned long long>(k));
           char caption[160];
           std::snprintf(caption, sizeof caption, "%s  frame %llu  t %.2f s  %s", world.name.c_str(),
@@ -1226,8 +1228,10 @@ int run_sim(const SimArgs& a) {
         if (drive.goal) {
           const auto nav_frames = static_cast<std::uint64_t>(
               std::ceil(a.trial_seconds * core::kNanosPerSecond / static_cast<double>(period)));
+          // Looked into alone, the drive writes --overlays of its frames too.
           TrialResult nav_run =
-              run_world(s, drive, nav_frames, period, 0, prefix, RunReport::kTrajectory, nullptr);
+              run_world(s, drive, nav_frames, period, a.only_trial ? a.overlays : 0, prefix,
+                        RunReport::kTrajectory, nullptr);
           results.back().navigation = std::move(nav_run.navigation);
           results.back().collisions += nav_run.collisions;
           results.back().events.insert(results.back().events.end(), nav_run.events.begin(),
@@ -1392,8 +1396,9 @@ Command add_sim_command(CLI::App& app) {
   cmd->add_option("--trial", args->only_trial,
                   "With --trials N: run only room K (0-based) of those N, the same room as in the\n"
                   "full run (to look into one trial's outcome); writes --overlays of its 10\n"
-                  "views (trialNNN_viewFFFF.png) instead of the last one alone, and the room as\n"
-                  "trialNNN_world.yaml (with its goal) to edit or rerun with -w.")
+                  "views (trialNNN_viewFFFF.png) instead of the last one alone and --overlays of\n"
+                  "its drive (trialNNN_driveFFFF.png), and the room as trialNNN_world.yaml (with\n"
+                  "its goal) to edit or rerun with -w.")
       ->needs(trials);
   cmd->add_flag("-q,--quiet", args->quiet, "Print only the summary line.");
   return {cmd, [args] { return run_sim(*args); }};
