@@ -71,6 +71,7 @@ struct SimArgs {
   std::uint64_t frames = 0;
   std::uint32_t overlays = 6;
   std::uint32_t ground_points = 16;
+  std::uint32_t obstacle_points = 16;
   std::string ground_features = "uniform";
   double ground_test_baseline_mm = GroundTest{}.baseline_mm;
   bool quiet = false;
@@ -448,6 +449,7 @@ struct Session {
   std::unique_ptr<PerceptionPipeline> pipeline;
   std::string out;
   std::uint32_t ground_points = 16;
+  std::uint32_t obstacle_points = 16;
   FeatureChoice ground_features = FeatureChoice::kUniform;
   GroundTest ground_test;
   bool quiet = false;
@@ -612,7 +614,9 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   ground_points.reserve(s.ground_points);
   SimGroundFeatures features(camera->model(), static_cast<int>(s.config.decimation()),
                              s.ground_points, s.ground_features, world.seed * 2654435761ULL + 1,
-                             s.ground_test);
+                             s.ground_test, s.obstacle_points);
+  std::vector<mapping::FeaturePoint> obstacle_points;
+  obstacle_points.reserve(s.obstacle_points);
   std::vector<TrajectoryPoint> trail;
   trail.reserve(frames + 1);
   trail.push_back({sim_world.base().x_mm, sim_world.base().y_mm, sim_world.odometry().x_mm,
@@ -700,11 +704,20 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
     const nav::Pose pose = dead_reckoning.pose();
     // The sensor lane, in lockstep: sonar base line (HMMR eq. 1-2), safe-region switch,
     // ground points (the last frame's features, tracked to where the camera sees them now),
-    // published for the segment stage of the frame captured next; the pose and the ranges
-    // for the grid stage.
+    // published for the segment stage of the frame captured next; the pose, the ranges and
+    // the obstacle features (tracked and triangulated the same way) for the grid stage.
     if (s.ground_points > 0) {
       features.track(sim_world.scene(), sim_world.base().x_mm, sim_world.base().y_mm,
                      sim_world.base().yaw_rad, ground_points);
+    }
+    if (s.obstacle_points > 0) {
+      features.track_obstacles(sim_world.scene(), sim_world.base().x_mm, sim_world.base().y_mm,
+                               sim_world.base().yaw_rad, obstacle_points);
+      pipeline::FeatureState fs;
+      fs.count = static_cast<std::uint32_t>(std::min(obstacle_points.size(), fs.points.size()));
+      std::copy_n(obstacle_points.begin(), fs.count, fs.points.begin());
+      fs.stamp_ns = s.clock.now_ns();
+      s.pipeline->feature_channel().publish(fs);
     }
     s.pipeline->seed_channel().publish(seed_lane.compute(
         ranges, imu_sample ? &*imu_sample : nullptr, ground_points, s.clock.now_ns()));
@@ -729,7 +742,8 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
         // Frames without a floor model count too (their mask is empty), so a failure to
         // segment is never left out of the figures.
         score_frame(*f, *t, width, factor, r.segmentation);
-        if (s.ground_points > 0) features.select(f->plane(pipeline::FrameRecord::Plane::kY), *t);
+        if (s.ground_points > 0 || s.obstacle_points > 0)
+          features.select(f->plane(pipeline::FrameRecord::Plane::kY), *t);
         const std::uint64_t k = r.frames - 1;
         const bool save = overlays > 0 && (k * overlays) / frames != ((k + 1) * overlays) / frames;
         if (save) {
@@ -1159,6 +1173,7 @@ int run_sim(const SimArgs& a) {
   s.out = a.out;
   s.quiet = a.quiet;
   s.ground_points = a.ground_points;
+  s.obstacle_points = a.obstacle_points;
   s.ground_features =
       a.ground_features == "corners" ? FeatureChoice::kCorners : FeatureChoice::kUniform;
   s.ground_test.baseline_mm = a.ground_test_baseline_mm;
@@ -1368,6 +1383,14 @@ Command add_sim_command(CLI::App& app) {
                   "the motion lane: features of the previous frame that pass its ground test\n"
                   "(see --ground-features and --ground-test-baseline-mm), tracked to where the\n"
                   "camera sees them now; 0: none.")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  cmd->add_option("--obstacle-points", args->obstacle_points,
+                  "Obstacle feature points per frame handed to the occupancy grid, standing in\n"
+                  "for the motion lane: features below the horizon that fail its ground test\n"
+                  "(Gittoes & Green III.A's obstacle features), tracked like the ground points\n"
+                  "and triangulated from the robot's motion (depth error 0.5 px over the test's\n"
+                  "baseline); each marks its cell as an echo does; 0: none.")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   cmd->add_option("--ground-features", args->ground_features,

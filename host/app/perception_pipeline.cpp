@@ -76,7 +76,7 @@ std::unique_ptr<pipeline::GridStage> PerceptionPipeline::make_grid_stage(const R
   try {
     return std::make_unique<pipeline::GridStage>(geometry_, grid_stage_config(c, *camera_geometry_),
                                                  pool_, segmented_, mapped_, &poses_, &ranges_,
-                                                 grid_channel_);
+                                                 grid_channel_, &features_);
   } catch (const std::invalid_argument& e) {
     // A robot file the grid cannot be built from (grid too large, camera sees no floor).
     throw ConfigError(c.source + ": " + e.what());

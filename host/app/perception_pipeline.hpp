@@ -9,9 +9,10 @@
 // The segmentation seeds from seed_channel(), which the sensor lane publishes into; with
 // nothing published it seeds from the safe region in front of the robot. The grid stage
 // (pipeline/grid_stage.hpp) reads the odometry pose from pose_channel() and the rangers'
-// readings from range_channel(), both published by the app, and publishes the occupancy
-// grid and visual sonar into grid_channel() for the planner. It needs the camera's geometry:
-// the robot file's intrinsics, or with the sim camera the simulator's 60 degree pinhole;
+// readings from range_channel(), both published by the app (and the motion lane's obstacle
+// features from feature_channel(), which only `groundeye sim` publishes), and publishes the
+// occupancy grid and visual sonar into grid_channel() for the planner. It needs the camera's
+// geometry: the robot file's intrinsics, or with the sim camera the simulator's 60 degree pinhole;
 // an uncalibrated real camera has no grid stage (has_grid() false, nothing is published).
 //
 // Thread groups come from the robot file: pipeline.capture for the capture stage,
@@ -91,6 +92,9 @@ class PerceptionPipeline {
   [[nodiscard]] core::LatestValue<pipeline::RangeState>& range_channel() noexcept {
     return ranges_;
   }
+  [[nodiscard]] core::LatestValue<pipeline::FeatureState>& feature_channel() noexcept {
+    return features_;
+  }
   [[nodiscard]] const core::LatestValue<pipeline::GridSnapshot>& grid_channel() const noexcept {
     return grid_channel_;
   }
@@ -115,6 +119,7 @@ class PerceptionPipeline {
   core::LatestValue<pipeline::SeedState> seeds_;
   core::LatestValue<pipeline::PoseState> poses_;
   core::LatestValue<pipeline::RangeState> ranges_;
+  core::LatestValue<pipeline::FeatureState> features_;
   core::LatestValue<pipeline::GridSnapshot> grid_channel_;
   std::optional<vision::CameraGeometry> camera_geometry_;
   pipeline::CaptureStage capture_;

@@ -31,6 +31,17 @@
 //     a point was the last frame's pixel, and `--trials` views are 0.3 s apart: points had
 //     slid onto obstacle faces (obstacle miss, seeds 1 / 3: 0.0249 / 0.0371 stale,
 //     0.0232 / 0.0339 tracked; false obstacle 0.0487 / 0.0508 and 0.0502 / 0.0527).
+//   - the features the test fails are obstacle features (the paper's red vectors), and the
+//     motion lane hands those below the horizon to the grid as 3D points (mapping::
+//     FeaturePoint): with the robot's own motion known, a feature's track gives its depth
+//     (the parallax over the baseline). select() takes up to obstacle_wanted of them from
+//     the obstacles' interior (9 x 9 capture pixels all obstacle) whose rendered point
+//     fails the test, by the same choice (random, or corners among them);
+//     track_obstacles() sees them again from the next pose, as track() does, and gives each
+//     in the robot frame with the triangulation's error along its ray: depth Z off by a
+//     normal error of sigma = Z^2 s / (f b), s = 0.5 working pixels of tracking error, f
+//     the working focal length, b the test's baseline (6 mm at 1 m, 54 mm at 3 m with the sim's 60
+//     degree camera at 320 x 240).
 // Not on the robot's per-frame path (it is the simulator's, like the renderer): it allocates
 // at start-up and reuses its buffers.
 #include <cstdint>
@@ -41,6 +52,7 @@
 #include "hal/sim/camera_model.hpp"
 #include "hal/sim/scene.hpp"
 #include "hal/sim/sim_camera.hpp"
+#include "host/mapping/grid_types.hpp"
 #include "host/vision/floor_seeds.hpp"
 #include "host/vision/image.hpp"
 
@@ -60,9 +72,10 @@ class SimGroundFeatures {
  public:
   // model: the capture camera; factor: capture pixels per working pixel; wanted: features
   // per frame (at most); seed: of the uniform choice's generator (deterministic runs).
+  // obstacle_wanted: obstacle features per frame (at most; 0: none).
   SimGroundFeatures(const hal::sim::CameraModel& model, int factor, std::uint32_t wanted,
                     FeatureChoice choice = FeatureChoice::kUniform, std::uint64_t seed = 1,
-                    GroundTest test = {});
+                    GroundTest test = {}, std::uint32_t obstacle_wanted = 0);
 
   // After a frame: its features that pass the ground test (the true floor's, and the
   // obstacles' that the test cannot tell from it), kept as points in the world frame.
@@ -72,8 +85,17 @@ class SimGroundFeatures {
   // (x_mm, y_mm, yaw_rad), in working pixels; out is cleared first.
   void track(const hal::sim::Scene& scene, double x_mm, double y_mm, double yaw_rad,
              std::vector<vision::ImagePoint>& out) const;
+  // Before the next frame: the kept obstacle features seen from the robot at (x_mm, y_mm,
+  // yaw_rad), triangulated (with the error above) into that robot's frame; out is cleared
+  // first.
+  void track_obstacles(const hal::sim::Scene& scene, double x_mm, double y_mm, double yaw_rad,
+                       std::vector<mapping::FeaturePoint>& out);
   // The kept points (z = 0 on the floor, the obstacles' heights otherwise).
   [[nodiscard]] const std::vector<hal::sim::Vec3>& floor_points() const noexcept { return points_; }
+  // The kept obstacle features (world frame, true positions).
+  [[nodiscard]] const std::vector<hal::sim::Vec3>& obstacle_points() const noexcept {
+    return obstacle_points_;
+  }
 
  private:
   hal::sim::CameraModel model_;
@@ -81,11 +103,25 @@ class SimGroundFeatures {
   std::uint32_t wanted_;
   FeatureChoice choice_;
   std::uint64_t rng_;
+  std::uint64_t obstacle_rng_;  // obstacle features' choice and triangulation error
   GroundTest test_;
+  // Whether the point p is seen from the camera at pose (in view and not hidden), and where
+  // (working pixels).
+  [[nodiscard]] bool visible(const hal::sim::Scene& scene, const hal::sim::CameraPose& pose,
+                             const hal::sim::Vec3& p, vision::ImagePoint& at) const;
+  // Up to wanted features among mask's non-zero pixels, by choice_, into corners_; rng: the
+  // uniform choice's generator (the obstacle features have their own, so that the ground
+  // points are the same with or without them).
+  void choose(const vision::ConstPlaneView& luma, const cv::Mat& mask, std::uint32_t wanted,
+              std::uint64_t& rng);
+
+  std::uint32_t obstacle_wanted_;
   std::vector<hal::sim::Vec3> points_;
+  std::vector<hal::sim::Vec3> obstacle_points_;
   cv::Mat floor_, interior_, mask_;  // capture-resolution floor, eroded; working mask
+  cv::Mat obstacle_, obstacle_interior_, obstacle_mask_;  // the same for obstacle features
   // Per working pixel: an obstacle candidate's point (P = origin + depth * ray), valid where
-  // mask_ is 128 (255: the floor's interior, 0: no candidate).
+  // mask_ is 128 (255: the floor's interior, 0: no candidate) or obstacle_mask_ is 255.
   std::vector<hal::sim::Vec3> point_at_;
   std::vector<cv::Point2f> corners_;
 };

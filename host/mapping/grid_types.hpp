@@ -69,6 +69,13 @@ struct GridConfig {
   std::int32_t camera_misses_to_overrule_echo = 30;
 };
 
+// A feature the motion lane found off the floor (Gittoes & Green III.A: its tracked motion
+// does not match the ground plane's), triangulated from the robot's own motion: a point in
+// the robot frame at the frame it was seen in, z its height above the floor.
+struct FeaturePoint {
+  std::int32_t x_mm = 0, y_mm = 0, z_mm = 0;
+};
+
 // Where the exported array sits in the world (ROS nav_msgs/MapMetaData, in mm).
 struct GridInfo {
   std::int32_t width = 0, height = 0;       // cells

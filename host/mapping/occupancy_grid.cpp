@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -409,6 +410,27 @@ void OccupancyGrid::integrate_sonar(std::span<const hal::RangeReading> ranges,
         cell_value = updated(cell_value, delta, max_q8_);
       }
     }
+  }
+}
+
+void OccupancyGrid::integrate_features(std::span<const FeaturePoint> points,
+                                       const Pose2D& robot) noexcept {
+  if (!usable(robot)) return;
+  const double c = std::cos(robot.yaw_rad), s = std::sin(robot.yaw_rad);
+  for (const FeaturePoint& p : points) {
+    if (p.z_mm <= 0) continue;
+    std::int32_t wx = 0, wy = 0;
+    if (!cell_of(robot.x_mm + c * p.x_mm - s * p.y_mm, robot.y_mm + s * p.x_mm + c * p.y_mm, wx,
+                 wy)) {
+      continue;
+    }
+    const std::size_t k = static_cast<std::size_t>(wrap(wy) * n_ + wrap(wx));
+    const auto top = static_cast<std::uint8_t>(
+        std::min<std::int32_t>(p.z_mm / kTopUnitMm, std::numeric_limits<std::uint8_t>::max()));
+    echo_top_[k] = (marks_[k] & kEchoMark) != 0 ? std::max(echo_top_[k], top) : top;
+    marks_[k] = static_cast<std::uint8_t>(marks_[k] | kEchoMark);
+    echo_misses_[k] = 0;
+    cells_[k] = updated(cells_[k], sonar_hit_q8_, max_q8_);
   }
 }
 

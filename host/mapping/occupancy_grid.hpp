@@ -49,6 +49,14 @@ class OccupancyGrid {
                        std::span<const RangerGeometry> rangers, const Pose2D& robot,
                        const CameraObservation* camera_seen) noexcept;
 
+  // Obstacle feature points (FeaturePoint, robot frame at pose robot): each is a detection
+  // on its cell, as precise as the camera's and as sure as an echo: the cell takes the
+  // sonar hit in full (several points on one cell add up) and the echo mark, with the
+  // point's height as what a beam must pass over to clear it, so a camera that reads a
+  // floor-coloured face as floor cannot clear it at once either (integrate_camera). Points
+  // at or below the floor (z <= 0) or outside the window say nothing.
+  void integrate_features(std::span<const FeaturePoint> points, const Pose2D& robot) noexcept;
+
   // ROS OccupancyGrid convention: -1 unknown, 0..100 percent; row-major, row 0 at the
   // lowest world y, col 0 at the lowest world x; out.size() >= size*size (else nothing is
   // written and info.width = 0).

@@ -27,13 +27,15 @@ GridStage::GridStage(const FrameGeometry& geometry, const GridStageConfig& confi
                      core::SpscRing<core::FrameHandle>& out,
                      const core::LatestValue<PoseState>* pose,
                      const core::LatestValue<RangeState>* ranges,
-                     core::LatestValue<GridSnapshot>& grid_out)
+                     core::LatestValue<GridSnapshot>& grid_out,
+                     const core::LatestValue<FeatureState>* features)
     : core::Stage("grid"),
       pool_(pool),
       in_(in),
       out_(out),
       pose_in_(pose),
       ranges_in_(ranges),
+      features_in_(features),
       grid_out_(grid_out),
       rangers_(config.rangers),
       projector_(config.camera, geometry.working_width(), geometry.working_height(),
@@ -78,6 +80,15 @@ core::StepResult GridStage::step() noexcept {
     const std::size_t n = std::min<std::size_t>(r.count, RangeState::kMaxRangers);
     grid_.integrate_sonar(std::span<const hal::RangeReading>(r.readings.data(), n), rangers_,
                           robot_, camera ? &observation_ : nullptr);
+  }
+
+  const std::uint64_t seen_features = feature_cursor_;
+  if (features_in_ != nullptr && features_in_->read(feature_read_, feature_cursor_) &&
+      feature_cursor_ != seen_features) {
+    const FeatureState& f = feature_read_.value;
+    grid_.integrate_features(std::span<const mapping::FeaturePoint>(
+                                 f.points.data(), std::min<std::size_t>(f.count, f.kMaxPoints)),
+                             robot_);
   }
 
   (void)grid_.clear_footprint(robot_, footprint_half_length_mm_, footprint_half_width_mm_);

@@ -1,10 +1,12 @@
 // The simulator's motion-lane stand-in (host/app/sim_ground_features.hpp): corners on the
 // true floor, gathered where the floor has texture (tape), and tracked to the next pose; the
-// ground test's wrong points, low on obstacles.
+// ground test's wrong points, low on obstacles; the obstacle features the test fails,
+// triangulated into the robot frame with the stated depth error.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -291,6 +293,79 @@ TEST(SimGroundFeaturesObstacles, TheTestPassesFeaturesLowOnAnObstacleAndTheyAreT
   SimGroundFeatures perfect(m, 1, 64, FeatureChoice::kUniform, 3, kPerfect);
   perfect.select(view_of(f, m), f.truth);
   for (const sim::Vec3& p : perfect.floor_points()) EXPECT_EQ(p.z, 0.0f);
+}
+
+// The same box: the features the test fails, below the camera, are on its near face (its
+// top, 400 mm up, is above the camera and out of sight); tracked, they come in the robot's
+// frame with the triangulation's error along the ray, sigma = Z^2 0.5 / (f b).
+TEST(SimGroundFeaturesObstacles, FailedFeaturesAreOnTheFaceBelowTheCameraInTheRobotFrame) {
+  sim::World w = test::quiet_world();
+  w.obstacles.push_back(test::box_at(800, 0, 200, 1200, 400));  // near face at x = 700
+  const sim::CameraModel m = test::small_camera();
+  const Frame f = capture(w, m);
+  const GroundTest t;  // 300 mm, 40 mm
+  SimGroundFeatures features(m, 1, 16, FeatureChoice::kUniform, 3, t, 32);
+  features.select(view_of(f, m), f.truth);
+  const std::vector<sim::Vec3>& obs = features.obstacle_points();
+  ASSERT_EQ(obs.size(), 32u);
+  for (const sim::Vec3& p : obs) {
+    EXPECT_FALSE(t.passes(p.z, 300.0)) << "z " << p.z;
+    EXPECT_GT(p.z, 35.0f);
+    EXPECT_LT(p.z, 300.0f) << "below the horizon: lower than the camera";
+    EXPECT_NEAR(p.x, 700.0f, 3.0f) << "on the box's near face";
+    EXPECT_LE(std::abs(p.y), 603.0f);
+  }
+  // The ground points are those of a stand-in without obstacle features (own generator).
+  SimGroundFeatures plain(m, 1, 16, FeatureChoice::kUniform, 3, t, 0);
+  plain.select(view_of(f, m), f.truth);
+  ASSERT_EQ(plain.floor_points().size(), features.floor_points().size());
+  for (std::size_t k = 0; k < plain.floor_points().size(); ++k) {
+    EXPECT_EQ(plain.floor_points()[k].x, features.floor_points()[k].x);
+    EXPECT_EQ(plain.floor_points()[k].y, features.floor_points()[k].y);
+  }
+  EXPECT_TRUE(plain.obstacle_points().empty());
+
+  core::ManualClock clock;
+  const sim::SimWorld world(w, {}, clock);
+  std::vector<mapping::FeaturePoint> out;
+  // The robot 100 mm back of the start, turned 0.2 rad left: robot-frame coordinates.
+  const double rx = -100, ry = 0, yaw = 0.2;
+  const sim::CameraPose pose = sim::camera_pose(m, rx, ry, yaw);
+  const double k = 0.5 / (m.fx * t.baseline_mm);
+  std::vector<double> g;  // normalised errors
+  for (int rep = 0; rep < 40; ++rep) {
+    features.track_obstacles(world.scene(), rx, ry, yaw, out);
+    std::size_t j = 0;
+    for (const sim::Vec3& p : obs) {
+      double u = 0, v = 0;
+      if (!sim::project(m, pose, p, u, v) || u < 0 || v < 0 || u >= m.width || v >= m.height)
+        continue;
+      ASSERT_LT(j, out.size());
+      const mapping::FeaturePoint& q = out[j++];
+      // Back to the world, then compared along the ray from the camera.
+      const double wx = rx + std::cos(yaw) * q.x_mm - std::sin(yaw) * q.y_mm;
+      const double wy = ry + std::sin(yaw) * q.x_mm + std::cos(yaw) * q.y_mm;
+      const sim::Vec3 d = p - pose.origin;
+      const double z = d.x * pose.forward.x + d.y * pose.forward.y + d.z * pose.forward.z;
+      const double scale = (wx - pose.origin.x) / d.x;
+      EXPECT_NEAR((wy - pose.origin.y), scale * d.y, 1.5) << "along the ray";
+      EXPECT_NEAR(static_cast<double>(q.z_mm) - pose.origin.z, scale * d.z, 1.5) << "along the ray";
+      g.push_back((scale - 1.0) / (k * z));
+    }
+    ASSERT_EQ(j, out.size()) << "every feature in view is given, none else";
+  }
+  ASSERT_GT(g.size(), 600u);
+  const double mean = std::accumulate(g.begin(), g.end(), 0.0) / static_cast<double>(g.size());
+  double var = 0;
+  for (const double e : g) var += (e - mean) * (e - mean);
+  const double sd = std::sqrt(var / static_cast<double>(g.size() - 1));
+  EXPECT_NEAR(mean, 0.0, 0.15);
+  EXPECT_NEAR(sd, 1.0, 0.15) << "depth error sigma = Z^2 0.5 / (f b)";
+  // Turned around, or 2 m on behind the box facing it: none.
+  features.track_obstacles(world.scene(), 0, 0, M_PI, out);
+  EXPECT_TRUE(out.empty());
+  features.track_obstacles(world.scene(), 2000, 0, M_PI, out);
+  EXPECT_TRUE(out.empty()) << out.size() << " seen through the box";
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
 # Mapping kernels against double references (issue 5): the camera-cell lookup table, the
 # fixed-point log-odds grid (saturation, scrolling, sonar cones), the visual sonar, the lens
 # distortion of the start-up geometry against the simulator's camera model, low obstacles
-# (a cone passing over an echo does not clear it), and no
+# (a cone passing over an echo does not clear it), obstacle feature points, and no
 # allocation over 1000 steady-state frames.
 ge_unit_test(ge_mapping_tests camera_cells_test.cpp occupancy_grid_test.cpp
              sonar_model_test.cpp visual_sonar_test.cpp lens_distortion_test.cpp
-             mapping_alloc_test.cpp low_obstacle_test.cpp)
+             mapping_alloc_test.cpp low_obstacle_test.cpp feature_points_test.cpp)
 target_link_libraries(ge_mapping_tests PRIVATE ge_mapping ge_hal_sim)
 
 # The map export files (host/app, OpenCV and the program's libraries): not in cross builds.

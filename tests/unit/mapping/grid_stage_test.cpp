@@ -1,6 +1,7 @@
 // The grid stage between segment and sink: it maps a frame's floor mask at the published
-// pose, integrates each ranger reading once, publishes a snapshot into the grid channel,
-// hands the frame on, and allocates nothing over 1000 steady-state frames.
+// pose, integrates each ranger reading and each obstacle feature publication once, publishes
+// a snapshot into the grid channel, hands the frame on, and allocates nothing over 1000
+// steady-state frames.
 
 #include "host/pipeline/grid_stage.hpp"
 
@@ -20,6 +21,7 @@ struct Fixture {
   core::SpscRing<core::FrameHandle> in{4}, out{4};
   core::LatestValue<PoseState> pose;
   core::LatestValue<RangeState> ranges;
+  core::LatestValue<FeatureState> features;
   core::LatestValue<GridSnapshot> grid;
   GridStage stage;
   mapping::test::Mask mask;
@@ -31,7 +33,7 @@ struct Fixture {
     return c;
   }
   Fixture()
-      : stage(geometry, config(), pool, in, out, &pose, &ranges, grid),
+      : stage(geometry, config(), pool, in, out, &pose, &ranges, grid, &features),
         mask(mapping::test::draw_mask(
             mapping::test::demo_camera(), 320, 240,
             [](double x, double y) { return x >= 1500 && x < 1700 && y > -200 && y < 200; })) {}
@@ -106,17 +108,42 @@ TEST(GridStage, EachRangerReadingIsEvidenceOnceHoweverManyFramesPass) {
   EXPECT_EQ(f.stage.grid().log_odds_q8_at(1180, 0), 2 * once);
 }
 
+TEST(GridStage, EachFeaturePublicationIsEvidenceOnceAtThePublishedPose) {
+  Fixture f;
+  f.pose.publish({{1000, 0, 1.5707963267948966}, 0});  // facing +y
+  FeatureState fs;
+  fs.count = 1;
+  fs.points[0] = {500, 0, 120};  // 500 mm ahead: world (1000, 500)
+  f.features.publish(fs);
+  f.frame(1, false);
+  EXPECT_EQ(f.stage.grid().log_odds_q8_at(1010, 510), f.stage.grid().sonar_hit_q8());
+  f.frame(2, false);
+  EXPECT_EQ(f.stage.grid().log_odds_q8_at(1010, 510), f.stage.grid().sonar_hit_q8());
+  f.features.publish(fs);
+  f.frame(3, false);
+  EXPECT_EQ(f.stage.grid().log_odds_q8_at(1010, 510), 2 * f.stage.grid().sonar_hit_q8());
+  // Published with no points: nothing.
+  f.features.publish(FeatureState{});
+  f.frame(4, false);
+  EXPECT_EQ(f.stage.grid().log_odds_q8_at(1010, 510), 2 * f.stage.grid().sonar_hit_q8());
+}
+
 TEST(GridStage, ThousandSteadyStateFramesAllocateNothing) {
   Fixture f;
   RangeState r;
   r.count = 1;
   r.readings[0] = {1400, hal::RangeStatus::kValid, 0};
+  FeatureState fs;
+  fs.count = 2;
+  fs.points[0] = {900, 100, 80};
+  fs.points[1] = {1300, -100, 200};
   f.frame(0);
   ge::test::expect_no_allocations(
       [&] {
         for (std::uint32_t i = 1; i <= 1000; ++i) {
           f.pose.publish({{2.0 * i, 0, 0.0005 * i}, 0});
           if (i % 3 == 0) f.ranges.publish(r);
+          if (i % 2 == 0) f.features.publish(fs);
           f.frame(i);
         }
       },

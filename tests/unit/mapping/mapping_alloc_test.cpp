@@ -1,5 +1,5 @@
 // The hot path allocates nothing: 1000 steady-state frames of camera projection, grid update,
-// scrolling, sonar fusion, visual sonar and export.
+// scrolling, sonar fusion, obstacle feature points, visual sonar and export.
 
 #include <gtest/gtest.h>
 
@@ -29,6 +29,8 @@ TEST(MappingHotPath, ThousandFramesOfProjectionGridSonarAndExportAllocateNothing
                                               RangerGeometry{180, -60, 0, 0.26, 20, 4500}};
   std::array<hal::RangeReading, 2> ranges{hal::RangeReading{1400, hal::RangeStatus::kValid, 0},
                                           hal::RangeReading{0, hal::RangeStatus::kNoEcho, 0}};
+  const std::array<FeaturePoint, 2> features{FeaturePoint{900, 100, 80},
+                                             FeaturePoint{1200, -50, 150}};
   std::vector<std::int8_t> out(static_cast<std::size_t>(cfg.size_cells * cfg.size_cells));
   GridInfo info;
   Pose2D robot;
@@ -42,12 +44,13 @@ TEST(MappingHotPath, ThousandFramesOfProjectionGridSonarAndExportAllocateNothing
           if (!projector.observe(m.view(), obs)) return;
           grid.integrate_camera(obs, robot);
           grid.integrate_sonar(ranges, rangers, robot, &obs);
+          grid.integrate_features(features, robot);
           sonar.measure(m.view(), bins);
           grid.export_occupancy(out, info);
           occupied += grid.occupied_at(robot.x_mm + 1600, robot.y_mm) ? 1 : 0;
         }
       },
-      "projection + grid + sonar + export");
+      "projection + grid + sonar + features + export");
   EXPECT_GT(occupied, 0u) << "the frames did real work";
 }
 
