@@ -48,9 +48,10 @@ SeedLane::SeedLane(SeedLaneConfig config) : config_(std::move(config)) {
   forward_ = order;
 }
 
-SeedState SeedLane::compute(std::span<const hal::RangeReading> ranges, const hal::ImuSample* imu,
-                            std::span<const vision::ImagePoint> ground_points,
-                            core::Nanos stamp_ns) const noexcept {
+SeedState SeedLane::compute(
+    std::span<const hal::RangeReading> ranges, const hal::ImuSample* imu,
+    std::span<const vision::ImagePoint> ground_points, core::Nanos stamp_ns,
+    std::span<const mapping::FeaturePoint> obstacle_features) const noexcept {
   SeedState s;
   s.stamp_ns = stamp_ns;
   for (std::size_t i = 0; i < ranges.size() && i < config_.rangers.size(); ++i) {
@@ -70,6 +71,18 @@ SeedState SeedLane::compute(std::span<const hal::RangeReading> ranges, const hal
     // --no-distance`, seeds 3 / 11: obstacle miss 0.104 / 0.055 -> 0.095 / 0.039, mean
     // Tanimoto 0.865 / 0.922 -> 0.868 / 0.927, false obstacle unchanged (0.076 / 0.058).
     if (const auto band = horizon_band(g)) s.bands[s.band_count++] = *band;
+    // The obstacle features: the floor under each, as a level line over its columns.
+    const std::int32_t w = config_.feature_band_half_width_px;
+    for (const mapping::FeaturePoint& f : obstacle_features) {
+      if (s.feature_band_count == SeedState::kMaxFeatureBands) break;
+      const auto foot = project_floor_point(g, f.x_mm, f.y_mm);
+      if (!foot) continue;
+      const vision::ImagePointF a{foot->x - w, foot->y}, b{foot->x + w, foot->y};
+      s.feature_bands[s.feature_band_count++] =
+          vision::ObstacleBand{vision::BaseLine{vision::to_q4(a), vision::to_q4(b)},
+                               static_cast<std::int32_t>(std::lround(a.x * 16)),
+                               static_cast<std::int32_t>(std::lround(b.x * 16))};
+    }
   }
   if (config_.camera && forward_.size() == 2 && ranges.size() >= config_.rangers.size()) {
     vision::CameraGeometry g = *config_.camera;

@@ -22,6 +22,7 @@
 
 #include "hal/imu.hpp"
 #include "hal/range_sensor.hpp"
+#include "host/mapping/grid_types.hpp"
 #include "host/pipeline/segment_stage.hpp"
 #include "host/vision/ground_projection.hpp"
 
@@ -38,6 +39,10 @@ struct SeedLaneConfig {
   std::optional<vision::CameraGeometry> camera;
   std::vector<RangerPlacement> rangers;
   std::uint32_t safe_distance_mm = 600;
+  // Half the width, in working pixels, of the band an obstacle feature clears above the
+  // floor under it (SeedState::feature_bands): the stand-in's features have 9 x 9 capture
+  // pixels of obstacle around them.
+  std::int32_t feature_band_half_width_px = 3;
 };
 
 // The horizon as a band over every column: above the image of the floor 100 m ahead of the
@@ -51,11 +56,12 @@ class SeedLane {
   explicit SeedLane(SeedLaneConfig config);
 
   // ranges: one reading per configured ranger (fewer: the rest count as absent).
-  // imu: the latest sample, or null. ground_points: from the motion lane (may be empty).
-  [[nodiscard]] SeedState compute(std::span<const hal::RangeReading> ranges,
-                                  const hal::ImuSample* imu,
-                                  std::span<const vision::ImagePoint> ground_points,
-                                  core::Nanos stamp_ns) const noexcept;
+  // imu: the latest sample, or null. ground_points: from the motion lane (may be empty);
+  // obstacle_features too (robot frame, triangulated; SeedState::feature_bands).
+  [[nodiscard]] SeedState compute(
+      std::span<const hal::RangeReading> ranges, const hal::ImuSample* imu,
+      std::span<const vision::ImagePoint> ground_points, core::Nanos stamp_ns,
+      std::span<const mapping::FeaturePoint> obstacle_features = {}) const noexcept;
 
  private:
   SeedLaneConfig config_;

@@ -33,6 +33,9 @@ core::StepResult SegmentStage::step() noexcept {
         s.echo_bands.data(), std::min<std::size_t>(s.echo_band_count, SeedState::kMaxEchoBands));
     in.bands = std::span<const vision::ObstacleBand>(
         s.bands.data(), std::min<std::size_t>(s.band_count, SeedState::kMaxBands));
+    in.feature_bands = std::span<const vision::ObstacleBand>(
+        s.feature_bands.data(),
+        std::min<std::size_t>(s.feature_band_count, SeedState::kMaxFeatureBands));
     in.ground_points = std::span<const vision::ImagePoint>(
         s.ground_points.data(),
         std::min<std::size_t>(s.ground_point_count, SeedState::kMaxGroundPoints));

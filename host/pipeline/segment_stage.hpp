@@ -38,6 +38,13 @@ struct SeedState {
   static constexpr std::size_t kMaxBands = 8;
   std::uint32_t band_count = 0;
   std::array<vision::ObstacleBand, kMaxBands> bands{};
+  // One band per obstacle feature of the motion lane (a feature that failed its ground test,
+  // triangulated): a level line at the image row of the floor under the feature, over the
+  // feature's columns +- SeedLaneConfig::feature_band_half_width_px. Above it there is no
+  // floor: the feature proves an obstacle standing there, whatever its colour.
+  static constexpr std::size_t kMaxFeatureBands = 64;
+  std::uint32_t feature_band_count = 0;
+  std::array<vision::ObstacleBand, kMaxFeatureBands> feature_bands{};
   std::uint32_t ground_point_count = 0;  // ground feature points (motion lane)
   std::array<vision::ImagePoint, kMaxGroundPoints> ground_points{};
   core::Nanos stamp_ns = 0;

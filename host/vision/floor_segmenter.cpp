@@ -272,6 +272,14 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   for (std::size_t k = 0; k < echoes; ++k)
     if ((apply >> k) & 1u) clear_above_band(raw, in.echo_bands[k], params_.band_margin_px);
   for (const ObstacleBand& b : in.bands) clear_above_band(raw, b, params_.band_margin_px);
+  // The motion lane's obstacle features (seed_lane.hpp): each proves an obstacle standing on
+  // the floor below it, so its columns hold no floor above that floor's row, whatever the
+  // colour says (a floor-coloured face; the grid then maps the obstacle's base there and
+  // nothing behind it). `groundeye sim --trials 100 --no-navigation --no-distance`, seeds
+  // 1 / 3, 16 features a frame: obstacle miss 0.0238 / 0.0345 -> 0.0180 / 0.0256, false
+  // obstacle 0.0497 / 0.0527 -> 0.0505 / 0.0536 (a strip beside an obstacle's edge, or over
+  // a low one, clears floor too), mean Tanimoto 0.9395 / 0.9314 -> 0.9406 / 0.9334.
+  for (const ObstacleBand& b : in.feature_bands) clear_above_band(raw, b, params_.band_margin_px);
   result.floor_pixels = filler_.keep_connected(view(raw_), view(seeds_), params_.connect_min_seed,
                                                mask, {seed_rows_.lo, seed_rows_.hi});
   result.seed_pixels = count_at_least(rows_of(seeds, seed_rows_), params_.connect_min_seed);

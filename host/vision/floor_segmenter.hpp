@@ -15,8 +15,9 @@
 //   5. decal fill from each ground feature point, absorbing anomalous floor such as tape
 //      (III.D) when the region it grows is small and enclosed by floor (decal_fill.hpp),
 //      and the decals accepted in the last frames grown again from where they were;
-//   6. the rangers' obstacle band and SeedInputs::bands, then only floor connected to a seed
-//      is kept.
+//   6. the rangers' obstacle band, SeedInputs::bands and SeedInputs::feature_bands (the
+//      motion lane's obstacle features, Gittoes & Green III.A), then only floor connected
+//      to a seed is kept.
 // Buffers are allocated in the constructor; segment() allocates nothing.
 
 #include <array>
@@ -153,11 +154,12 @@ struct SegmenterParams {
 inline constexpr int kMaxCarriedDecals = 8;
 
 struct SeedInputs {
-  bool safe_region = true;                    // false when a ranger sees an obstacle close by
-  std::optional<BaseLine> sonar_base_line;    // from two sonar ranges (ground_projection.hpp)
-  std::span<const ObstacleBand> echo_bands;   // where valid echoes put an obstacle, per cone
-  std::span<const ObstacleBand> bands;        // always cleared (the seed lane's horizon)
-  std::span<const ImagePoint> ground_points;  // from the motion lane, working-resolution pixels
+  bool safe_region = true;                      // false when a ranger sees an obstacle close by
+  std::optional<BaseLine> sonar_base_line;      // from two sonar ranges (ground_projection.hpp)
+  std::span<const ObstacleBand> echo_bands;     // where valid echoes put an obstacle, per cone
+  std::span<const ObstacleBand> bands;          // always cleared (the seed lane's horizon)
+  std::span<const ObstacleBand> feature_bands;  // always cleared (the motion lane's obstacles)
+  std::span<const ImagePoint> ground_points;    // from the motion lane, working-resolution pixels
 };
 
 struct SegmentResult {

@@ -2149,6 +2149,30 @@ TEST(FloorSegmenter, ExtraBandsClearAboveTheirLinesLikeTheObstacleBand) {
   EXPECT_EQ(mask.at(20, 100), 255);
 }
 
+TEST(FloorSegmenter, FeatureBandsClearAboveTheirLinesInTheirColumnsOnly) {
+  // The motion lane's obstacle features (SeedInputs::feature_bands): a floor-coloured wall
+  // reads as floor, but a feature on it clears its columns above the floor under it.
+  Scene s = floor_coloured_wall_scene();
+  Plane mask(160, 120), conf(160, 120);
+  FloorSegmenter seg(160, 120);
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
+  ASSERT_EQ(mask.at(150, 20), 255) << "without a band the floor-coloured wall reads as floor";
+  ASSERT_EQ(mask.at(60, 20), 255);
+  const ObstacleBand feature[] = {
+      ObstacleBand{{{147 * 16, 30 * 16}, {153 * 16, 30 * 16}}, 147 * 16, 153 * 16}};
+  SeedInputs in;
+  in.feature_bands = feature;
+  seg.reset();
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  const int margin = seg.params().band_margin_px;
+  for (int x = 147; x <= 153; ++x) {
+    for (int yy = 0; yy < 30 - margin; ++yy) ASSERT_EQ(mask.at(x, yy), 0) << x << "," << yy;
+  }
+  EXPECT_EQ(mask.at(145, 20), 255) << "beside the band's columns";
+  EXPECT_EQ(mask.at(60, 20), 255);
+  EXPECT_EQ(mask.at(150, 40), 255) << "below its line";
+}
+
 // ---- the slow seed memory (floor_model.hpp SeedMemory) --------------------------------
 
 TEST(SeedMemory, IsTheDecayingMeanOfTheSeedDistributionsWithinFiveQ16Steps) {

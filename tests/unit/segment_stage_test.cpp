@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "hal/mock/mock_camera.hpp"
 #include "hal/mock/test_scene.hpp"
@@ -254,6 +255,31 @@ TEST(SeedLane, TheHorizonBandFollowsTheImuRollAndPitch) {
   const double slope = static_cast<double>(s.bands[0].line.b.y_q4 - s.bands[0].line.a.y_q4) /
                        static_cast<double>(s.bands[0].line.b.x_q4 - s.bands[0].line.a.x_q4);
   EXPECT_NEAR(std::abs(slope), std::tan(0.08), 0.01);
+}
+
+TEST(SeedLane, EachObstacleFeatureGivesABandAtTheFloorUnderItOverItsColumns) {
+  const SeedLaneConfig c = two_front_sonars();
+  const SeedLane lane(c);
+  const mapping::FeaturePoint f[] = {{1000, 100, 150}, {-400, 0, 100}, {1500, -300, 60}};
+  const SeedState s = lane.compute({}, nullptr, {}, 0, f);
+  ASSERT_EQ(s.feature_band_count, 2u) << "the one behind the camera gives none";
+  const int w = c.feature_band_half_width_px;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const mapping::FeaturePoint& p = f[k == 0 ? 0 : 2];
+    const auto foot = vision::project_floor_point(*c.camera, p.x_mm, p.y_mm);
+    ASSERT_TRUE(foot);
+    const vision::ObstacleBand& b = s.feature_bands[k];
+    EXPECT_NEAR(b.line.a.y_q4 / 16.0, foot->y, 1.0 / 16) << "level, at the foot's row";
+    EXPECT_EQ(b.line.a.y_q4, b.line.b.y_q4);
+    EXPECT_NEAR(b.x0_q4 / 16.0, foot->x - w, 1.0 / 16);
+    EXPECT_NEAR(b.x1_q4 / 16.0, foot->x + w, 1.0 / 16);
+  }
+  // At most kMaxFeatureBands; none without a camera model.
+  const std::vector<mapping::FeaturePoint> many(100, mapping::FeaturePoint{1000, 0, 100});
+  EXPECT_EQ(lane.compute({}, nullptr, {}, 0, many).feature_band_count, SeedState::kMaxFeatureBands);
+  SeedLaneConfig blind = two_front_sonars();
+  blind.camera.reset();
+  EXPECT_EQ(SeedLane(blind).compute({}, nullptr, {}, 0, f).feature_band_count, 0u);
 }
 
 TEST(SeedLane, WithoutACameraModelThereIsNoHorizonBand) {
