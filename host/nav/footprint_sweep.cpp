@@ -18,6 +18,9 @@ FootprintSweep::FootprintSweep(const SweepConfig& c) : config_(c) {
   }
   x_.assign(c.max_points, 0.0);
   y_.assign(c.max_points, 0.0);
+  tx_.assign(c.max_points, 0.0);
+  ty_.assign(c.max_points, 0.0);
+  td_.assign(c.max_points, 0.0);
   std::size_t window = c.max_window_cells;
   if (window == 0) {
     const auto side =
@@ -34,8 +37,14 @@ bool FootprintSweep::touches(double x_mm, double y_mm, double grow_mm) const noe
          std::fabs(y_mm) <= config_.half_width_mm + grow_mm;
 }
 
+double FootprintSweep::depth(double x_mm, double y_mm, double grow_mm) const noexcept {
+  return std::min(config_.half_length_mm + grow_mm - std::fabs(x_mm),
+                  config_.half_width_mm + grow_mm - std::fabs(y_mm));
+}
+
 void FootprintSweep::gather(const LocalMap* map, const Pose& pose, double reach_mm) noexcept {
   n_ = 0;
+  nt_ = 0;
   if (map == nullptr || map->width <= 0 || map->height <= 0 || !(map->cell_mm > 0)) return;
   grow_mm_ = map->cell_mm / 2 + config_.margin_mm;
   const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
@@ -114,7 +123,15 @@ void FootprintSweep::gather(const LocalMap* map, const Pose& pose, double reach_
       const double wy = map->origin_y_mm + (cy + 0.5) * map->cell_mm - pose.y_mm;
       if (wx * wx + wy * wy > reach2) continue;
       const double rx = c * wx + s * wy, ry = -s * wx + c * wy;
-      if (touches(rx, ry, grow_mm_)) continue;  // already in contact: see the header
+      if (touches(rx, ry, grow_mm_)) {  // already in contact: see the header
+        if (nt_ < tx_.size()) {
+          tx_[nt_] = rx;
+          ty_[nt_] = ry;
+          td_[nt_] = depth(rx, ry, grow_mm_);
+          ++nt_;
+        }
+        continue;
+      }
       if (n_ == x_.size()) return;
       x_[n_] = rx;
       y_[n_] = ry;
@@ -124,7 +141,7 @@ void FootprintSweep::gather(const LocalMap* map, const Pose& pose, double reach_
 }
 
 double FootprintSweep::first_contact_s(const Motion& m) const noexcept {
-  if (n_ == 0 || !std::isfinite(m.v_mm_s) || !std::isfinite(m.omega_rad_s) ||
+  if ((n_ == 0 && nt_ == 0) || !std::isfinite(m.v_mm_s) || !std::isfinite(m.omega_rad_s) ||
       !(m.decel_mm_s2 > 0) || !(m.latency_s >= 0) || !(m.extra_s >= 0)) {
     return kNever;
   }
@@ -152,6 +169,10 @@ double FootprintSweep::first_contact_s(const Motion& m) const noexcept {
     for (std::size_t i = 0; i < n_; ++i) {
       const double dx = x_[i] - px, dy = y_[i] - py;
       if (touches(c * dx + s * dy, -s * dx + c * dy, grow_mm_)) return t;
+    }
+    for (std::size_t i = 0; i < nt_; ++i) {
+      const double dx = tx_[i] - px, dy = ty_[i] - py;
+      if (depth(c * dx + s * dy, -s * dx + c * dy, grow_mm_) > td_[i] + kDeeperMm) return t;
     }
   }
   return kNever;

@@ -19,11 +19,16 @@
 // lone unknown cell, or unknown space farther from anything seen occupied, is not an
 // obstacle (unknown is traversable, inflation.hpp). first_contact_s() then tests a
 // candidate command. A cell touches the footprint
-// when its centre lies within the rectangle grown by half a cell and margin_mm. Cells that
-// touch it already at t = 0 are left out: the robot stands there now (a false obstacle
-// beside it, a cell the footprint clearing missed), and forbidding every move would only
-// freeze it; the other layers lead it out. Doubles for the geometry; a few hundred points
-// a cycle. No allocation: the point buffer is sized at construction.
+// when its centre lies within the rectangle grown by half a cell and margin_mm. A cell that
+// touches it already at t = 0 (a false obstacle beside the robot, a cell the footprint
+// clearing missed, or the real obstacle the robot has come up to) may stay touching, but a
+// move that takes it deeper in (its depth inside the grown rectangle, the smaller of the two
+// distances to the edges, by more than kDeeperMm) is a contact: the robot may move away
+// from what it touches, not into it. (Before, such cells were left out altogether, so that
+// forbidding every move would not freeze the robot; then a robot that had come up to a box
+// corner with the map's cells for it touching its grown footprint turned on the spot into
+// the box: seed 1 trial 0 of `scripts/trials`.) Doubles for the geometry; a few hundred
+// points a cycle. No allocation: the point buffers are sized at construction.
 
 #include <cstddef>
 #include <cstdint>
@@ -59,9 +64,9 @@ class FootprintSweep {
   explicit FootprintSweep(const SweepConfig& config);
 
   // The occupied cells of map (and the hidden bodies' unknown cells, above) whose centres
-  // lie within reach_mm of pose (robot frame),
-  // without those that touch the footprint already (none when the map is absent). Size
-  // max_points for the square of side 2 * reach_mm + 2 cells; cells past it are left out.
+  // lie within reach_mm of pose (robot frame), those that touch the footprint already apart
+  // (with their depth; none when the map is absent). Size max_points for the square of side
+  // 2 * reach_mm + 2 cells; cells past it are left out.
   void gather(const LocalMap* map, const Pose& pose, double reach_mm) noexcept;
 
   // How the robot would move from the pose of the last gather() on the command: forward
@@ -72,20 +77,26 @@ class FootprintSweep {
     double v_mm_s = 0, omega_rad_s = 0;
     double latency_s = 0.1, decel_mm_s2 = 1000, extra_s = 0.25;
   };
-  // The first time at which the footprint so moving touches a gathered cell; kNever if it
-  // does not.
+  // The first time at which the footprint so moving touches a gathered cell, or takes one
+  // that touches it already deeper in; kNever if neither happens.
   [[nodiscard]] double first_contact_s(const Motion& m) const noexcept;
 
-  [[nodiscard]] std::size_t points() const noexcept { return n_; }
+  [[nodiscard]] std::size_t points() const noexcept { return n_; }     // not touching yet
+  [[nodiscard]] std::size_t touching() const noexcept { return nt_; }  // touching already
+  static constexpr double kDeeperMm = 1.0;
   [[nodiscard]] const SweepConfig& config() const noexcept { return config_; }
 
  private:
   [[nodiscard]] bool touches(double x_mm, double y_mm, double grow_mm) const noexcept;
+  // How far inside the rectangle grown by grow_mm the point lies (negative outside).
+  [[nodiscard]] double depth(double x_mm, double y_mm, double grow_mm) const noexcept;
 
   SweepConfig config_;
   double grow_mm_ = 0;
   std::vector<double> x_, y_;  // robot frame at gather() time
   std::size_t n_ = 0;
+  std::vector<double> tx_, ty_, td_;  // the cells touching already, and their depth
+  std::size_t nt_ = 0;
   std::vector<std::uint8_t> steps_;  // flood window: steps from an occupied cell, or kFar
   std::vector<std::int32_t> queue_;  // breadth-first queue over the window
   static constexpr std::uint8_t kFar = 255;

@@ -1,5 +1,6 @@
 // The footprint sweep (footprint_sweep.hpp) against a reference written independently: the
-// rectangle's corners and edges tested at 1 ms steps of a closed-form motion.
+// rectangle's corners and edges tested at 1 ms steps of a closed-form motion; a cell the footprint
+// touches already is a contact only once it lies deeper in.
 
 #include "host/nav/footprint_sweep.hpp"
 
@@ -30,9 +31,16 @@ struct SweepMap {
 
 // Reference motion: speed v until latency, then braking; heading omega * t throughout.
 // Position by the closed forms of each phase, integrated at 1 ms (the braking phase has no
-// simple closed form with turning).
+// simple closed form with turning). pts: cells outside the footprint at t = 0, a contact
+// when one is inside; touching: cells inside at t = 0, a contact when one is deeper in
+// (the smaller distance to the edges) by more than kDeeperMm.
 double reference_contact(const std::vector<std::array<double, 2>>& pts,
-                         const FootprintSweep::Motion& m, double hl, double hw) {
+                         const FootprintSweep::Motion& m, double hl, double hw,
+                         const std::vector<std::array<double, 2>>& touching = {},
+                         double deeper_mm = FootprintSweep::kDeeperMm) {
+  auto depth = [&](double fx, double fy) {
+    return std::min(hl - std::fabs(fx), hw - std::fabs(fy));
+  };
   const double horizon = m.latency_s + std::fabs(m.v_mm_s) / m.decel_mm_s2 + m.extra_s;
   double x = 0, y = 0;
   const double dt = 1e-3;
@@ -50,6 +58,12 @@ double reference_contact(const std::vector<std::array<double, 2>>& pts,
                    fy = -std::sin(a) * dx + std::cos(a) * dy;
       if (std::fabs(fx) <= hl && std::fabs(fy) <= hw) return t + dt;
     }
+    for (const auto& p : touching) {
+      const double dx = p[0] - x, dy = p[1] - y;
+      const double fx = std::cos(a) * dx + std::sin(a) * dy,
+                   fy = -std::sin(a) * dx + std::cos(a) * dy;
+      if (depth(fx, fy) > depth(p[0], p[1]) + deeper_mm) return t + dt;
+    }
   }
   return FootprintSweep::kNever;
 }
@@ -60,44 +74,67 @@ TEST(FootprintSweep, FirstContactMatchesTheFineStepReference) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> pos(-700, 700), speed(0, 500), turn(-1.5, 1.5);
   const double grow = 25 + cfg.margin_mm;
-  int contacts = 0, clear = 0, compared = 0;
+  int contacts = 0, clear = 0, compared = 0, with_touching = 0;
   for (int trial = 0; trial < 200; ++trial) {
     SweepMap m;
-    std::vector<std::array<double, 2>> pts;
+    std::vector<std::array<double, 2>> pts, touching;
     for (int k = 0; k < 8; ++k) {
       const double x = pos(rng), y = pos(rng);
       m.occupy(x, y);
       const double cx = std::floor((x + 1000) / 50) * 50 - 1000 + 25;
       const double cy = std::floor((y + 1000) / 50) * 50 - 1000 + 25;
-      if (std::fabs(cx) <= 200 + grow && std::fabs(cy) <= 175 + grow) continue;  // at t = 0
+      const bool inside = std::fabs(cx) <= 200 + grow && std::fabs(cy) <= 175 + grow;  // t = 0
+      auto& list = inside ? touching : pts;
       bool seen = false;
-      for (const auto& p : pts) seen |= p[0] == cx && p[1] == cy;
-      if (!seen) pts.push_back({cx, cy});
+      for (const auto& p : list) seen |= p[0] == cx && p[1] == cy;
+      if (!seen) list.push_back({cx, cy});
     }
     sweep.gather(&m.map, Pose{0, 0, 0}, 1500);
     ASSERT_EQ(sweep.points(), pts.size());
+    ASSERT_EQ(sweep.touching(), touching.size());
     const FootprintSweep::Motion mo{speed(rng), turn(rng), 0.1, 1000, 0.25};
     const double got = sweep.first_contact_s(mo);
-    const double want = reference_contact(pts, mo, 200 + grow, 175 + grow);
+    const double want = reference_contact(pts, mo, 200 + grow, 175 + grow, touching);
     ++compared;
+    (want == FootprintSweep::kNever ? clear : contacts) += 1;
+    if (!touching.empty()) {
+      // A cell touching already: its depth may rise and fall between the 50 ms steps, and
+      // the two integrations differ by a fraction of a millimetre, so the sweep's contact is
+      // bracketed: no earlier than the reference's with the footprint 1 mm larger and half
+      // a millimetre less allowed, and (when there is one) no later than a step after the
+      // reference's with the footprint 5 mm smaller and 5 mm more allowed.
+      ++with_touching;
+      const double early = reference_contact(pts, mo, 201 + grow, 176 + grow, touching,
+                                             FootprintSweep::kDeeperMm - 0.5);
+      const double late = reference_contact(pts, mo, 195 + grow, 170 + grow, touching,
+                                            FootprintSweep::kDeeperMm + 5);
+      if (early == FootprintSweep::kNever) {
+        EXPECT_EQ(got, FootprintSweep::kNever) << "trial " << trial;
+      }
+      if (got != FootprintSweep::kNever) {
+        EXPECT_GE(got, early - 1e-9) << "trial " << trial;
+      }
+      if (late != FootprintSweep::kNever) {
+        EXPECT_NE(got, FootprintSweep::kNever) << "trial " << trial;
+        EXPECT_LE(got, late + cfg.step_s + 1e-3) << "trial " << trial;
+      }
+      continue;
+    }
     if (want == FootprintSweep::kNever) {
       // A graze the 50 ms steps step over is allowed only within a millimetre or two; a
       // reported contact the reference does not find is not.
       EXPECT_EQ(got, FootprintSweep::kNever) << "trial " << trial;
-      ++clear;
+    } else if (got == FootprintSweep::kNever) {
+      // Stepped over: the reference contact must be a graze (shrink the footprint by 5 mm
+      // and it goes away).
+      EXPECT_EQ(reference_contact(pts, mo, 195 + grow, 170 + grow), FootprintSweep::kNever)
+          << "trial " << trial;
     } else {
-      ++contacts;
-      if (got == FootprintSweep::kNever) {
-        // Stepped over: the reference contact must be a graze (shrink the footprint by
-        // 5 mm and it goes away).
-        EXPECT_EQ(reference_contact(pts, mo, 195 + grow, 170 + grow), FootprintSweep::kNever)
-            << "trial " << trial;
-      } else {
-        EXPECT_GE(got, want - 1e-9) << "trial " << trial;
-        EXPECT_LE(got, want + cfg.step_s + 1e-3) << "trial " << trial;
-      }
+      EXPECT_GE(got, want - 1e-9) << "trial " << trial;
+      EXPECT_LE(got, want + cfg.step_s + 1e-3) << "trial " << trial;
     }
   }
+  EXPECT_GT(with_touching, 20);
   EXPECT_GT(contacts, 30);
   EXPECT_GT(clear, 30);
   EXPECT_EQ(compared, 200);
@@ -194,14 +231,31 @@ TEST(FootprintSweep, ATurnIntoAnUnseenFlankOfASeenBoxIsNotClear) {
       << "driving straight on passes the flank";
 }
 
-TEST(FootprintSweep, CellsTouchingTheFootprintAlreadyAreLeftOut) {
+TEST(FootprintSweep, ACellTouchingTheFootprintAlreadyMayStayButNotGetDeeper) {
   SweepMap m;
-  m.occupy(210, 0);  // its centre within half a cell + margin of the front edge
+  m.occupy(210, 0);  // centre (225, 25): within half a cell + margin of the front edge
   FootprintSweep sweep(SweepConfig{});
   sweep.gather(&m.map, Pose{0, 0, 0}, 1000);
   EXPECT_EQ(sweep.points(), 0u);
+  EXPECT_EQ(sweep.touching(), 1u);
+  EXPECT_NE(sweep.first_contact_s({100, 0, 0.1, 1000, 0.25}), FootprintSweep::kNever)
+      << "driving into it";
+  EXPECT_EQ(sweep.first_contact_s({-100, 0, 0.1, 1000, 0.25}), FootprintSweep::kNever)
+      << "backing away";
+  EXPECT_NE(sweep.first_contact_s({0, 1.0, 0.1, 1000, 0.5}), FootprintSweep::kNever)
+      << "turning on the spot brings a front corner round onto it";
+  // Beside the right flank, at the front: turning left takes the flank away from it.
+  SweepMap side;
+  side.occupy(160, -200);  // centre (175, -175): 35 mm inside the grown right edge
+  sweep.gather(&side.map, Pose{0, 0, 0}, 1000);
+  ASSERT_EQ(sweep.touching(), 1u);
+  EXPECT_NE(sweep.first_contact_s({0, -1.0, 0.1, 1000, 0.5}), FootprintSweep::kNever)
+      << "clockwise the front right corner swings into it";
+  EXPECT_EQ(sweep.first_contact_s({200, 0, 0.1, 1000, 0.25}), FootprintSweep::kNever)
+      << "straight on slides along it, no deeper";
   sweep.gather(nullptr, Pose{0, 0, 0}, 1000);
   EXPECT_EQ(sweep.points(), 0u);
+  EXPECT_EQ(sweep.touching(), 0u);
 }
 
 TEST(FootprintSweep, TheRobotFrameFollowsThePose) {
