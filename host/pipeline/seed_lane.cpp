@@ -70,7 +70,11 @@ SeedState SeedLane::compute(
     // The horizon (horizon_band()). On `groundeye sim --trials 20 --no-navigation
     // --no-distance`, seeds 3 / 11: obstacle miss 0.104 / 0.055 -> 0.095 / 0.039, mean
     // Tanimoto 0.865 / 0.922 -> 0.868 / 0.927, false obstacle unchanged (0.076 / 0.058).
-    if (const auto band = horizon_band(g)) s.bands[s.band_count++] = *band;
+    if (const auto band = horizon_band(g)) {
+      s.bands[s.band_count++] = *band;
+      s.has_horizon = true;
+      s.horizon = band->line;
+    }
     // The obstacle features: the floor under each, as a level line over its columns.
     const std::int32_t w = config_.feature_band_half_width_px;
     for (const mapping::FeaturePoint& f : obstacle_features) {

@@ -45,6 +45,9 @@ struct SeedState {
   static constexpr std::size_t kMaxFeatureBands = 64;
   std::uint32_t feature_band_count = 0;
   std::array<vision::ObstacleBand, kMaxFeatureBands> feature_bands{};
+  // The horizon's line itself (the decal fill's foot test, vision/decal_fill.hpp).
+  bool has_horizon = false;
+  vision::BaseLine horizon{};
   std::uint32_t ground_point_count = 0;  // ground feature points (motion lane)
   std::array<vision::ImagePoint, kMaxGroundPoints> ground_points{};
   core::Nanos stamp_ns = 0;

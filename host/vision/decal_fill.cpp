@@ -233,10 +233,29 @@ DecalResult DecalFiller::grow(const ConstPlaneView& y, const ConstPlaneView& u,
   res.border_floor = border_floor;
   res.top = above;
   res.top_floor = above_floor;
+  // The foot test (decal_fill.hpp): the candidate's rows in the seed's column, below and
+  // above the seed, against foot_q8 of the rows from the horizon to its bottom there.
+  bool foot = true;
+  if (rule.foot_q8 > 0 && rule.horizon_row != DecalRule::kNoHorizon) {
+    int lo = seed.y, hi = seed.y;
+    for (std::size_t k = 0; k < spans; ++k) {
+      const Span s = region_[k];
+      if (s.x0 <= seed.x && seed.x <= s.x1) {
+        lo = std::min<int>(lo, s.y);
+        hi = std::max<int>(hi, s.y);
+      }
+    }
+    const std::int64_t below = hi - seed.y, above_rows = seed.y - lo;
+    const std::int64_t span = std::max<std::int64_t>(0, std::int64_t{hi} - rule.horizon_row);
+    foot = below * 256 <= static_cast<std::int64_t>(rule.foot_q8) * span && above_rows > below;
+  }
+  res.foot = foot;
+  const std::uint32_t min_all = foot ? rule.min_enclosed_q8 : rule.open_enclosed_q8;
+  const std::uint32_t min_top = foot ? rule.min_top_enclosed_q8 : rule.open_top_enclosed_q8;
   // Both shares in Q8, by cross-multiplication (no division). Nothing counted (the region
   // fills the view's edge): no evidence of floor around it, so not a decal.
-  const bool enclosed = border > 0 && border_floor * 256 >= rule.min_enclosed_q8 * border;
-  const bool top_enclosed = above == 0 || above_floor * 256 >= rule.min_top_enclosed_q8 * above;
+  const bool enclosed = border > 0 && border_floor * 256 >= min_all * border;
+  const bool top_enclosed = above == 0 || above_floor * 256 >= min_top * above;
   if (!enclosed || !top_enclosed) return res;
   // Accepted: into the mask, and the kept point for refill() (decal_fill.hpp) found on the
   // way, the centroid's coordinates rounded down (sums of x over a span in closed form).

@@ -12,6 +12,19 @@
 //     (4-neighbours outside it, inside the image), at least min_enclosed_q8 / 256 must be
 //     floor in the mask, and of those directly above it at least min_top_enclosed_q8 / 256.
 //     The image border counts neither way (a patch may run out of the view).
+//   - unless the point cannot be a wrong one (the foot test): the motion lane's ground test
+//     (Gittoes & Green III.A; host/app/sim_ground_features.hpp) passes an obstacle's
+//     feature only below H e / (B + e), H the camera's height, B the baseline, e the test's
+//     threshold. A ray at row r below the horizon row r_h meets the floor at about
+//     D(r) = H f / (r - r_h) (small angles), so a vertical face whose foot is the candidate's
+//     lowest row b in the point's column meets the ray of the point's row s at height
+//     H (1 - D(b) / D(s)) = H (b - s) / (b - r_h). A wrong point therefore lies within
+//     (b - s) < e / (B + e) (b - r_h) rows of the bottom of its candidate (e / (B + e) =
+//     40 / 340: 30 / 256). A point with at most foot_q8 / 256 (b - r_h) candidate rows below
+//     it and more above is judged by the enclosure shares above; any other point is judged
+//     by the open shares (0: none, the paper's plain fill), so a sheet or a floor covering
+//     that runs out of the view or under furniture is kept when a point lies inside it.
+//     Without a horizon (no calibration) or with foot_q8 = 0 every point is a possible foot.
 // The region is the pixels 4-connected to the point that are not floor in the mask yet and
 // whose Y, U and V are each within tol of the point's own (as RegionFiller::grow_similar:
 // the seed's colour, not the neighbour's, so the region cannot creep along a gradient).
@@ -32,6 +45,7 @@
 // membership test of each row the fill reaches, nothing per image pixel (labels carry a candidate
 // id, so no plane is cleared per frame).
 
+#include <climits>
 #include <cstdint>
 #include <vector>
 
@@ -47,6 +61,14 @@ struct DecalRule {
   // Thresholds: see floor_segmenter.hpp (SegmenterParams), where the defaults are chosen.
   std::uint32_t min_enclosed_q8 = 192;
   std::uint32_t min_top_enclosed_q8 = 192;
+  // The foot test (above): the horizon's row at the seed's column (kNoHorizon: none), the
+  // share of the rows from it to the candidate's bottom within which the seed is a possible
+  // foot (Q8; 0: always), and the shares that a seed that is not must meet.
+  static constexpr std::int32_t kNoHorizon = INT32_MIN;
+  std::int32_t horizon_row = kNoHorizon;
+  std::uint32_t foot_q8 = 0;
+  std::uint32_t open_enclosed_q8 = 0;
+  std::uint32_t open_top_enclosed_q8 = 0;
 };
 
 struct DecalColour {
@@ -60,6 +82,7 @@ struct DecalResult {
   std::uint32_t top = 0;           // border pixels directly above the region
   std::uint32_t top_floor = 0;     // of which floor
   bool too_large = false;
+  bool foot = false;      // judged as a possible foot point (the enclosure shares)
   bool accepted = false;  // the candidate was written into the mask
   // When accepted: the region's pixel nearest to its centroid (squared distance to the
   // centroid rounded down, ties to the smaller row, then column) and the colour it was grown

@@ -1,6 +1,7 @@
 #include "host/vision/floor_segmenter.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cstddef>
 
 #include "host/vision/box_threshold.hpp"
@@ -236,9 +237,19 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
                       8;
     rule.min_enclosed_q8 = params_.decal_min_enclosed_q8;
     rule.min_top_enclosed_q8 = params_.decal_min_top_enclosed_q8;
+    rule.foot_q8 = params_.decal_foot_q8;
+    rule.open_enclosed_q8 = params_.decal_open_enclosed_q8;
+    rule.open_top_enclosed_q8 = params_.decal_open_top_enclosed_q8;
+    // The horizon's row at a point's column (the foot test), clamped to the int32 range.
+    auto horizon_at = [&in](int x) {
+      if (!in.horizon) return DecalRule::kNoHorizon;
+      const std::int64_t row = BandLineRows(*in.horizon, x).row();
+      return static_cast<std::int32_t>(std::clamp<std::int64_t>(row, INT32_MIN + 1, INT32_MAX));
+    };
     const bool carry = params_.decal_carry_frames > 0;
     int n = 0;
     for (const ImagePoint& p : in.ground_points) {
+      rule.horizon_row = horizon_at(p.x);
       const DecalResult r = decals_.fill(y, u, v, p, rule, raw);
       if (carry && r.accepted && n < kMaxCarriedDecals)
         carried_next_[static_cast<std::size_t>(n++)] = CarriedDecal{r.kept, r.colour, 0};
@@ -246,6 +257,7 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
     for (int k = 0; k < carried_n_; ++k) {
       const CarriedDecal& c = carried_[static_cast<std::size_t>(k)];
       if (c.age >= params_.decal_carry_frames) continue;
+      rule.horizon_row = horizon_at(c.point.x);
       const DecalResult r =
           decals_.refill(y, u, v, c.point, c.colour, params_.decal_carry_probe_rows, rule, raw);
       if (r.accepted && n < kMaxCarriedDecals)

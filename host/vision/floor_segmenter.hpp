@@ -63,6 +63,30 @@ struct SegmenterParams {
   // 1/2, 5/8 and 3/4 all round with or without the top rule moved mean Tanimoto by < 0.003.
   std::uint32_t decal_min_enclosed_q8 = 192;
   std::uint32_t decal_min_top_enclosed_q8 = 192;
+  // The foot test (decal_fill.hpp): those shares are asked only of a point within
+  // decal_foot_q8 / 256 of the rows from the horizon (SeedInputs::horizon) to its
+  // candidate's bottom, where the ground test's wrong points lie (30 / 256 at the stand-in's
+  // 300 mm baseline; 43 = 1/6 leaves room for the small-angle rows). Any other point's
+  // candidate needs decal_open_* (0: none, Gittoes & Green III.D's plain fill). On `groundeye
+  // sim --trials 100 --no-navigation --no-distance` with the stand-in's wrong points,
+  // seed 1 / seed 3 (pixel accuracy, obstacle miss, false obstacle, mean Tanimoto, frames
+  // >= 0.9), before -> after: 0.9583 / 0.0238 / 0.0497 / 0.9395 / 0.782 -> 0.9625 / 0.0255 /
+  // 0.0429 / 0.9458 / 0.813, and 0.9532 / 0.0345 / 0.0527 / 0.9314 / 0.773 -> 0.9569 /
+  // 0.0357 / 0.0467 / 0.9370 / 0.801. Seed 1 with other values: the open shares at 64 all
+  // round: false obstacle 0.0449, miss 0.0251; 64 above: 0.0465, 0.0244; foot_q8 64 / 96:
+  // 0.0437 / 0.0440, miss 0.0253 / 0.0251; a fixed 8 rows instead of the share: 0.0419,
+  // miss 0.0279 (near obstacles' feet are taller); no test at all (every point open):
+  // 0.0376, miss 0.0510. fill_max_q8 51 with the test: 0.0385, miss 0.0326.
+  // It was reverted (session 12) for the closed loop: `scripts/trials --seed 1` reached 81 of
+  // 99 goals but with 9 collision trials, mostly low floor-coloured boxes whose face a true
+  // point's unenclosed candidate took. With the motion lane's obstacle features in (the
+  // grid's feature points and the seed lane's feature bands) it is back: 83 of 99 goals,
+  // collision trials 0 and 17 as without it (79 of 99), median path ratio 1.025; seeds 1 / 3
+  // then 0.9639 / 0.0191 / 0.0438 / 0.9470 / 0.816 and 0.9592 / 0.0265 / 0.0477 / 0.9391 /
+  // 0.807.
+  std::uint32_t decal_foot_q8 = 43;
+  std::uint32_t decal_open_enclosed_q8 = 0;
+  std::uint32_t decal_open_top_enclosed_q8 = 0;
   // Carrying accepted decals (decal_fill.hpp refill()): a decal accepted under a ground point
   // is grown again the next frames from its kept point with its colour, judged by the same
   // rule, until decal_carry_frames frames have passed without a ground point accepting it
@@ -159,6 +183,7 @@ struct SeedInputs {
   std::span<const ObstacleBand> echo_bands;     // where valid echoes put an obstacle, per cone
   std::span<const ObstacleBand> bands;          // always cleared (the seed lane's horizon)
   std::span<const ObstacleBand> feature_bands;  // always cleared (the motion lane's obstacles)
+  std::optional<BaseLine> horizon;              // the horizon's line (the decal fill's foot test)
   std::span<const ImagePoint> ground_points;    // from the motion lane, working-resolution pixels
 };
 

@@ -774,10 +774,24 @@ DecalRef decal_ref(const Plane& y, const Plane& u, const Plane& v, const Plane& 
       }
     }
   }
+  // The foot test (decal_fill.hpp) from the region's pixels in the seed's column.
+  out.res.foot = true;
+  if (rule.foot_q8 > 0 && rule.horizon_row != DecalRule::kNoHorizon) {
+    int lo = seed.y, hi = seed.y;
+    for (auto [x, yy] : out.region)
+      if (x == seed.x) {
+        lo = std::min(lo, yy);
+        hi = std::max(hi, yy);
+      }
+    const double rows = std::max(0.0, double(hi) - double(rule.horizon_row));
+    out.res.foot = hi - seed.y <= rule.foot_q8 / 256.0 * rows && seed.y - lo > hi - seed.y;
+  }
+  const double min_all = (out.res.foot ? rule.min_enclosed_q8 : rule.open_enclosed_q8) / 256.0;
+  const double min_top =
+      (out.res.foot ? rule.min_top_enclosed_q8 : rule.open_top_enclosed_q8) / 256.0;
   const double all = out.res.border == 0 ? 0.0 : double(out.res.border_floor) / out.res.border;
   const double top = out.res.top == 0 ? 1.0 : double(out.res.top_floor) / out.res.top;
-  out.res.accepted = out.res.border > 0 && all >= rule.min_enclosed_q8 / 256.0 &&
-                     top >= rule.min_top_enclosed_q8 / 256.0;
+  out.res.accepted = out.res.border > 0 && all >= min_all && top >= min_top;
   if (out.res.accepted) {
     double sx = 0, sy = 0;
     for (auto [x, yy] : out.region) {
@@ -826,7 +840,7 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
   DecalFiller f(w, h);
   DecalRule rule;
   rule.max_pixels = w * h;  // no early stop here: the next test covers it
-  int accepted = 0, rejected = 0, refilled = 0;
+  int accepted = 0, rejected = 0, refilled = 0, feet = 0, open = 0;
   for (int frame = 0; frame < 120; ++frame) {
     Plane y(w, h), u(w, h, 128), v(w, h, 128), mask(w, h), judged(w, h);
     // Blobs of a few colours on a floor mask with holes, so candidates of every shape occur.
@@ -838,6 +852,12 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
       }
     rule.min_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
     rule.min_top_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
+    // The foot test: off in a quarter of the frames, the horizon above, in or below the view.
+    rule.foot_q8 = rng() % 4 == 0 ? 0 : static_cast<std::uint32_t>(1 + rng() % 256);
+    rule.horizon_row =
+        rng() % 8 == 0 ? DecalRule::kNoHorizon : static_cast<std::int32_t>(rng() % 60) - 20;
+    rule.open_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
+    rule.open_top_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
     f.begin_frame();
     Plane got = mask;
     for (int k = 0; k < 5; ++k) {
@@ -850,6 +870,10 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
       ASSERT_EQ(r.top, ref.res.top);
       ASSERT_EQ(r.top_floor, ref.res.top_floor);
       ASSERT_EQ(r.accepted, ref.res.accepted) << "frame " << frame << " seed " << k;
+      if (r.pixels > 0 && !r.too_large) {
+        ASSERT_EQ(r.foot, ref.res.foot) << "frame " << frame << " seed " << k;
+        (r.foot ? feet : open) += 1;
+      }
       if (r.accepted) {
         ASSERT_EQ(r.kept.x, ref.res.kept.x) << "frame " << frame << " seed " << k;
         ASSERT_EQ(r.kept.y, ref.res.kept.y) << "frame " << frame << " seed " << k;
@@ -891,6 +915,8 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
   EXPECT_GT(accepted, 50);  // both outcomes are exercised
   EXPECT_GT(rejected, 50);
   EXPECT_GT(refilled, 50);
+  EXPECT_GT(feet, 50);  // both sides of the foot test too
+  EXPECT_GT(open, 50);
 }
 
 // Grey floor (mask set) with a dark strip lying on it and a dark box standing against a
@@ -952,6 +978,92 @@ TEST(DecalFiller, DropsACandidateLargerThanItsBudgetWhole) {
   EXPECT_TRUE(r.too_large);
   EXPECT_FALSE(r.accepted);
   EXPECT_EQ(s.mask.px, before.px);
+}
+
+// The foot test (decal_fill.hpp) on the box against the wall (rows 10..24, the horizon at
+// row 0): the ground test passes a wrong point only near an obstacle's foot, within 43 / 256
+// of the 24 rows from the horizon to the box's bottom (4 rows). A point there is judged by
+// the enclosure (the wall above: rejected); one higher up cannot be a wrong point, and the
+// open shares (none) take the candidate.
+TEST(DecalFiller, APointNearTheFootOfItsCandidateIsJudgedByTheEnclosureOneHigherUpIsNot) {
+  DecalRule rule;
+  rule.max_pixels = 600;
+  rule.foot_q8 = 43;
+  rule.horizon_row = 0;
+  struct Case {
+    int row;
+    bool foot;
+  };
+  for (const Case c :
+       {Case{24, true}, Case{22, true}, Case{20, true}, Case{19, false}, Case{15, false}}) {
+    DecalScene s;
+    DecalFiller f(60, 40);
+    f.begin_frame();
+    const DecalResult r =
+        f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {40, c.row}, rule, s.mask.view());
+    EXPECT_EQ(r.pixels, 15u * 15u) << "row " << c.row;
+    EXPECT_EQ(r.foot, c.foot) << "row " << c.row << ": " << 24 - c.row << " rows below";
+    EXPECT_EQ(r.accepted, !c.foot) << "row " << c.row;
+    EXPECT_EQ(s.mask.at(40, 12), c.foot ? 0 : 255) << "row " << c.row;
+  }
+  // Without a horizon (no calibration), or with the test off, every point is a possible
+  // foot: the middle of the box is rejected as before.
+  for (const bool no_horizon : {true, false}) {
+    DecalRule strict = rule;
+    if (no_horizon)
+      strict.horizon_row = DecalRule::kNoHorizon;
+    else
+      strict.foot_q8 = 0;
+    DecalScene s;
+    DecalFiller f(60, 40);
+    f.begin_frame();
+    const DecalResult r =
+        f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {40, 15}, strict, s.mask.view());
+    EXPECT_TRUE(r.foot);
+    EXPECT_FALSE(r.accepted);
+  }
+  // The horizon farther above (the box nearer) allows more rows: 43 / 256 of 64 is 10.75,
+  // so row 18 (6 below, 8 above) is a possible foot there and not with the horizon at 0.
+  DecalRule far = rule;
+  far.horizon_row = -40;
+  for (const bool is_far : {false, true}) {
+    DecalScene s;
+    DecalFiller f(60, 40);
+    f.begin_frame();
+    EXPECT_EQ(
+        f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {40, 18}, is_far ? far : rule, s.mask.view())
+            .foot,
+        is_far);
+  }
+}
+
+// A floor covering that runs under the box and out of the view (rows 25..39, columns
+// 30..59, lighter than the box): half the floor above it is the box, so the enclosure
+// rejects it; a point inside it, with as many of its rows below as above, is not a foot.
+TEST(DecalFiller, ACoveringThatRunsUnderAnObstacleIsKeptFromAPointInsideIt) {
+  for (const bool with_test : {false, true}) {
+    DecalScene s;
+    for (int yy = 25; yy < 40; ++yy)
+      for (int x = 30; x < 60; ++x) {
+        s.y.at(x, yy) = 90;
+        s.mask.at(x, yy) = 0;
+      }
+    DecalRule rule;
+    rule.max_pixels = 600;
+    if (with_test) {
+      rule.foot_q8 = 43;
+      rule.horizon_row = 0;
+    }
+    DecalFiller f(60, 40);
+    f.begin_frame();
+    const DecalResult r =
+        f.fill(s.y.cview(), s.u.cview(), s.v.cview(), {45, 32}, rule, s.mask.view());
+    EXPECT_EQ(r.pixels, 15u * 30u);
+    EXPECT_LT(r.top_floor * 4, r.top * 3) << "the box covers half its top";
+    EXPECT_EQ(r.foot, !with_test);
+    EXPECT_EQ(r.accepted, with_test);
+    EXPECT_EQ(s.mask.at(59, 39), with_test ? 255 : 0);
+  }
 }
 
 TEST(DecalFiller, SteadyStateFramesMakeNoAllocation) {
@@ -1744,6 +1856,18 @@ class ReferenceSegmenter {
       rule.max_pixels = (static_cast<std::uint32_t>(w_ * h_) * p_.fill_max_q8) >> 8;
       rule.min_enclosed_q8 = p_.decal_min_enclosed_q8;
       rule.min_top_enclosed_q8 = p_.decal_min_top_enclosed_q8;
+      rule.foot_q8 = p_.decal_foot_q8;
+      rule.open_enclosed_q8 = p_.decal_open_enclosed_q8;
+      rule.open_top_enclosed_q8 = p_.decal_open_top_enclosed_q8;
+      // The horizon's row at a column: floor of the line's y there, in double.
+      auto horizon_at = [&in](int x) {
+        if (!in.horizon) return DecalRule::kNoHorizon;
+        const BaseLine& l = *in.horizon;
+        if (l.b.x_q4 == l.a.x_q4) return static_cast<std::int32_t>(std::floor(l.a.y_q4 / 16.0));
+        const double yq4 =
+            l.a.y_q4 + (16.0 * x - l.a.x_q4) * (l.b.y_q4 - l.a.y_q4) / double(l.b.x_q4 - l.a.x_q4);
+        return static_cast<std::int32_t>(std::floor(yq4 / 16.0));
+      };
       Plane judged(w_, h_);
       std::vector<Carried> next;
       auto apply = [&](const DecalRef& d) {
@@ -1753,6 +1877,7 @@ class ReferenceSegmenter {
         }
       };
       for (const ImagePoint& pt : in.ground_points) {
+        rule.horizon_row = horizon_at(pt.x);
         const DecalRef d = decal_ref(y, u, v, raw_, judged, pt, rule);
         apply(d);
         if (p_.decal_carry_frames > 0 && d.res.accepted && next.size() < kMaxCarriedDecals)
@@ -1760,6 +1885,7 @@ class ReferenceSegmenter {
       }
       for (const Carried& c : carried_) {
         if (c.age >= p_.decal_carry_frames) continue;
+        rule.horizon_row = horizon_at(c.point.x);
         const DecalRef d =
             refill_ref(y, u, v, raw_, judged, c.point, c.colour, p_.decal_carry_probe_rows, rule);
         apply(d);
@@ -1830,8 +1956,18 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
     const ImagePoint pts[] = {{20, 75}, {100, 110}};
     // Frame 7 has the tape but no ground point: the decal of frame 6 is carried.
     for (int frame = 0; frame < 8; ++frame) {
-      const Scene s =
+      Scene s =
           make_scene(160, 120, 30 + static_cast<unsigned>(frame), frame % 2 == 0 || frame == 7);
+      // Frames 5 and 6: a post of the box's colour from the wall down to the box (columns
+      // 95..105, rows 40..60), so the box's candidate has wall above it and fails the
+      // enclosure; the point in its middle is no possible foot and the open rule takes it.
+      if (frame == 5 || frame == 6)
+        for (int yy = 40; yy <= 60; ++yy)
+          for (int x = 95; x <= 105; ++x) {
+            s.y.at(x, yy) = 80;
+            s.u.at(x, yy) = 170;
+            s.v.at(x, yy) = 110;
+          }
       SeedInputs in;
       if (frame >= 1 && frame != 7) in.ground_points = pts;
       if (frame == 2) in.safe_region = false;  // seeds from the ground points alone
@@ -1842,6 +1978,11 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
           ObstacleBand{{{0, 100 * 16}, {159 * 16, 100 * 16}}, 0, 60 * 16},
           ObstacleBand{{{0, 95 * 16}, {159 * 16, 95 * 16}}, 85 * 16, 115 * 16}};
       if (frame == 4) in.echo_bands = echoes;
+      // The foot test's horizon, tilted (rows 30 to 50 across), from frame 5 on, with a
+      // point in the middle of the box (rows 61..89) on frames 5 and 6.
+      const ImagePoint with_box[] = {{20, 75}, {100, 110}, {100, 70}};
+      if (frame >= 5) in.horizon = BaseLine{{-40 * 16, 30 * 16 + 5}, {200 * 16, 50 * 16 + 3}};
+      if (frame == 5 || frame == 6) in.ground_points = with_box;
       const SegmentResult a =
           seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
       const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
@@ -1856,6 +1997,10 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
       if (frame == 7) {
         EXPECT_EQ(mask.at(40, 75), 255)
             << "the carried tape, recall step " << recall_step << " box " << box;
+      }
+      if (frame == 5) {
+        EXPECT_EQ(mask.at(100, 75), 255)
+            << "the box taken by the open rule, recall step " << recall_step << " box " << box;
       }
     }
   }
