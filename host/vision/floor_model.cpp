@@ -267,18 +267,23 @@ void scores_q8(const std::array<std::uint32_t, N>& smoothed,
 }
 
 // The per-pixel table: min(chroma score of the code's chroma bin, luma score of its luma
-// bin). Codes whose chroma part is a colourless cell's (U, V) never occur (colour_code()
-// gives those the colourless bin), nor do parts above the colourless bin: their entries
-// are unused.
+// bin, or the widened luma score where the chroma bin is sure: FloorModelParams). Codes whose
+// chroma part is a colourless cell's (U, V) never occur (colour_code() gives those the colourless
+// bin), nor do parts above the colourless bin: their entries are unused.
 GE_VECTOR_CLONES void build_code_scores(const std::uint8_t* __restrict chroma_score,
                                         const std::uint8_t* __restrict luma_score,
+                                        const std::uint8_t* __restrict luma_wide,
+                                        const std::uint8_t* __restrict sure,
                                         std::uint8_t* __restrict out) noexcept {
   for (std::size_t yq = 0; yq < kLumaBins; ++yq) {
     const std::uint8_t sl = luma_score[yq];
+    const std::uint8_t sw = luma_wide[yq];
     std::uint8_t* o = out + (yq << kCodeChromaBits);
     for (std::size_t j = 0; j < kChromaBins; ++j) {
       const std::uint8_t sc = chroma_score[j];
-      o[j] = sc < sl ? sc : sl;
+      // sure[j] is 0 or 255: the widened score where the chroma is sure, branch-free.
+      const auto l = static_cast<std::uint8_t>((sw & sure[j]) | (sl & ~sure[j]));
+      o[j] = sc < l ? sc : l;
     }
   }
 }
@@ -339,11 +344,11 @@ bool FloorModel::update(const FloorHistogram& current, const FloorHistogram* pre
       luma_q16_[i] = std::max(luma_q16_[i], (g * memory->luma[i] + 128) >> 8);
   }
   valid_ = true;
-  rebuild_scores();
+  rebuild_scores(params);
   return true;
 }
 
-void FloorModel::rebuild_scores() noexcept {
+void FloorModel::rebuild_scores(const FloorModelParams& params) noexcept {
   // Smoothing lets a colour next to a seen one count as floor: camera noise and slow light
   // changes move a floor's colour by a bin or so. Chroma: 3 x 3 box in the (U, V) grid, the
   // colourless bin on its own, the centre counted 9 times (twice the average neighbour).
@@ -379,8 +384,22 @@ void FloorModel::rebuild_scores() noexcept {
   }
   scores_q8(cs, chroma_score_);
   scores_q8(ls, luma_score_);
+  // The widened luma scores and the chroma bins sure enough to take them (FloorModelParams).
+  std::array<std::uint8_t, kLumaBins> wide{};
+  std::array<std::uint8_t, kChromaBins> sure{};
+  const int bins = std::max(params.luma_widen_bins, 0);
+  for (int i = 0; i < kLumaBins; ++i) {
+    std::uint8_t best = 0;
+    for (int k = std::max(0, i - bins); k <= std::min(kLumaBins - 1, i + bins); ++k)
+      best = std::max(best, luma_score_[static_cast<std::size_t>(k)]);
+    wide[static_cast<std::size_t>(i)] = best;
+  }
+  for (int j = 0; j < kColourlessBin; ++j)
+    sure[static_cast<std::size_t>(j)] =
+        bins > 0 && chroma_score_[static_cast<std::size_t>(j)] >= params.luma_widen_gate ? 255 : 0;
   // The per-pixel table: one look-up per pixel instead of two plus the colourless test.
-  build_code_scores(chroma_score_.data(), luma_score_.data(), code_score_.data());
+  build_code_scores(chroma_score_.data(), luma_score_.data(), wide.data(), sure.data(),
+                    code_score_.data());
 }
 
 namespace {

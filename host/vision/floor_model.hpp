@@ -166,6 +166,23 @@ struct FloorModelParams {
   // +0.0024, where the others reach +0.0045-0.0049 on seed 3: lighting change and tiles
   // let obstacles of the floor's hue in), and keeps the default world unchanged.
   std::uint32_t memory_gain_q8 = 128;
+  // Luma widened where the chroma is sure: a colour whose (U, V) bin's chroma score reaches
+  // luma_widen_gate takes, instead of its luma bin's score, the best luma score within
+  // luma_widen_bins bins of it (0: off; never the colourless bin, which has no hue to be
+  // sure of). The floor's own colour in shade or light (a gradient, a lamp, the far floor)
+  // keeps its chroma but moves its luma off the seeds' few bins; an obstacle of the floor's
+  // hue is the price, and the motion lane's obstacle features (floor_segmenter.hpp) take
+  // most of it back. 1 bin = 8 luma levels. `groundeye sim --trials 100 --no-navigation
+  // --no-distance`, seeds 1 / 3, with the obstacle features and the decal fill's foot test,
+  // 0 -> 2 bins (gate 128): false obstacle 0.0438 / 0.0477 -> 0.0369 / 0.0415, obstacle miss
+  // 0.0191 / 0.0265 -> 0.0278 / 0.0326, mean Tanimoto 0.9470 / 0.9391 -> 0.9504 / 0.9426,
+  // frames >= 0.9 0.816 / 0.807 -> 0.841 / 0.806. `scripts/trials --seed 1`: 86 of 99 goals
+  // (83), collision trials 0 and 94 (0 and 17; 94 grazes a 912 mm beige cylinder on a beige
+  // carpet turning past it, its far half mapped free). Without the obstacle features
+  // (session 12, the perfect ground test) it traded misses for false obstacles one for one:
+  // 0.0502 -> 0.0417 false obstacle for 0.0232 -> 0.0340 miss.
+  int luma_widen_bins = 2;
+  std::uint8_t luma_widen_gate = 128;
 };
 
 // The slow seed memory: a decaying average of the distributions of the geometric seeds
@@ -207,7 +224,8 @@ class FloorModel {
   // Q8 scores per bin, after smoothing: 255 for the densest bin, proportional below.
   [[nodiscard]] std::uint8_t chroma_score(int bin) const noexcept { return chroma_score_[bin]; }
   [[nodiscard]] std::uint8_t luma_score(int bin) const noexcept { return luma_score_[bin]; }
-  // min(chroma score, luma score) of a colour code (colour_code()), the per-pixel table.
+  // min(chroma score, luma score) of a colour code (colour_code()), the per-pixel table, the
+  // luma score widened where the chroma score reaches the gate (FloorModelParams).
   [[nodiscard]] std::uint8_t score(int code) const noexcept {
     return code_score_[static_cast<std::size_t>(code)];
   }
@@ -221,7 +239,7 @@ class FloorModel {
 
  private:
   friend std::uint32_t veto_codes(FloorModel&, const FloorHistogram&, const NegativeRule&) noexcept;
-  void rebuild_scores() noexcept;
+  void rebuild_scores(const FloorModelParams& params) noexcept;
   std::array<std::uint32_t, kChromaBins> chroma_q16_{};
   std::array<std::uint32_t, kLumaBins> luma_q16_{};
   std::array<std::uint8_t, kChromaBins> chroma_score_{};

@@ -110,6 +110,26 @@ FloorHistogram random_histogram(unsigned seed) {
   return h;
 }
 
+// The per-code score by its definition (FloorModel::score(), FloorModelParams): the smaller
+// of the chroma bin's score and the luma bin's, the luma taken as the best within
+// luma_widen_bins bins where the chroma score reaches luma_widen_gate (never the colourless
+// bin).
+template <class Chroma, class Luma>
+int code_score_ref(const Chroma& chroma, const Luma& luma, int yq, int j,
+                   const FloorModelParams& p) {
+  int l = luma(yq);
+  if (p.luma_widen_bins > 0 && j < kColourlessBin && chroma(j) >= p.luma_widen_gate) {
+    for (int k = std::max(0, yq - p.luma_widen_bins);
+         k <= std::min(kLumaBins - 1, yq + p.luma_widen_bins); ++k)
+      l = std::max(l, static_cast<int>(luma(k)));
+  }
+  return std::min(static_cast<int>(chroma(j)), l);
+}
+int model_score_ref(const FloorModel& m, int yq, int j, const FloorModelParams& p) {
+  return code_score_ref([&](int i) { return m.chroma_score(i); },
+                        [&](int i) { return m.luma_score(i); }, yq, j, p);
+}
+
 TEST(FloorModel, ScoresMatchTheFloatReferenceWithinTwoSteps) {
   const FloorHistogram cur = random_histogram(1);
   const FloorHistogram prev = random_histogram(2);
@@ -250,9 +270,11 @@ TEST(FloorModel, DistributionsAndScoresEqualTheSession4Arithmetic) {
       ASSERT_EQ(m.luma_score(i), ref.luma_score[static_cast<std::size_t>(i)]) << i;
     for (int yq = 0; yq < kLumaBins; ++yq)
       for (int j = 0; j < kChromaBins; ++j)
-        ASSERT_EQ(m.score((yq << kCodeChromaBits) | j),
-                  std::min(ref.chroma_score[static_cast<std::size_t>(j)],
-                           ref.luma_score[static_cast<std::size_t>(yq)]));
+        ASSERT_EQ(
+            m.score((yq << kCodeChromaBits) | j),
+            code_score_ref([&](int i) { return ref.chroma_score[static_cast<std::size_t>(i)]; },
+                           [&](int i) { return ref.luma_score[static_cast<std::size_t>(i)]; }, yq,
+                           j, p));
   }
 }
 
@@ -389,10 +411,10 @@ TEST(ClassifyFloor, MatchesTheRuleOnEveryPixel) {
   classify_floor(y.cview(), u.cview(), v.cview(), m, p, mask.view(), conf.view());
   for (int yy = 0; yy < 48; ++yy)
     for (int x = 0; x < 64; ++x) {
-      const int sc = m.chroma_score(chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy)));
-      const int sl = m.luma_score(luma_bin(y.at(x, yy)));
-      ASSERT_EQ(mask.at(x, yy) == 255, sc >= p.score_threshold && sl >= p.score_threshold);
-      ASSERT_EQ(conf.at(x, yy), std::min(sc, sl));
+      const int s = model_score_ref(m, luma_bin(y.at(x, yy)),
+                                    chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy)), p);
+      ASSERT_EQ(mask.at(x, yy) == 255, s >= p.score_threshold);
+      ASSERT_EQ(conf.at(x, yy), s);
       if (x < 63) {
         ASSERT_EQ(mask2.at(x, yy), mask.at(x, yy)) << x << "," << yy;
         ASSERT_EQ(conf2.at(x, yy), conf.at(x, yy)) << x << "," << yy;
@@ -1817,8 +1839,8 @@ class ReferenceSegmenter {
       for (int x = 0; x < w_; ++x) {
         int sc = 0;
         if (model_.valid()) {
-          sc = std::min(model_.chroma_score(chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy))),
-                        model_.luma_score(luma_bin(y.at(x, yy))));
+          sc = model_score_ref(model_, luma_bin(y.at(x, yy)),
+                               chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy)), p_.model);
         }
         conf.at(x, yy) = static_cast<std::uint8_t>(sc);
         raw_.at(x, yy) = model_.valid() && sc >= p_.model.score_threshold ? 255 : 0;
@@ -2162,6 +2184,7 @@ TEST(FloorSegmenter, TheMeanScoreRuleKeepsAGrainyFloorWhole) {
   for (const int box : {0, 1}) {
     SegmenterParams p;
     p.score_box_radius = box;
+    p.model.luma_widen_bins = 0;  // the box rule alone (the widened luma mends flecks too)
     FloorSegmenter seg(w, h, p);
     Plane mask(w, h), conf(w, h);
     const SegmentResult r =
