@@ -241,14 +241,24 @@ TEST(GroundTest, PassesWhatTheFloorProjectionsMotionCannotTellFromTheFloor) {
   EXPECT_GT(failed, 100);
 }
 
-// A wide box 700 mm ahead, its foot large in the view: the test's default baseline passes
-// features on its lowest 35 mm, kept as points on its face and tracked like the floor's.
-TEST(SimGroundFeaturesObstacles, TheTestPassesFeaturesLowOnAnObstacleAndTheyAreTracked) {
-  sim::World w = test::quiet_world();
-  w.obstacles.push_back(test::box_at(800, 0, 200, 1200, 400));  // near face at x = 700
+// A wide box 700 mm ahead (near face at x = 700, 400 mm tall), its foot large in the view,
+// seen from the start pose; the default ground test (300 mm, 40 mm).
+class SimGroundFeaturesObstacles : public ::testing::Test {
+ protected:
+  static sim::World box_world() {
+    sim::World w = test::quiet_world();
+    w.obstacles.push_back(test::box_at(800, 0, 200, 1200, 400));
+    return w;
+  }
+  const sim::World w = box_world();
   const sim::CameraModel m = test::small_camera();
   const Frame f = capture(w, m);
-  const GroundTest t;  // 300 mm, 40 mm
+  const GroundTest t;
+};
+
+// The test's default baseline passes features on the box's lowest 35 mm, kept as points on
+// its face and tracked like the floor's.
+TEST_F(SimGroundFeaturesObstacles, TheTestPassesFeaturesLowOnAnObstacleAndTheyAreTracked) {
   SimGroundFeatures features(m, 1, 64, FeatureChoice::kUniform, 3, t);
   features.select(view_of(f, m), f.truth);
   const std::vector<sim::Vec3>& pts = features.floor_points();
@@ -295,15 +305,10 @@ TEST(SimGroundFeaturesObstacles, TheTestPassesFeaturesLowOnAnObstacleAndTheyAreT
   for (const sim::Vec3& p : perfect.floor_points()) EXPECT_EQ(p.z, 0.0f);
 }
 
-// The same box: the features the test fails, below the camera, are on its near face (its
-// top, 400 mm up, is above the camera and out of sight); tracked, they come in the robot's
-// frame with the triangulation's error along the ray, sigma = Z^2 0.5 / (f b).
-TEST(SimGroundFeaturesObstacles, FailedFeaturesAreOnTheFaceBelowTheCameraInTheRobotFrame) {
-  sim::World w = test::quiet_world();
-  w.obstacles.push_back(test::box_at(800, 0, 200, 1200, 400));  // near face at x = 700
-  const sim::CameraModel m = test::small_camera();
-  const Frame f = capture(w, m);
-  const GroundTest t;  // 300 mm, 40 mm
+// The features the test fails, below the camera, are on the box's near face (its top,
+// 400 mm up, is above the camera and out of sight); tracked, they come in the robot's frame
+// with the triangulation's error along the ray, sigma = Z^2 0.5 / (f b).
+TEST_F(SimGroundFeaturesObstacles, FailedFeaturesAreOnTheFaceBelowTheCameraInTheRobotFrame) {
   SimGroundFeatures features(m, 1, 16, FeatureChoice::kUniform, 3, t, 32);
   features.select(view_of(f, m), f.truth);
   const std::vector<sim::Vec3>& obs = features.obstacle_points();

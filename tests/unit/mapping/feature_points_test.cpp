@@ -14,6 +14,7 @@
 
 #include "host/mapping/camera_cells.hpp"
 #include "host/mapping/occupancy_grid.hpp"
+#include "mapping_test_support.hpp"
 
 namespace ge::mapping {
 namespace {
@@ -67,18 +68,6 @@ TEST(FeaturePoints, PointsOnOrBelowTheFloorOffTheWindowOrWithABadPoseSayNothing)
   EXPECT_TRUE(known_cells(grid).empty());
 }
 
-CameraObservation floor_at(double x_mm, double y_mm) {
-  // One 50 mm camera cell judged floor, centred on robot-frame point (x, y).
-  CameraObservation obs;
-  obs.cols = obs.rows = 5;
-  obs.cell_mm = 50;
-  obs.x0_mm = static_cast<std::int32_t>(x_mm) - 125;
-  obs.y0_mm = static_cast<std::int32_t>(y_mm) - 125;
-  obs.fraction_q8.assign(25, CameraObservation::kUnknown);
-  obs.fraction_q8[2 * 5 + 2] = 0;
-  return obs;
-}
-
 TEST(FeaturePoints, TheCameraAloneFreesAFeatureCellOnlyAfterItsMisses) {
   // A floor-coloured face reads as floor; its features keep the cell occupied.
   GridConfig c = big_grid();
@@ -88,7 +77,7 @@ TEST(FeaturePoints, TheCameraAloneFreesAFeatureCellOnlyAfterItsMisses) {
   const FeaturePoint p{1025, 25, 100};
   for (int i = 0; i < 3; ++i) grid.integrate_features({&p, 1}, robot);
   ASSERT_TRUE(grid.occupied_at(1025, 25));
-  const CameraObservation floor = floor_at(1025, 25);
+  const CameraObservation floor = test::floor_at_cell(1025, 25);
   for (int i = 0; i < 9; ++i) {
     grid.integrate_camera(floor, robot);
     EXPECT_TRUE(grid.occupied_at(1025, 25)) << "miss " << i + 1;

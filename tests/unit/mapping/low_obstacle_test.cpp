@@ -14,6 +14,7 @@
 
 #include "host/mapping/camera_cells.hpp"
 #include "host/mapping/occupancy_grid.hpp"
+#include "mapping_test_support.hpp"
 
 namespace ge::mapping {
 namespace {
@@ -167,18 +168,6 @@ TEST(LowObstacle, TheRuleMatchesADoubleReferenceOverRandomPoses) {
   EXPECT_GT(cleared, 20);
 }
 
-CameraObservation floor_at_cell(double x_mm, double y_mm) {
-  // One 50 mm camera cell judged floor, centred on robot-frame point (x, y).
-  CameraObservation obs;
-  obs.cols = obs.rows = 5;
-  obs.cell_mm = 50;
-  obs.x0_mm = static_cast<std::int32_t>(x_mm) - 125;
-  obs.y0_mm = static_cast<std::int32_t>(y_mm) - 125;
-  obs.fraction_q8.assign(25, CameraObservation::kUnknown);
-  obs.fraction_q8[2 * 5 + 2] = 0;
-  return obs;
-}
-
 TEST(LowObstacle, TheCameraAloneFreesAnEchoedCellOnlyAfterItsMisses) {
   // A floor-coloured box reads as floor: its camera misses hold the occupied echo cell at the
   // threshold for camera_misses_to_overrule_echo - 1 frames; the next takes the mark away and
@@ -188,7 +177,7 @@ TEST(LowObstacle, TheCameraAloneFreesAnEchoedCellOnlyAfterItsMisses) {
   OccupancyGrid grid(c);
   const RangerGeometry g = ranger_at(kZ);
   echo_from_afar(grid, g);
-  const CameraObservation floor = floor_at_cell(kCellX, 0);
+  const CameraObservation floor = test::floor_at_cell(kCellX, 0);
   const Pose2D robot{0, kCellY, 0};
   for (int i = 0; i < 9; ++i) {
     grid.integrate_camera(floor, robot);
@@ -225,10 +214,10 @@ TEST(LowObstacle, TheFootprintClearingTakesTheMarkAway) {
   ASSERT_GT(grid.clear_footprint(Pose2D{kCellX, kCellY, 0}, 100, 100), 0U);
   EXPECT_EQ(grid.log_odds_q8_at(kCellX, kCellY), -grid.max_log_odds_q8());
   // No mark: the camera's next miss is not held, and a cone passing over lowers it further.
-  grid.integrate_camera(floor_at_cell(kCellX, 0), Pose2D{0, kCellY, 0});
+  grid.integrate_camera(test::floor_at_cell(kCellX, 0), Pose2D{0, kCellY, 0});
   EXPECT_EQ(grid.log_odds_q8_at(kCellX, kCellY), -grid.max_log_odds_q8());  // saturated
   const CameraObservation hit = [] {
-    CameraObservation o = floor_at_cell(kCellX, 0);
+    CameraObservation o = test::floor_at_cell(kCellX, 0);
     o.fraction_q8[2 * 5 + 2] = 256;
     return o;
   }();

@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "host/mapping/camera_cells.hpp"
 #include "host/mapping/floor_backprojection.hpp"
 #include "host/vision/ground_projection.hpp"
 #include "host/vision/image.hpp"
@@ -46,6 +47,19 @@ inline Mask draw_mask(const vision::CameraGeometry& g, int width, int height,
     }
   }
   return m;
+}
+
+// One 50 mm camera cell judged floor, centred on robot-frame point (x, y); the cells
+// around it unknown.
+inline CameraObservation floor_at_cell(double x_mm, double y_mm) {
+  CameraObservation obs;
+  obs.cols = obs.rows = 5;
+  obs.cell_mm = 50;
+  obs.x0_mm = static_cast<std::int32_t>(x_mm) - 125;
+  obs.y0_mm = static_cast<std::int32_t>(y_mm) - 125;
+  obs.fraction_q8.assign(25, CameraObservation::kUnknown);
+  obs.fraction_q8[2 * 5 + 2] = 0;
+  return obs;
 }
 
 }  // namespace ge::mapping::test
