@@ -719,10 +719,9 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
       fs.stamp_ns = s.clock.now_ns();
       s.pipeline->feature_channel().publish(fs);
     }
-    s.pipeline->seed_channel().publish(seed_lane.compute(ranges,
-                                                         imu_sample ? &*imu_sample : nullptr,
-                                                         ground_points, s.clock.now_ns(),
-                                                         obstacle_points));
+    s.pipeline->seed_channel().publish(
+        seed_lane.compute(ranges, imu_sample ? &*imu_sample : nullptr, ground_points,
+                          s.clock.now_ns(), obstacle_points));
     s.pipeline->pose_channel().publish(
         {mapping::Pose2D{pose.x_mm, pose.y_mm, pose.yaw_rad}, s.clock.now_ns()});
     if (ranges_ok) {
