@@ -418,15 +418,17 @@ void OccupancyGrid::integrate_features(std::span<const FeaturePoint> points,
   if (!usable(robot)) return;
   const double c = std::cos(robot.yaw_rad), s = std::sin(robot.yaw_rad);
   for (const FeaturePoint& p : points) {
-    if (p.z_mm <= 0) continue;
+    if (p.z_mm == 0) continue;
     std::int32_t wx = 0, wy = 0;
     if (!cell_of(robot.x_mm + c * p.x_mm - s * p.y_mm, robot.y_mm + s * p.x_mm + c * p.y_mm, wx,
                  wy)) {
       continue;
     }
     const std::size_t k = static_cast<std::size_t>(wrap(wy) * n_ + wrap(wx));
+    // Below the floor (a ditch's side or bottom) no beam meets it: top 0, which every free
+    // cone passes over.
     const auto top = static_cast<std::uint8_t>(
-        std::min<std::int32_t>(p.z_mm / kTopUnitMm, std::numeric_limits<std::uint8_t>::max()));
+        std::clamp<std::int32_t>(p.z_mm / kTopUnitMm, 0, std::numeric_limits<std::uint8_t>::max()));
     echo_top_[k] = (marks_[k] & kEchoMark) != 0 ? std::max(echo_top_[k], top) : top;
     marks_[k] = static_cast<std::uint8_t>(marks_[k] | kEchoMark);
     echo_misses_[k] = 0;

@@ -53,8 +53,9 @@ class OccupancyGrid {
   // on its cell, as precise as the camera's and as sure as an echo: the cell takes the
   // sonar hit in full (several points on one cell add up) and the echo mark, with the
   // point's height as what a beam must pass over to clear it, so a camera that reads a
-  // floor-coloured face as floor cannot clear it at once either (integrate_camera). Points
-  // at or below the floor (z <= 0) or outside the window say nothing.
+  // floor-coloured face as floor cannot clear it at once either (integrate_camera). A point
+  // below the floor (z < 0: in a ditch) marks its cell too, with a top of 0 (no beam meets
+  // it); points on the floor (z = 0) or outside the window say nothing.
   void integrate_features(std::span<const FeaturePoint> points, const Pose2D& robot) noexcept;
 
   // ROS OccupancyGrid convention: -1 unknown, 0..100 percent; row-major, row 0 at the

@@ -80,7 +80,9 @@ SeedState SeedLane::compute(
     for (const mapping::FeaturePoint& f : obstacle_features) {
       if (s.feature_band_count == SeedState::kMaxFeatureBands) break;
       const auto foot = project_floor_point(g, f.x_mm, f.y_mm);
-      if (!foot) continue;
+      // A foot far out of the view (a feature beside the camera) clears nothing in it, and
+      // its Q4 coordinates would not fit.
+      if (!foot || !(std::abs(foot->x) < 1e6 && std::abs(foot->y) < 1e6)) continue;
       const vision::ImagePointF a{foot->x - w, foot->y}, b{foot->x + w, foot->y};
       s.feature_bands[s.feature_band_count++] =
           vision::ObstacleBand{vision::BaseLine{vision::to_q4(a), vision::to_q4(b)},

@@ -260,7 +260,13 @@ TEST(SeedLane, TheHorizonBandFollowsTheImuRollAndPitch) {
 TEST(SeedLane, EachObstacleFeatureGivesABandAtTheFloorUnderItOverItsColumns) {
   const SeedLaneConfig c = two_front_sonars();
   const SeedLane lane(c);
-  const mapping::FeaturePoint f[] = {{1000, 100, 150}, {-400, 0, 100}, {1500, -300, 60}};
+  // The second lies behind the camera; the fourth 2000 km to the left (garbage), its foot
+  // hundreds of millions of pixels off the view, past what a Q4 coordinate holds: neither
+  // gives a band.
+  const mapping::FeaturePoint f[] = {
+      {1000, 100, 150}, {-400, 0, 100}, {1500, -300, 60}, {1000, 2000000000, 80}};
+  const auto far = vision::project_floor_point(*c.camera, 1000, 2000000000);
+  ASSERT_TRUE(far && std::abs(far->x) > 1e8) << "the fourth projects far off the view";
   const SeedState s = lane.compute({}, nullptr, {}, 0, f);
   ASSERT_EQ(s.feature_band_count, 2u) << "the one behind the camera gives none";
   const int w = c.feature_band_half_width_px;

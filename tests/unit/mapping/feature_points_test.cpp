@@ -2,8 +2,8 @@
 // that fail the ground test, triangulated into the robot frame. Each is a full sonar hit on
 // its cell with the echo mark and its height as the top a beam must pass over, so the
 // camera alone frees such a cell only after camera_misses_to_overrule_echo misses and a cone
-// passing over it leaves it alone; points on or below the floor, off the window or with a
-// garbage pose say nothing.
+// passing over it leaves it alone; a point below the floor (a ditch) marks its cell with a
+// top no beam meets; points on the floor, off the window or with a garbage pose say nothing.
 
 #include <gtest/gtest.h>
 
@@ -56,16 +56,30 @@ TEST(FeaturePoints, APointIsAFullSonarHitOnTheCellItLiesOverInTheWorld) {
   EXPECT_TRUE(grid.occupied_at(1125, 825));
 }
 
-TEST(FeaturePoints, PointsOnOrBelowTheFloorOffTheWindowOrWithABadPoseSayNothing) {
+TEST(FeaturePoints, PointsOnTheFloorOffTheWindowOrWithABadPoseSayNothing) {
   OccupancyGrid grid(big_grid());
   const Pose2D robot{0, 0, 0};
-  const FeaturePoint none[] = {{500, 0, 0}, {600, 0, -30}, {100000, 0, 50}, {0, -100000, 50}};
+  const FeaturePoint none[] = {{500, 0, 0}, {100000, 0, 50}, {0, -100000, 50}};
   grid.integrate_features(none, robot);
   EXPECT_TRUE(known_cells(grid).empty());
   const FeaturePoint p{500, 0, 50};
   grid.integrate_features({&p, 1}, Pose2D{std::numeric_limits<double>::quiet_NaN(), 0, 0});
   grid.integrate_features({&p, 1}, Pose2D{0, 0, std::numeric_limits<double>::infinity()});
   EXPECT_TRUE(known_cells(grid).empty());
+}
+
+TEST(FeaturePoints, APointInADitchMarksItsCellAndNoConeClearsIt) {
+  // 60 mm below the floor: the ditch is an obstacle the rangers' beams pass over.
+  OccupancyGrid grid(big_grid());
+  const Pose2D robot{0, 0, 0};
+  const FeaturePoint p{1025, 25, -60};
+  for (int i = 0; i < 3; ++i) grid.integrate_features({&p, 1}, robot);
+  ASSERT_TRUE(grid.occupied_at(1025, 25));
+  const RangerGeometry g{0, 0, 0, 15 * std::numbers::pi / 180, 20, 4500, 300};
+  const hal::RangeReading none{0, hal::RangeStatus::kNoEcho, 0};
+  const std::int16_t before = grid.log_odds_q8_at(1025, 25);
+  grid.integrate_sonar({&none, 1}, {&g, 1}, Pose2D{-1000, 25, 0}, nullptr);
+  EXPECT_EQ(grid.log_odds_q8_at(1025, 25), before) << "a beam 2 m back reaches 37 mm up only";
 }
 
 TEST(FeaturePoints, TheCameraAloneFreesAFeatureCellOnlyAfterItsMisses) {
