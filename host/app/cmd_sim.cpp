@@ -1387,11 +1387,12 @@ Command add_sim_command(CLI::App& app) {
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   cmd->add_option("--obstacle-points", args->obstacle_points,
-                  "Obstacle feature points per frame handed to the occupancy grid, standing in\n"
-                  "for the motion lane: features below the horizon that fail its ground test\n"
-                  "(Gittoes & Green III.A's obstacle features), tracked like the ground points\n"
-                  "and triangulated from the robot's motion (depth error 0.5 px over the test's\n"
-                  "baseline); each marks its cell as an echo does; 0: none.")
+                  "Obstacle feature points per frame, standing in for the motion lane: features\n"
+                  "below the horizon that fail its ground test (Gittoes & Green III.A's obstacle\n"
+                  "features), tracked like the ground points and triangulated from the robot's\n"
+                  "motion (depth error 0.5 px over the test's baseline). Each clears its image\n"
+                  "columns above the floor under it in the segmentation and marks its grid cell\n"
+                  "as an echo does; 0: none.")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   cmd->add_option("--ground-features", args->ground_features,

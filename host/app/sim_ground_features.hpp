@@ -32,8 +32,8 @@
 //     slid onto obstacle faces (obstacle miss, seeds 1 / 3: 0.0249 / 0.0371 stale,
 //     0.0232 / 0.0339 tracked; false obstacle 0.0487 / 0.0508 and 0.0502 / 0.0527).
 //   - the features the test fails are obstacle features (the paper's red vectors), and the
-//     motion lane hands those below the horizon to the grid as 3D points (mapping::
-//     FeaturePoint): with the robot's own motion known, a feature's track gives its depth
+//     motion lane hands those below the horizon to the seed lane and the grid as 3D points
+//     (mapping::FeaturePoint): with the robot's own motion known, a feature's track gives its depth
 //     (the parallax over the baseline). select() takes up to obstacle_wanted of them from
 //     the obstacles' interior (9 x 9 capture pixels all obstacle) whose rendered point
 //     fails the test, by the same choice (random, or corners among them);
