@@ -19,12 +19,6 @@
 namespace ge::mapping {
 namespace {
 
-GridConfig big_grid() {
-  GridConfig c;
-  c.size_cells = 120;  // 6 m
-  return c;
-}
-
 // Every cell of the window whose value differs from unknown, as (x, y) of its centre.
 std::vector<std::pair<double, double>> known_cells(const OccupancyGrid& grid) {
   std::vector<std::pair<double, double>> out;
@@ -39,7 +33,7 @@ std::vector<std::pair<double, double>> known_cells(const OccupancyGrid& grid) {
 }
 
 TEST(FeaturePoints, APointIsAFullSonarHitOnTheCellItLiesOverInTheWorld) {
-  OccupancyGrid grid(big_grid());
+  OccupancyGrid grid(test::big_grid());
   // The robot at (1000, 500) facing +y: robot-frame (300, -100) is world (1100, 800).
   const Pose2D robot{1000, 500, std::numbers::pi / 2};
   grid.recentre(robot);
@@ -57,7 +51,7 @@ TEST(FeaturePoints, APointIsAFullSonarHitOnTheCellItLiesOverInTheWorld) {
 }
 
 TEST(FeaturePoints, PointsOnTheFloorOffTheWindowOrWithABadPoseSayNothing) {
-  OccupancyGrid grid(big_grid());
+  OccupancyGrid grid(test::big_grid());
   const Pose2D robot{0, 0, 0};
   const FeaturePoint none[] = {{500, 0, 0}, {100000, 0, 50}, {0, -100000, 50}};
   grid.integrate_features(none, robot);
@@ -70,7 +64,7 @@ TEST(FeaturePoints, PointsOnTheFloorOffTheWindowOrWithABadPoseSayNothing) {
 
 TEST(FeaturePoints, APointInADitchMarksItsCellAndNoConeClearsIt) {
   // 60 mm below the floor: the ditch is an obstacle the rangers' beams pass over.
-  OccupancyGrid grid(big_grid());
+  OccupancyGrid grid(test::big_grid());
   const Pose2D robot{0, 0, 0};
   const FeaturePoint p{1025, 25, -60};
   for (int i = 0; i < 3; ++i) grid.integrate_features({&p, 1}, robot);
@@ -84,7 +78,7 @@ TEST(FeaturePoints, APointInADitchMarksItsCellAndNoConeClearsIt) {
 
 TEST(FeaturePoints, TheCameraAloneFreesAFeatureCellOnlyAfterItsMisses) {
   // A floor-coloured face reads as floor; its features keep the cell occupied.
-  GridConfig c = big_grid();
+  GridConfig c = test::big_grid();
   c.camera_misses_to_overrule_echo = 10;
   OccupancyGrid grid(c);
   const Pose2D robot{0, 0, 0};
@@ -115,7 +109,7 @@ TEST(FeaturePoints, AConeThatPassesOverTheFeatureLeavesItOneLowEnoughCounts) {
   const FeaturePoint p{2025, 25, 100};
   const hal::RangeReading none{0, hal::RangeStatus::kNoEcho, 0};
   for (const double back : {1000.0, 2000.0}) {
-    OccupancyGrid grid(big_grid());
+    OccupancyGrid grid(test::big_grid());
     const Pose2D origin{0, 0, 0};
     for (int i = 0; i < 4; ++i) grid.integrate_features({&p, 1}, origin);
     const std::int16_t before = grid.log_odds_q8_at(2025, 25);

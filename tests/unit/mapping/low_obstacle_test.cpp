@@ -33,12 +33,6 @@ void read(OccupancyGrid& grid, const RangerGeometry& g, const hal::RangeReading&
   grid.integrate_sonar({&z, 1}, {&g, 1}, robot, nullptr);
 }
 
-GridConfig big_grid() {
-  GridConfig c;
-  c.size_cells = 120;  // 6 m: the robot can back off 2 m and keep the cell in the window
-  return c;
-}
-
 // The cell at (2025, 25): a low box 2 m ahead of the sensor echoes (the beam's lowest point
 // there is 300 - 2000 tan 7.5 deg = 37 mm, so a 150 mm box reaches into it).
 constexpr double kCellX = 2025, kCellY = 25;
@@ -53,7 +47,7 @@ void echo_from_afar(OccupancyGrid& grid, const RangerGeometry& g) {
 TEST(LowObstacle, ACloserConeThatPassesOverTheEchoDoesNotClearIt) {
   // 1 m closer the beam's lowest point over the cell is 300 - 1000 tan 7.5 = 168 mm: a
   // 150 mm box is under the beam, which now reads no echo at all.
-  OccupancyGrid grid(big_grid());
+  OccupancyGrid grid(test::big_grid());
   const RangerGeometry g = ranger_at(kZ);
   echo_from_afar(grid, g);
   const Pose2D closer{1000, kCellY, 0};
@@ -63,7 +57,7 @@ TEST(LowObstacle, ACloserConeThatPassesOverTheEchoDoesNotClearIt) {
   // The cells before the old echo had no echo on them: cleared as before.
   EXPECT_LT(grid.log_odds_q8_at(1525, kCellY), 0);
   // The rule before (height not known): the same cones clear the box away.
-  OccupancyGrid before(big_grid());
+  OccupancyGrid before(test::big_grid());
   const RangerGeometry unknown = ranger_at(0);
   echo_from_afar(before, unknown);
   for (int i = 0; i < 20; ++i) read(before, unknown, {0, hal::RangeStatus::kNoEcho, 0}, closer);
@@ -74,7 +68,7 @@ TEST(LowObstacle, ABeamLowEnoughThereClearsTheCell) {
   // An echo at 1 m proves a top of at least 300 - 1000 tan 7.5 = 168 mm. From 2 m back the
   // beam's lowest point over the cell is 37 mm: it would have met such an obstacle, so its
   // free space counts (and takes the mark away).
-  OccupancyGrid grid(big_grid());
+  OccupancyGrid grid(test::big_grid());
   const RangerGeometry g = ranger_at(kZ);
   const Pose2D near{1025, kCellY, 0};
   grid.recentre(near);
@@ -86,13 +80,13 @@ TEST(LowObstacle, ABeamLowEnoughThereClearsTheCell) {
   for (int i = 0; i < 20; ++i) read(grid, g, {0, hal::RangeStatus::kNoEcho, 0}, back);
   EXPECT_FALSE(grid.occupied_at(kCellX, kCellY));
   // ... but from 1.5 m back (lowest point 103 mm, under the proven 168) too: the same rule.
-  OccupancyGrid mid(big_grid());
+  OccupancyGrid mid(test::big_grid());
   mid.recentre(near);
   for (int i = 0; i < 8; ++i) read(mid, g, {1000, hal::RangeStatus::kValid, 0}, near);
   read(mid, g, {0, hal::RangeStatus::kNoEcho, 0}, Pose2D{525, kCellY, 0});
   EXPECT_LT(mid.log_odds_q8_at(kCellX, kCellY), mid.max_log_odds_q8());
   // From 0.5 m back (lowest point 234 mm, above it) the cone passes over: kept.
-  OccupancyGrid closer(big_grid());
+  OccupancyGrid closer(test::big_grid());
   closer.recentre(near);
   for (int i = 0; i < 8; ++i) read(closer, g, {1000, hal::RangeStatus::kValid, 0}, near);
   read(closer, g, {0, hal::RangeStatus::kNoEcho, 0}, Pose2D{1525, kCellY, 0});
@@ -106,7 +100,7 @@ TEST(LowObstacle, BesideTheAxisTheBeamIsThinnerAndPassesOverMore) {
   const RangerGeometry g = ranger_at(kZ);
   const double side_y = kCellY + 100;
   for (const bool beside : {false, true}) {
-    OccupancyGrid grid(big_grid());
+    OccupancyGrid grid(test::big_grid());
     const double y = beside ? side_y : kCellY;
     const Pose2D echo_pose{kCellX - 1360, kCellY, 0};
     grid.recentre(echo_pose);
@@ -130,7 +124,7 @@ TEST(LowObstacle, TheRuleMatchesADoubleReferenceOverRandomPoses) {
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   int kept = 0, cleared = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    OccupancyGrid grid(big_grid());
+    OccupancyGrid grid(test::big_grid());
     RangerGeometry g = ranger_at(150 + 300 * uni(rng));
     g.beam_width_rad = (10 + 20 * uni(rng)) * std::numbers::pi / 180;
     const double tan_a = std::tan(g.beam_width_rad / 2);
@@ -172,7 +166,7 @@ TEST(LowObstacle, TheCameraAloneFreesAnEchoedCellOnlyAfterItsMisses) {
   // A floor-coloured box reads as floor: its camera misses hold the occupied echo cell at the
   // threshold for camera_misses_to_overrule_echo - 1 frames; the next takes the mark away and
   // the misses count in full from then on.
-  GridConfig c = big_grid();
+  GridConfig c = test::big_grid();
   c.camera_misses_to_overrule_echo = 10;
   OccupancyGrid grid(c);
   const RangerGeometry g = ranger_at(kZ);
@@ -208,7 +202,7 @@ TEST(LowObstacle, TheCameraAloneFreesAnEchoedCellOnlyAfterItsMisses) {
 }
 
 TEST(LowObstacle, TheFootprintClearingTakesTheMarkAway) {
-  OccupancyGrid grid(big_grid());
+  OccupancyGrid grid(test::big_grid());
   const RangerGeometry g = ranger_at(kZ);
   echo_from_afar(grid, g);
   ASSERT_GT(grid.clear_footprint(Pose2D{kCellX, kCellY, 0}, 100, 100), 0U);

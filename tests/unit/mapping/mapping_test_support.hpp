@@ -9,6 +9,7 @@
 
 #include "host/mapping/camera_cells.hpp"
 #include "host/mapping/floor_backprojection.hpp"
+#include "host/mapping/grid_types.hpp"
 #include "host/vision/ground_projection.hpp"
 #include "host/vision/image.hpp"
 
@@ -47,6 +48,14 @@ inline Mask draw_mask(const vision::CameraGeometry& g, int width, int height,
     }
   }
   return m;
+}
+
+// A 120-cell grid (6 m of 50 mm cells): the robot can back off 2 m from a cell and keep it
+// in the window.
+inline GridConfig big_grid() {
+  GridConfig c;
+  c.size_cells = 120;
+  return c;
 }
 
 // One 50 mm camera cell judged floor, centred on robot-frame point (x, y); the cells
