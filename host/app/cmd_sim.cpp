@@ -71,7 +71,7 @@ struct SimArgs {
   std::uint64_t frames = 0;
   std::uint32_t overlays = 6;
   std::uint32_t ground_points = 16;
-  std::uint32_t obstacle_points = 16;
+  std::uint32_t obstacle_points = 32;
   std::string ground_features = "uniform";
   double ground_test_baseline_mm = GroundTest{}.baseline_mm;
   bool quiet = false;
@@ -449,7 +449,7 @@ struct Session {
   std::unique_ptr<PerceptionPipeline> pipeline;
   std::string out;
   std::uint32_t ground_points = 16;
-  std::uint32_t obstacle_points = 16;
+  std::uint32_t obstacle_points = 32;
   FeatureChoice ground_features = FeatureChoice::kUniform;
   GroundTest ground_test;
   bool quiet = false;
