@@ -1383,7 +1383,8 @@ Command add_sim_command(CLI::App& app) {
                   "Ground feature points per frame handed to the segmentation, standing in for\n"
                   "the motion lane: features of the previous frame that pass its ground test\n"
                   "(see --ground-features and --ground-test-baseline-mm), tracked to where the\n"
-                  "camera sees them now; 0: none.")
+                  "camera sees them now. Each anchors the floor and fills the odd patch under it\n"
+                  "(tape, paper); a colour 3 of them agree on is floor (a rug); 0: none.")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   cmd->add_option("--obstacle-points", args->obstacle_points,
@@ -1391,8 +1392,10 @@ Command add_sim_command(CLI::App& app) {
                   "below the horizon that fail its ground test (Gittoes & Green III.A's obstacle\n"
                   "features), tracked like the ground points and triangulated from the robot's\n"
                   "motion (depth error 0.5 px over the test's baseline). Each clears its image\n"
-                  "columns above the floor under it in the segmentation and marks its grid cell\n"
-                  "as an echo does; 0: none.")
+                  "columns above the floor under it in the segmentation (with a neighbour whose\n"
+                  "foot is within 200 mm, the columns between them too), adds its colour to what\n"
+                  "the segmentation knows is not floor, and marks its grid cell as an echo does;\n"
+                  "0: none.")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   cmd->add_option("--ground-features", args->ground_features,

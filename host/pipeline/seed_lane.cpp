@@ -1,6 +1,7 @@
 #include "host/pipeline/seed_lane.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -75,10 +76,24 @@ SeedState SeedLane::compute(
       s.has_horizon = true;
       s.horizon = band->line;
     }
-    // The obstacle features: the floor under each, as a level line over its columns.
+    // The obstacle features: the floor under each, as a level line over its columns, and
+    // the feature's own pixel. At most SeedState::kMaxObstaclePoints are used.
     const std::int32_t w = config_.feature_band_half_width_px;
-    for (const mapping::FeaturePoint& f : obstacle_features) {
-      if (s.feature_band_count == SeedState::kMaxFeatureBands) break;
+    struct Foot {
+      vision::ImagePointF px;
+      double x_mm, y_mm;
+    };
+    std::array<Foot, SeedState::kMaxObstaclePoints> feet;
+    std::size_t n_feet = 0;
+    const std::size_t n = std::min(obstacle_features.size(), SeedState::kMaxObstaclePoints);
+    for (std::size_t k = 0; k < n; ++k) {
+      const mapping::FeaturePoint& f = obstacle_features[k];
+      if (const auto at = vision::project_point(g, f.x_mm, f.y_mm, f.z_mm);
+          at && at->x >= 0 && at->y >= 0 && at->x < 1e6 && at->y < 1e6) {
+        s.obstacle_points[s.obstacle_point_count++] =
+            vision::ImagePoint{static_cast<std::int32_t>(std::lround(at->x)),
+                               static_cast<std::int32_t>(std::lround(at->y))};
+      }
       const auto foot = project_floor_point(g, f.x_mm, f.y_mm);
       // A foot far out of the view (a feature beside the camera) clears nothing in it, and
       // its Q4 coordinates would not fit.
@@ -88,6 +103,31 @@ SeedState SeedLane::compute(
           vision::ObstacleBand{vision::BaseLine{vision::to_q4(a), vision::to_q4(b)},
                                static_cast<std::int32_t>(std::lround(a.x * 16)),
                                static_cast<std::int32_t>(std::lround(b.x * 16))};
+      feet[n_feet++] = Foot{*foot, static_cast<double>(f.x_mm), static_cast<double>(f.y_mm)};
+    }
+    // HMMR eq. 1-2 with the features' feet as the obstacle base points: two feet next to
+    // each other in the image (by column) and at most feature_join_mm apart on the floor
+    // are taken as one obstacle's base, and the line through them as a band over the
+    // columns between them. A gap that narrow is one the robot cannot drive through
+    // anyway, so joining two obstacles across it costs the planner nothing; features on a
+    // floor-coloured face then clear the face between them, not only their own columns.
+    if (config_.feature_join_mm > 0 && n_feet > 1) {
+      std::array<std::uint8_t, SeedState::kMaxObstaclePoints> order;
+      for (std::size_t k = 0; k < n_feet; ++k) order[k] = static_cast<std::uint8_t>(k);
+      std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_feet),
+                [&feet](std::uint8_t a, std::uint8_t b) { return feet[a].px.x < feet[b].px.x; });
+      const double join2 = config_.feature_join_mm * config_.feature_join_mm;
+      for (std::size_t k = 0; k + 1 < n_feet; ++k) {
+        const Foot& a = feet[order[k]];
+        const Foot& b = feet[order[k + 1]];
+        const double dx = a.x_mm - b.x_mm, dy = a.y_mm - b.y_mm;
+        if (dx * dx + dy * dy > join2 || b.px.x - a.px.x < 1.0) continue;
+        if (s.feature_band_count == SeedState::kMaxFeatureBands) break;
+        s.feature_bands[s.feature_band_count++] =
+            vision::ObstacleBand{vision::BaseLine{vision::to_q4(a.px), vision::to_q4(b.px)},
+                                 static_cast<std::int32_t>(std::lround(a.px.x * 16)),
+                                 static_cast<std::int32_t>(std::lround(b.px.x * 16))};
+      }
     }
   }
   if (config_.camera && forward_.size() == 2 && ranges.size() >= config_.rangers.size()) {

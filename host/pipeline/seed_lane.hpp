@@ -43,6 +43,14 @@ struct SeedLaneConfig {
   // floor under it (SeedState::feature_bands): the stand-in's features have 9 x 9 capture
   // pixels of obstacle around them.
   std::int32_t feature_band_half_width_px = 3;
+  // Two obstacle features whose feet are neighbours in the image and at most this far apart
+  // on the floor are joined by a band along the line through their feet (seed_lane.cpp;
+  // 0: never). Keep it below the narrowest gap the robot drives through (its width).
+  // `groundeye sim --trials 100 --no-navigation --no-distance`, seeds 1 / 3, 0 -> 200 mm
+  // (obstacle miss, false obstacle, mean Tanimoto): 0.0223 / 0.0260 -> 0.0194 / 0.0220,
+  // 0.0298 / 0.0372 -> 0.0300 / 0.0376, 0.9596 / 0.9492 -> 0.9605 / 0.9503; 350 mm on seed
+  // 1: miss 0.0187, false obstacle 0.0302.
+  double feature_join_mm = 200;
 };
 
 // The horizon as a band over every column: above the image of the floor 100 m ahead of the

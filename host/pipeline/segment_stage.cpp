@@ -36,6 +36,9 @@ core::StepResult SegmentStage::step() noexcept {
     in.feature_bands = std::span<const vision::ObstacleBand>(
         s.feature_bands.data(),
         std::min<std::size_t>(s.feature_band_count, SeedState::kMaxFeatureBands));
+    in.obstacle_points = std::span<const vision::ImagePoint>(
+        s.obstacle_points.data(),
+        std::min<std::size_t>(s.obstacle_point_count, SeedState::kMaxObstaclePoints));
     if (s.has_horizon) in.horizon = s.horizon;
     in.ground_points = std::span<const vision::ImagePoint>(
         s.ground_points.data(),

@@ -41,10 +41,17 @@ struct SeedState {
   // One band per obstacle feature of the motion lane (a feature that failed its ground test,
   // triangulated): a level line at the image row of the floor under the feature, over the
   // feature's columns +- SeedLaneConfig::feature_band_half_width_px. Above it there is no
-  // floor: the feature proves an obstacle standing there, whatever its colour.
-  static constexpr std::size_t kMaxFeatureBands = 64;
+  // floor: the feature proves an obstacle standing there, whatever its colour. Then one per
+  // join of two features' feet (SeedLaneConfig::feature_join_mm): the line through them, over
+  // the columns between them.
+  static constexpr std::size_t kMaxObstaclePoints = 64;
+  static constexpr std::size_t kMaxFeatureBands = 2 * kMaxObstaclePoints;
   std::uint32_t feature_band_count = 0;
   std::array<vision::ObstacleBand, kMaxFeatureBands> feature_bands{};
+  // The pixels of those features themselves (working resolution, rounded; in the view), the
+  // segmentation's sample of what is not floor below the horizon (vision::SeedInputs).
+  std::uint32_t obstacle_point_count = 0;
+  std::array<vision::ImagePoint, kMaxObstaclePoints> obstacle_points{};
   // The horizon's line itself (the decal fill's foot test, vision/decal_fill.hpp).
   bool has_horizon = false;
   vision::BaseLine horizon{};

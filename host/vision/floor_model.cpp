@@ -178,6 +178,82 @@ void accumulate_floor_histogram(const CodePlaneView& codes, const ConstPlaneView
   accumulate_floor_histogram(codes, seed_weight, hist, step, copies);
 }
 
+void accumulate_point_histogram(const CodePlaneView& codes, std::span<const ImagePoint> points,
+                                std::int32_t radius_px, int min_support,
+                                FloorHistogram& hist) noexcept {
+  const std::int32_t r2 = radius_px * radius_px;
+  const std::size_t n = std::min(points.size(), kMaxSupportPoints);
+  // Calls f(code) for every pixel of point p's disc inside the image.
+  auto for_disc = [&](const ImagePoint& p, auto&& f) noexcept {
+    const int y0 = std::max(0, p.y - radius_px);
+    const int y1 = std::min(codes.height - 1, p.y + radius_px);
+    const int x0 = std::max(0, p.x - radius_px);
+    const int x1 = std::min(codes.width - 1, p.x + radius_px);
+    for (int y = y0; y <= y1; ++y) {
+      const int dy = y - p.y;
+      const std::uint16_t* row = codes.row(y);
+      for (int x = x0; x <= x1; ++x) {
+        const int dx = x - p.x;
+        if (dx * dx + dy * dy <= r2) f(row[x]);
+      }
+    }
+  };
+  // Each point's most common chroma bin: the disc's bins counted in a short list (a disc of
+  // radius 3 holds 29 pixels, and a floor shows a few colours in it).
+  constexpr int kMaxDistinct = 64;
+  std::array<std::uint8_t, kChromaBins> support{};
+  for (std::size_t k = 0; k < n && min_support > 0; ++k) {
+    std::array<std::uint16_t, kMaxDistinct> bins{};
+    std::array<std::uint16_t, kMaxDistinct> counts{};
+    int distinct = 0;
+    for_disc(points[k], [&](std::uint16_t code) noexcept {
+      const auto b = static_cast<std::uint16_t>(code_chroma_bin(code));
+      for (int i = 0; i < distinct; ++i) {
+        if (bins[static_cast<std::size_t>(i)] == b) {
+          ++counts[static_cast<std::size_t>(i)];
+          return;
+        }
+      }
+      if (distinct < kMaxDistinct) {
+        bins[static_cast<std::size_t>(distinct)] = b;
+        counts[static_cast<std::size_t>(distinct++)] = 1;
+      }
+    });
+    if (distinct == 0) continue;
+    int best = 0;
+    for (int i = 1; i < distinct; ++i) {
+      const auto ci = counts[static_cast<std::size_t>(i)];
+      const auto cb = counts[static_cast<std::size_t>(best)];
+      if (ci > cb ||
+          (ci == cb && bins[static_cast<std::size_t>(i)] < bins[static_cast<std::size_t>(best)]))
+        best = i;
+    }
+    const int mode = bins[static_cast<std::size_t>(best)];
+    auto add = [&support](int b) noexcept {
+      auto& s = support[static_cast<std::size_t>(b)];
+      s = static_cast<std::uint8_t>(s < 255 ? s + 1 : 255);
+    };
+    if (mode == kColourlessBin) {
+      add(mode);
+      continue;
+    }
+    const int uq = mode >> 5, vq = mode & 31;
+    for (int du = -1; du <= 1; ++du)
+      for (int dv = -1; dv <= 1; ++dv)
+        if (uq + du >= 0 && uq + du < kChromaLevels && vq + dv >= 0 && vq + dv < kChromaLevels)
+          add((uq + du) * kChromaLevels + vq + dv);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    for_disc(points[k], [&](std::uint16_t code) noexcept {
+      const auto c = static_cast<std::size_t>(code_chroma_bin(code));
+      if (min_support > 0 && support[c] < min_support) return;
+      hist.chroma[c] += 255;
+      hist.luma[static_cast<std::size_t>(code_luma_bin(code))] += 255;
+      hist.total += 255;
+    });
+  }
+}
+
 namespace {
 
 // reciprocal_div() over an array with its correction steps unrolled and branch-free, so
@@ -288,6 +364,29 @@ GE_VECTOR_CLONES void build_code_scores(const std::uint8_t* __restrict chroma_sc
   }
 }
 
+// The same for two modes (FloorModel: the seeds' and the ground points'): each code takes
+// the better of its two scores.
+GE_VECTOR_CLONES void build_code_scores_2(
+    const std::uint8_t* __restrict chroma_a, const std::uint8_t* __restrict luma_a,
+    const std::uint8_t* __restrict wide_a, const std::uint8_t* __restrict sure_a,
+    const std::uint8_t* __restrict chroma_b, const std::uint8_t* __restrict luma_b,
+    const std::uint8_t* __restrict wide_b, const std::uint8_t* __restrict sure_b,
+    std::uint8_t* __restrict out) noexcept {
+  for (std::size_t yq = 0; yq < kLumaBins; ++yq) {
+    const std::uint8_t la = luma_a[yq], wa = wide_a[yq];
+    const std::uint8_t lb = luma_b[yq], wb = wide_b[yq];
+    std::uint8_t* o = out + (yq << kCodeChromaBits);
+    for (std::size_t j = 0; j < kChromaBins; ++j) {
+      const std::uint8_t ca = chroma_a[j], cb = chroma_b[j];
+      const auto l1 = static_cast<std::uint8_t>((wa & sure_a[j]) | (la & ~sure_a[j]));
+      const auto l2 = static_cast<std::uint8_t>((wb & sure_b[j]) | (lb & ~sure_b[j]));
+      const std::uint8_t s1 = ca < l1 ? ca : l1;
+      const std::uint8_t s2 = cb < l2 ? cb : l2;
+      o[j] = s1 > s2 ? s1 : s2;
+    }
+  }
+}
+
 }  // namespace
 
 void update_seed_memory(SeedMemory& memory, const FloorHistogram& current, int shift) noexcept {
@@ -311,11 +410,13 @@ void update_seed_memory(SeedMemory& memory, const FloorHistogram& current, int s
 }
 
 bool FloorModel::update(const FloorHistogram& current, const FloorHistogram* previous,
-                        const FloorModelParams& params, const SeedMemory* memory) noexcept {
+                        const FloorModelParams& params, const SeedMemory* memory,
+                        const FloorHistogram* points) noexcept {
   const bool have_current = current.total >= params.min_seed_weight;
   const bool have_previous = previous != nullptr && previous->total >= params.min_seed_weight;
   if (!have_current && !have_previous) {
     valid_ = false;
+    point_mode_ = false;
     return false;
   }
   const FloorHistogram& first = have_current ? current : *previous;
@@ -344,11 +445,24 @@ bool FloorModel::update(const FloorHistogram& current, const FloorHistogram* pre
       luma_q16_[i] = std::max(luma_q16_[i], (g * memory->luma[i] + 128) >> 8);
   }
   valid_ = true;
-  rebuild_scores(params);
+  rebuild_scores(params, points);
   return true;
 }
 
-void FloorModel::rebuild_scores(const FloorModelParams& params) noexcept {
+namespace {
+
+// One mode's scores (FloorModel::rebuild_scores()): its smoothed chroma and luma scores, the
+// widened luma scores and the chroma bins sure enough to take them (FloorModelParams).
+struct ModeScores {
+  std::array<std::uint8_t, kChromaBins> chroma{};
+  std::array<std::uint8_t, kLumaBins> luma{};
+  std::array<std::uint8_t, kLumaBins> wide{};
+  std::array<std::uint8_t, kChromaBins> sure{};
+};
+
+void mode_scores(const std::array<std::uint32_t, kChromaBins>& chroma_q16,
+                 const std::array<std::uint32_t, kLumaBins>& luma_q16,
+                 const FloorModelParams& params, ModeScores& out) noexcept {
   // Smoothing lets a colour next to a seen one count as floor: camera noise and slow light
   // changes move a floor's colour by a bin or so. Chroma: 3 x 3 box in the (U, V) grid, the
   // colourless bin on its own, the centre counted 9 times (twice the average neighbour).
@@ -357,7 +471,7 @@ void FloorModel::rebuild_scores(const FloorModelParams& params) noexcept {
   constexpr int kPad = kChromaLevels + 2;
   std::array<std::uint32_t, kPad * kPad> padded{};
   for (int uq = 0; uq < kChromaLevels; ++uq) {
-    std::copy_n(chroma_q16_.begin() + uq * kChromaLevels, kChromaLevels,
+    std::copy_n(chroma_q16.begin() + uq * kChromaLevels, kChromaLevels,
                 padded.begin() + (uq + 1) * kPad + 1);
   }
   std::array<std::uint32_t, kPad * kChromaLevels> rows{};  // sums along V, rows 0..kPad-1
@@ -372,34 +486,59 @@ void FloorModel::rebuild_scores(const FloorModelParams& params) noexcept {
   for (int uq = 0; uq < kChromaLevels; ++uq) {
     for (int vq = 0; vq < kChromaLevels; ++vq) {
       const std::size_t i = static_cast<std::size_t>(uq * kChromaLevels + vq);
-      cs[i] = rows[i] + rows[i + kChromaLevels] + rows[i + 2 * kChromaLevels] + 8 * chroma_q16_[i];
+      cs[i] = rows[i] + rows[i + kChromaLevels] + rows[i + 2 * kChromaLevels] + 8 * chroma_q16[i];
     }
   }
-  cs[kColourlessBin] = 17 * chroma_q16_[kColourlessBin];  // same scale as a full 3 x 3 + 8
+  cs[kColourlessBin] = 17 * chroma_q16[kColourlessBin];  // same scale as a full 3 x 3 + 8
   std::array<std::uint32_t, kLumaBins> ls{};
   for (int i = 0; i < kLumaBins; ++i) {
-    const std::uint32_t l = i > 0 ? luma_q16_[static_cast<std::size_t>(i - 1)] : 0;
-    const std::uint32_t r = i + 1 < kLumaBins ? luma_q16_[static_cast<std::size_t>(i + 1)] : 0;
-    ls[static_cast<std::size_t>(i)] = l + 2 * luma_q16_[static_cast<std::size_t>(i)] + r;
+    const std::uint32_t l = i > 0 ? luma_q16[static_cast<std::size_t>(i - 1)] : 0;
+    const std::uint32_t r = i + 1 < kLumaBins ? luma_q16[static_cast<std::size_t>(i + 1)] : 0;
+    ls[static_cast<std::size_t>(i)] = l + 2 * luma_q16[static_cast<std::size_t>(i)] + r;
   }
-  scores_q8(cs, chroma_score_);
-  scores_q8(ls, luma_score_);
-  // The widened luma scores and the chroma bins sure enough to take them (FloorModelParams).
-  std::array<std::uint8_t, kLumaBins> wide{};
-  std::array<std::uint8_t, kChromaBins> sure{};
+  scores_q8(cs, out.chroma);
+  scores_q8(ls, out.luma);
   const int bins = std::max(params.luma_widen_bins, 0);
   for (int i = 0; i < kLumaBins; ++i) {
     std::uint8_t best = 0;
     for (int k = std::max(0, i - bins); k <= std::min(kLumaBins - 1, i + bins); ++k)
-      best = std::max(best, luma_score_[static_cast<std::size_t>(k)]);
-    wide[static_cast<std::size_t>(i)] = best;
+      best = std::max(best, out.luma[static_cast<std::size_t>(k)]);
+    out.wide[static_cast<std::size_t>(i)] = best;
   }
   for (int j = 0; j < kColourlessBin; ++j)
-    sure[static_cast<std::size_t>(j)] =
-        bins > 0 && chroma_score_[static_cast<std::size_t>(j)] >= params.luma_widen_gate ? 255 : 0;
+    out.sure[static_cast<std::size_t>(j)] =
+        bins > 0 && out.chroma[static_cast<std::size_t>(j)] >= params.luma_widen_gate ? 255 : 0;
+  out.sure[kColourlessBin] = 0;
+}
+
+}  // namespace
+
+void FloorModel::rebuild_scores(const FloorModelParams& params,
+                                const FloorHistogram* points) noexcept {
+  ModeScores main;
+  mode_scores(chroma_q16_, luma_q16_, params, main);
+  chroma_score_ = main.chroma;
+  luma_score_ = main.luma;
   // The per-pixel table: one look-up per pixel instead of two plus the colourless test.
-  build_code_scores(chroma_score_.data(), luma_score_.data(), wide.data(), sure.data(),
-                    code_score_.data());
+  point_mode_ = points != nullptr && points->total >= params.point_min_weight;
+  if (!point_mode_) {
+    point_chroma_score_.fill(0);
+    point_luma_score_.fill(0);
+    build_code_scores(main.chroma.data(), main.luma.data(), main.wide.data(), main.sure.data(),
+                      code_score_.data());
+    return;
+  }
+  std::array<std::uint32_t, kChromaBins> chroma_p;
+  std::array<std::uint32_t, kLumaBins> luma_p;
+  normalise_q16(points->chroma, points->total, chroma_p);
+  normalise_q16(points->luma, points->total, luma_p);
+  ModeScores pm;
+  mode_scores(chroma_p, luma_p, params, pm);
+  point_chroma_score_ = pm.chroma;
+  point_luma_score_ = pm.luma;
+  build_code_scores_2(main.chroma.data(), main.luma.data(), main.wide.data(), main.sure.data(),
+                      pm.chroma.data(), pm.luma.data(), pm.wide.data(), pm.sure.data(),
+                      code_score_.data());
 }
 
 namespace {

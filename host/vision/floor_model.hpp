@@ -17,7 +17,9 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
+#include "host/vision/floor_seeds.hpp"
 #include "host/vision/image.hpp"
 
 namespace ge::vision {
@@ -141,6 +143,22 @@ struct HistogramCopies {
 void accumulate_floor_histogram(const CodePlaneView& codes, const ConstPlaneView& seed_weight,
                                 FloorHistogram& hist, int step, HistogramCopies& copies) noexcept;
 
+// The histogram of the ground points' mode (FloorModel::update()): the pixels of the discs
+// of radius_px around the points (seed_points(), floor_seeds.hpp), weight 255, a pixel in two
+// discs counted twice, but only the pixels whose chroma bin at least min_support points
+// support (0: every disc pixel). A point supports the chroma bins next to (3 x 3 in the
+// (U, V) grid, as the model's smoothing; the colourless bin alone) its disc's most common
+// chroma bin (ties: the lowest bin). One point on a wrong place (a feature low on an
+// obstacle's face that passed the ground test) then brings in no colour of its own: a colour
+// needs min_support points that agree, where a floor covering that the motion lane sees
+// holds several a frame. Points whose disc lies off the image support nothing. At most
+// kMaxSupportPoints points are used. The segmenter also samples the obstacle features' discs
+// into the negative sample with it (min_support 0).
+inline constexpr std::size_t kMaxSupportPoints = 64;
+void accumulate_point_histogram(const CodePlaneView& codes, std::span<const ImagePoint> points,
+                                std::int32_t radius_px, int min_support,
+                                FloorHistogram& hist) noexcept;
+
 struct FloorModelParams {
   std::uint32_t alpha_q8 = 192;              // HMMR eq. 5: alpha = 0.75, current frame's share
   std::uint32_t min_seed_weight = 255 * 12;  // fewer than ~12 full-weight samples: no model
@@ -183,6 +201,9 @@ struct FloorModelParams {
   // 0.0502 -> 0.0417 false obstacle for 0.0232 -> 0.0340 miss.
   int luma_widen_bins = 2;
   std::uint8_t luma_widen_gate = 128;
+  // The ground points' own mode (FloorModel::update()): made only from at least this much
+  // weight (a disc of radius 3 around one point is 29 pixels of 255).
+  std::uint32_t point_min_weight = 255 * 12;
 };
 
 // The slow seed memory: a decaying average of the distributions of the geometric seeds
@@ -216,16 +237,37 @@ class FloorModel {
   // the model becomes invalid. Returns valid().
   // memory (null or not valid: none): each bin of the blend is raised to at least the
   // memory's (F_n = max(F_n, M)), see SeedMemory.
+  // points (null, or below params.point_min_weight: none): the histogram of the regions
+  // around this frame's ground feature points, Gittoes & Green III.B-C's reference area, as a
+  // second mode of the model. It is smoothed and scored on its own (its densest bin 255) by
+  // the same rule, and a colour code's score is the better of the two modes' (score()). The
+  // distributions (chroma_q16(), luma_q16()) stay the first mode's. So a floor covering of
+  // another colour whose ground points are a share of the frame's points is floor, however
+  // small that share is of the seeds' weight (the safe region is thousands of pixels).
   bool update(const FloorHistogram& current, const FloorHistogram* previous,
-              const FloorModelParams& params, const SeedMemory* memory = nullptr) noexcept;
-  void reset() noexcept { valid_ = false; }
+              const FloorModelParams& params, const SeedMemory* memory = nullptr,
+              const FloorHistogram* points = nullptr) noexcept;
+  void reset() noexcept {
+    valid_ = false;
+    point_mode_ = false;
+  }
   [[nodiscard]] bool valid() const noexcept { return valid_; }
+  // The ground points' mode was made in the last update() (and its scores below are set;
+  // otherwise they are 0).
+  [[nodiscard]] bool point_mode() const noexcept { return point_mode_; }
 
   // Q8 scores per bin, after smoothing: 255 for the densest bin, proportional below.
   [[nodiscard]] std::uint8_t chroma_score(int bin) const noexcept { return chroma_score_[bin]; }
   [[nodiscard]] std::uint8_t luma_score(int bin) const noexcept { return luma_score_[bin]; }
+  [[nodiscard]] std::uint8_t point_chroma_score(int bin) const noexcept {
+    return point_chroma_score_[bin];
+  }
+  [[nodiscard]] std::uint8_t point_luma_score(int bin) const noexcept {
+    return point_luma_score_[bin];
+  }
   // min(chroma score, luma score) of a colour code (colour_code()), the per-pixel table, the
-  // luma score widened where the chroma score reaches the gate (FloorModelParams).
+  // luma score widened where the chroma score reaches the gate (FloorModelParams); with the
+  // points' mode, the larger of that and the same of the points' scores.
   [[nodiscard]] std::uint8_t score(int code) const noexcept {
     return code_score_[static_cast<std::size_t>(code)];
   }
@@ -239,13 +281,16 @@ class FloorModel {
 
  private:
   friend std::uint32_t veto_codes(FloorModel&, const FloorHistogram&, const NegativeRule&) noexcept;
-  void rebuild_scores(const FloorModelParams& params) noexcept;
+  void rebuild_scores(const FloorModelParams& params, const FloorHistogram* points) noexcept;
   std::array<std::uint32_t, kChromaBins> chroma_q16_{};
   std::array<std::uint32_t, kLumaBins> luma_q16_{};
   std::array<std::uint8_t, kChromaBins> chroma_score_{};
   std::array<std::uint8_t, kLumaBins> luma_score_{};
+  std::array<std::uint8_t, kChromaBins> point_chroma_score_{};
+  std::array<std::uint8_t, kLumaBins> point_luma_score_{};
   std::array<std::uint8_t, kCodes> code_score_{};  // entries of unused codes stay 0
   bool valid_ = false;
+  bool point_mode_ = false;
 };
 
 // Gittoes & Green III.D, the rule: a pixel is floor when its chroma score and its luma score

@@ -112,7 +112,8 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // come from a tracker and can be wrong (a feature on the foot of an obstacle, a stale
   // point after the robot moved): they anchor the connected floor and start decal fills,
   // and weigh the model only when the geometric seeds are too few to make one (Gittoes &
-  // Green III.B, where they are the only seed).
+  // Green III.B, where they are the only seed); otherwise they make its second mode when
+  // enough of them agree on a colour (step 2, SegmenterParams::point_mode_min_support).
   // Tried and dropped (session 6): points left on obstacle (decal rule rejected) voting for
   // their colour (r = 1 disc, >= 200/256 of it one code, codes within a bin pooled), the
   // votes halved per frame, a colour admitted into the model (its bins raised to 1/2 of
@@ -175,9 +176,20 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
                                params_.seed_step, copies_);
   }
   model_rows_ = model_rows;
+  // The ground points' own mode (FloorModel::update(), SegmenterParams), when
+  // the geometric seeds made the first (otherwise the points are in it already).
+  const bool point_mode =
+      params_.point_mode_min_support > 0 && geometric &&
+      in.ground_points.size() >= static_cast<std::size_t>(params_.point_mode_min_support);
+  if (point_mode) {
+    points_.clear();
+    accumulate_point_histogram(codes, in.ground_points, params_.point_radius_px,
+                               params_.point_mode_min_support, points_);
+  }
   result.model_valid =
       model_.update(current_, have_previous_ ? &previous_ : nullptr, params_.model,
-                    geometric && params_.seed_memory_shift > 0 ? &memory_ : nullptr);
+                    geometric && params_.seed_memory_shift > 0 ? &memory_ : nullptr,
+                    point_mode ? &points_ : nullptr);
   // The second class (negative_model.hpp): what lies above the seed lane's bands (the
   // horizon) is not floor, and a colour it shows far more often than the floor does is
   // vetoed. Not the rangers' obstacle band: sampling above it too gave on `groundeye sim
@@ -185,10 +197,15 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // 0.9321 and false obstacle 0.0767 / 0.0598, against 0.8707 / 0.9334 and 0.0767 / 0.0586
   // with the horizon alone (its columns hold whatever stands in front, often the floor's
   // own colour at another shade).
-  if (params_.negative_model && result.model_valid && !in.bands.empty()) {
+  // The motion lane's obstacle features are known obstacle below the horizon: their discs
+  // join the sample (SegmenterParams::negative_obstacle_points).
+  const bool obstacle_sample = params_.negative_obstacle_points && !in.obstacle_points.empty();
+  if (params_.negative_model && result.model_valid && (!in.bands.empty() || obstacle_sample)) {
     negative_.clear();
     for (const ObstacleBand& b : in.bands)
       accumulate_above_band(codes, b, params_.neg_margin_px, negative_, params_.negative_step);
+    if (obstacle_sample)
+      accumulate_point_histogram(codes, in.obstacle_points, params_.point_radius_px, 0, negative_);
     (void)veto_codes(model_, negative_, params_.negative);
   }
 

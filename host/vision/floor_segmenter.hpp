@@ -3,10 +3,12 @@
 //   1. seeds: safe region (Yu et al. Fig. 6), the sonar base line (HMMR eq. 1-2), ground
 //      feature points (Gittoes & Green III.B), as a Q8 weight plane;
 //   2. model: chroma/luma histograms of the seeds (III.C, HMMR eq. 4) blended with the
-//      previous frame's final floor (HMMR eq. 5, alpha = 0.75), both from the frame's colour
-//      codes (floor_model.hpp: computed once, shared by both histograms and step 3); the
-//      colours above SeedInputs::bands (the horizon) veto the codes they show far more
-//      often than the floor (negative_model.hpp); each bin raised to the slow memory of the
+//      previous frame's final floor (HMMR eq. 5, alpha = 0.75), and a second mode from the
+//      regions around the ground points where enough of them agree (III.B-C), all from the
+//      frame's colour codes (floor_model.hpp: computed once, shared by the histograms and
+//      step 3); the colours above SeedInputs::bands (the horizon) and around the obstacle
+//      features veto the codes they show far more often than the floor
+//      (negative_model.hpp); each bin raised to the slow memory of the
 //      geometric seeds (SeedMemory), so a floor tone the safe region saw a few frames ago is
 //      not lost to the recall term's loop;
 //   3. classification (III.D, floor_model.hpp states the rule and thresholds), the
@@ -158,6 +160,14 @@ struct SegmenterParams {
   // Sampling step of the negative sample (as recall_step): 4 against 2 on those runs, mean
   // Tanimoto 0.8707 / 0.9334 -> 0.8711 / 0.9334, a quarter of the samples.
   int negative_step = 4;
+  // The obstacle features' pixels (SeedInputs::obstacle_points) join the negative sample,
+  // a disc of point_radius_px around each: known obstacle below the horizon, where the
+  // horizon's sample sees none of what stands on the floor. `groundeye sim --trials 100
+  // --no-navigation --no-distance`, seeds 1 / 3, with the points' mode (pixel accuracy /
+  // obstacle miss / false obstacle / mean Tanimoto / frames >= 0.9): 0.9720 / 0.0246 /
+  // 0.0295 / 0.9587 / 0.883 -> 0.9725 / 0.0223 / 0.0298 / 0.9596 / 0.888 and 0.9648 / 0.0293
+  // / 0.0381 / 0.9469 / 0.827 -> 0.9665 / 0.0260 / 0.0372 / 0.9492 / 0.835.
+  bool negative_obstacle_points = true;
   // The slow seed memory (SeedMemory, floor_model.hpp): beta = 2^-seed_memory_shift of the
   // geometric seeds' distribution per frame (only frames whose safe region / base line give
   // a trusted histogram; the ground-point fallback never enters it), the model raised to
@@ -170,6 +180,19 @@ struct SegmenterParams {
   // at shift 3. Seed 5 x 100: false obstacle 0.0789 -> 0.0754, Tanimoto 0.9133 -> 0.9160,
   // obstacle miss 0.0168 -> 0.0188 (trial 41, two-tone tiles: 0.254 -> 0.181 false obstacle).
   int seed_memory_shift = 3;
+  // The ground points' own mode of the model (FloorModel::update(): Gittoes & Green III.B-C,
+  // the regions around the ground features as the reference area), scored on its own: a
+  // floor covering of another colour, too large and too textured for the decal fill, is
+  // floor where the motion lane finds ground features on it. A colour needs the support of
+  // this many points (accumulate_point_histogram(), floor_model.hpp; 0: no such mode).
+  // On those runs, seeds 1 / 3, before -> after (support 3): 0.9671 / 0.0227 / 0.0374 /
+  // 0.9516 / 0.848 -> 0.9720 / 0.0246 / 0.0295 / 0.9587 / 0.883 and 0.9631 / 0.0261 / 0.0421
+  // / 0.9444 / 0.816 -> 0.9648 / 0.0293 / 0.0381 / 0.9469 / 0.827; floor covering change
+  // (seed 1) false obstacle 0.0647 -> 0.0466. Seed 1 with support 1 (any point's colour):
+  // 0.0293 false obstacle, 0.0247 miss; support 5: 0.0304, 0.0246. Support 1 let one wrong
+  // point a frame make a box face floor (the tests below it pin); `scripts/trials --seed 1`
+  // with support 1: 86 of 99 goals, collision trials 0 and 32; support 3: 85 of 99, trial 0.
+  int point_mode_min_support = 3;
 };
 
 // The seed use of a sonar base line: the level line through the lower of its two points.
@@ -185,6 +208,7 @@ struct SeedInputs {
   std::span<const ObstacleBand> feature_bands;  // always cleared (the motion lane's obstacles)
   std::optional<BaseLine> horizon;              // the horizon's line (the decal fill's foot test)
   std::span<const ImagePoint> ground_points;    // from the motion lane, working-resolution pixels
+  std::span<const ImagePoint> obstacle_points;  // its obstacle features' pixels (not floor)
 };
 
 struct SegmentResult {
@@ -237,7 +261,7 @@ class FloorSegmenter {
   Rows seed_rows_, model_rows_;
   std::vector<std::uint16_t> codes_;  // colour_code() of every pixel of the frame
   std::vector<std::uint16_t> box_;    // box_mean_threshold() column sums
-  FloorHistogram current_, previous_, negative_;
+  FloorHistogram current_, previous_, negative_, points_;
   SeedMemory memory_;
   bool have_previous_ = false;
   FloorModel model_;

@@ -76,17 +76,16 @@ struct ImagePointF {
   return {x, y};
 }
 
-// The pixel of the floor point (x_mm, y_mm) in the robot frame; nothing when the point is
-// behind the camera, at/above the horizon, or beyond the distortion model's fold.
-[[nodiscard]] inline std::optional<ImagePointF> project_floor_point(const CameraGeometry& g,
-                                                                    double x_mm,
-                                                                    double y_mm) noexcept {
+// The pixel of the point (x_mm, y_mm, z_mm) in the robot frame (z up from the floor);
+// nothing when the point is behind the camera or beyond the distortion model's fold.
+[[nodiscard]] inline std::optional<ImagePointF> project_point(const CameraGeometry& g, double x_mm,
+                                                              double y_mm, double z_mm) noexcept {
   // Into the camera's level frame: forward f, left l, up u (the floor is at u = -height).
   const double dx = x_mm - g.x_mm, dy = y_mm - g.y_mm;
   const double cyaw = std::cos(g.yaw_rad), syaw = std::sin(g.yaw_rad);
   const double f = cyaw * dx + syaw * dy;
   const double l = -syaw * dx + cyaw * dy;
-  const double u = -g.height_mm;
+  const double u = z_mm - g.height_mm;
   // Pitch down by p: the optical axis z = f cos p - u sin p; the image "down" axis
   // yd = f sin p + ... written out for a right-handed camera frame (x right, y down, z out).
   const double cp = std::cos(g.pitch_rad), sp = std::sin(g.pitch_rad);
@@ -104,6 +103,14 @@ struct ImagePointF {
   const ImagePointF p{g.fx * n.x + g.cx, g.fy * n.y + g.cy};
   if (!std::isfinite(p.x) || !std::isfinite(p.y)) return std::nullopt;
   return p;
+}
+
+// The pixel of the floor point (x_mm, y_mm) in the robot frame; nothing when the point is
+// behind the camera, at/above the horizon, or beyond the distortion model's fold.
+[[nodiscard]] inline std::optional<ImagePointF> project_floor_point(const CameraGeometry& g,
+                                                                    double x_mm,
+                                                                    double y_mm) noexcept {
+  return project_point(g, x_mm, y_mm, 0.0);
 }
 
 [[nodiscard]] inline ImagePointQ4 to_q4(const ImagePointF& p) noexcept {

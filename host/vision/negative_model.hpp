@@ -1,7 +1,8 @@
 #pragma once
 // A second class for the floor model: colours of pixels known NOT to be floor (above an
 // ObstacleBand of floor_seeds.hpp; the segmenter samples above the seed lane's horizon
-// band, which a calibrated camera and a flat floor give every frame), and the veto of
+// band, which a calibrated camera and a flat floor give every frame, and around the motion
+// lane's obstacle features, Gittoes & Green III.A), and the veto of
 // the codes whose colour the known obstacle shows far more often than the floor does (a
 // likelihood ratio; Gittoes & Green III.D classify by the floor's distribution alone, so a
 // wall with a floor-like colour becomes floor wherever it touches the floor).

@@ -2,7 +2,8 @@
 // run (issue 4): cvtColor to HSV, calcHist of the seed region, calcBackProject, threshold,
 // morphologyEx open and close, floodFill from a seed. Both on one thread, at 320x240 and
 // 640x480, on the same synthetic scene (textured floor, wall, box, tape strip); groundeye's
-// with the seed lane's horizon band, as the stage runs with a calibrated camera.
+// with the seed lane's horizon band, as the stage runs with a calibrated camera, and one or
+// 16 ground points.
 // BM_OpenClose_* time the clean-up step alone on the same mask: morph_open_close (bit-packed)
 // against morphologyEx open then close with the same 3x3 rectangle.
 
@@ -70,7 +71,15 @@ void BM_Segment_Groundeye(benchmark::State& state) {
   const ge::vision::ConstPlaneView y(s.y.data(), w, h, w), u(s.u.data(), w, h, w),
       v(s.v.data(), w, h, w);
   const ge::vision::PlaneView m{mask.data(), w, h, w}, c{conf.data(), w, h, w};
-  const ge::vision::ImagePoint pts[] = {{w / 8, h * 3 / 5 + 2}};
+  // range(2) ground points: the first on the tape, the rest on the floor beside the box
+  // (columns at 1/10, 3/10 and 9/10 of the width, five rows from the horizon down), as the
+  // motion lane hands 16 a frame in the simulator; with three or more agreeing points the
+  // model makes its second mode (floor_model.hpp).
+  std::vector<ge::vision::ImagePoint> pts{{w / 8, h * 3 / 5 + 2}};
+  for (int k = 0; static_cast<int>(pts.size()) < state.range(2); ++k) {
+    const int col[] = {w / 10, w * 3 / 10, w * 9 / 10};
+    pts.push_back({col[k % 3], h * 2 / 5 + 4 + (h * 3 / 5 - 8) * (k / 3) / 5});
+  }
   // The seed lane's horizon band as the demo camera has it (300 mm up, 20 degrees down, 60
   // degrees across: row 19 of 240), so the negative model and the band clear run as in use.
   const std::int32_t horizon_q4 = 16 * h * 19 / 240;
@@ -168,8 +177,20 @@ void BM_OpenClose_OpenCV(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Segment_Groundeye)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Segment_OpenCV)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Segment_Groundeye)
+    ->Args({320, 240, 1})
+    ->Args({320, 240, 16})
+    ->Args({640, 480, 1})
+    ->Args({640, 480, 16})
+    ->Unit(benchmark::kMicrosecond);
+// range(2), the ground points, only pairs it with groundeye's runs: the OpenCV pipeline's
+// work does not depend on them (its floodFill is the connected floor's, from one seed).
+BENCHMARK(BM_Segment_OpenCV)
+    ->Args({320, 240, 1})
+    ->Args({320, 240, 16})
+    ->Args({640, 480, 1})
+    ->Args({640, 480, 16})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenClose_Groundeye)->Args({320, 240})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenClose_OpenCV)->Args({320, 240})->Unit(benchmark::kMicrosecond);
 

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <deque>
 #include <initializer_list>
+#include <map>
 #include <memory>
 #include <random>
 #include <span>
@@ -125,9 +126,13 @@ int code_score_ref(const Chroma& chroma, const Luma& luma, int yq, int j,
   }
   return std::min(static_cast<int>(chroma(j)), l);
 }
+// With the ground points' mode, the better of the two modes' scores (FloorModel::update()).
 int model_score_ref(const FloorModel& m, int yq, int j, const FloorModelParams& p) {
-  return code_score_ref([&](int i) { return m.chroma_score(i); },
-                        [&](int i) { return m.luma_score(i); }, yq, j, p);
+  const int first = code_score_ref([&](int i) { return m.chroma_score(i); },
+                                   [&](int i) { return m.luma_score(i); }, yq, j, p);
+  if (!m.point_mode()) return first;
+  return std::max(first, code_score_ref([&](int i) { return m.point_chroma_score(i); },
+                                        [&](int i) { return m.point_luma_score(i); }, yq, j, p));
 }
 
 TEST(FloorModel, ScoresMatchTheFloatReferenceWithinTwoSteps) {
@@ -276,6 +281,60 @@ TEST(FloorModel, DistributionsAndScoresEqualTheSession4Arithmetic) {
                            [&](int i) { return ref.luma_score[static_cast<std::size_t>(i)]; }, yq,
                            j, p));
   }
+}
+
+TEST(FloorModel, ThePointModeScoresEachCodeByTheBetterOfTwoModes) {
+  // Exact: with the points' histogram, the distributions are the seeds' alone, the points'
+  // scores those of a model made from the points alone, and each code's score the larger of
+  // the two models' (widened luma included). Below point_min_weight there is no such mode.
+  FloorHistogram pts;
+  {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> u(150, 4), v(110, 4), y(90, 15);
+    for (int i = 0; i < 300; ++i) {
+      const int yy = std::clamp(static_cast<int>(y(rng)), 0, 255);
+      const int c = chroma_bin(yy, std::clamp(static_cast<int>(u(rng)), 0, 255),
+                               std::clamp(static_cast<int>(v(rng)), 0, 255));
+      pts.chroma[static_cast<std::size_t>(c)] += 255;
+      pts.luma[static_cast<std::size_t>(luma_bin(yy))] += 255;
+      pts.total += 255;
+    }
+  }
+  const FloorHistogram cur = random_histogram(5), prev = random_histogram(6);
+  const FloorModelParams p;
+  FloorModel both, seeds, points;
+  ASSERT_TRUE(both.update(cur, &prev, p, nullptr, &pts));
+  ASSERT_TRUE(seeds.update(cur, &prev, p));
+  ASSERT_TRUE(points.update(pts, nullptr, p));
+  EXPECT_TRUE(both.point_mode());
+  EXPECT_FALSE(seeds.point_mode());
+  EXPECT_EQ(both.chroma_q16(), seeds.chroma_q16());
+  EXPECT_EQ(both.luma_q16(), seeds.luma_q16());
+  int raised = 0;
+  for (int i = 0; i < kChromaBins; ++i) {
+    ASSERT_EQ(both.chroma_score(i), seeds.chroma_score(i)) << i;
+    ASSERT_EQ(both.point_chroma_score(i), points.chroma_score(i)) << i;
+  }
+  for (int i = 0; i < kLumaBins; ++i) {
+    ASSERT_EQ(both.luma_score(i), seeds.luma_score(i)) << i;
+    ASSERT_EQ(both.point_luma_score(i), points.luma_score(i)) << i;
+  }
+  for (int yq = 0; yq < kLumaBins; ++yq)
+    for (int j = 0; j < kChromaBins; ++j) {
+      const int code = (yq << kCodeChromaBits) | j;
+      ASSERT_EQ(both.score(code), std::max(seeds.score(code), points.score(code))) << code;
+      ASSERT_EQ(both.score(code), model_score_ref(both, yq, j, p)) << code;
+      raised += both.score(code) >= p.score_threshold && seeds.score(code) < p.score_threshold;
+    }
+  EXPECT_GT(raised, 0) << "the points' colour is floor through their mode only";
+  // Too little weight: no mode, the seeds' table.
+  FloorHistogram few;
+  few.chroma[static_cast<std::size_t>(chroma_bin(90, 150, 110))] = p.point_min_weight - 1;
+  few.luma[static_cast<std::size_t>(luma_bin(90))] = p.point_min_weight - 1;
+  few.total = p.point_min_weight - 1;
+  ASSERT_TRUE(both.update(cur, &prev, p, nullptr, &few));
+  EXPECT_FALSE(both.point_mode());
+  for (int code = 0; code < kCodes; ++code) ASSERT_EQ(both.score(code), seeds.score(code));
 }
 
 TEST(ClassifyFloor, RunsOfEqualCodesEqualTheSession4LookUp) {
@@ -535,6 +594,109 @@ TEST(FloorHistogram, AccumulateMatchesADirectSumOverTheWeights) {
 }
 
 // ---- seeds -------------------------------------------------------------------------------
+
+// accumulate_point_histogram() by its definition (floor_model.hpp): each point's disc
+// pixels in the image, its most common chroma bin (ties: the lowest), the support of the
+// 3 x 3 bins around it (the colourless bin alone), then the disc pixels of supported bins.
+FloorHistogram point_histogram_ref(const Plane& y, const Plane& u, const Plane& v,
+                                   std::span<const ImagePoint> points, int radius,
+                                   int min_support) {
+  auto disc = [&](const ImagePoint& p) {
+    std::vector<std::pair<int, int>> px;
+    for (int yy = 0; yy < y.h; ++yy)
+      for (int x = 0; x < y.w; ++x)
+        if ((x - p.x) * (x - p.x) + (yy - p.y) * (yy - p.y) <= radius * radius)
+          px.emplace_back(x, yy);
+    return px;
+  };
+  auto bin = [&](int x, int yy) { return chroma_bin(y.at(x, yy), u.at(x, yy), v.at(x, yy)); };
+  std::map<int, int> support;
+  for (const ImagePoint& p : points) {
+    std::map<int, int> counts;
+    for (auto [x, yy] : disc(p)) ++counts[bin(x, yy)];
+    if (counts.empty()) continue;
+    int mode = counts.begin()->first;
+    for (auto [b, c] : counts)
+      if (c > counts[mode]) mode = b;
+    if (mode == kColourlessBin) {
+      ++support[mode];
+      continue;
+    }
+    for (int du = -1; du <= 1; ++du)
+      for (int dv = -1; dv <= 1; ++dv) {
+        const int a = (mode >> 5) + du, b = (mode & 31) + dv;
+        if (a >= 0 && a < 32 && b >= 0 && b < 32) ++support[a * 32 + b];
+      }
+  }
+  FloorHistogram h;
+  for (const ImagePoint& p : points)
+    for (auto [x, yy] : disc(p))
+      if (min_support == 0 || support[bin(x, yy)] >= min_support) {
+        h.chroma[bin(x, yy)] += 255;
+        h.luma[luma_bin(y.at(x, yy))] += 255;
+        h.total += 255;
+      }
+  return h;
+}
+
+TEST(FloorHistogram, ThePointHistogramEqualsItsDefinition) {
+  // Exact, over images of few colours (so that points agree) and of random ones, points
+  // inside, at the edges, off the image and overlapping, radii 0 to 4, support 0 to 5.
+  std::mt19937 rng(41);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = 20 + static_cast<int>(rng() % 60), h = 10 + static_cast<int>(rng() % 40);
+    Plane y(w, h), u(w, h), v(w, h);
+    const bool few = trial % 3 != 0;
+    for (int yy = 0; yy < h; ++yy)
+      for (int x = 0; x < w; ++x) {
+        const int tone = few ? static_cast<int>(rng() % 3) : static_cast<int>(rng() % 256);
+        y.at(x, yy) = static_cast<std::uint8_t>(few ? 60 + 50 * tone + rng() % 20 : rng());
+        u.at(x, yy) = static_cast<std::uint8_t>(few ? 100 + 20 * tone + rng() % 6 : rng());
+        v.at(x, yy) = static_cast<std::uint8_t>(few ? 150 - 15 * tone + rng() % 6 : rng());
+      }
+    std::vector<std::uint16_t> codes(static_cast<std::size_t>(w * h));
+    const CodePlaneView cp{codes.data(), w, h, w};
+    colour_codes(y.cview(), u.cview(), v.cview(), cp);
+    std::vector<ImagePoint> pts(1 + rng() % 20);
+    for (ImagePoint& p : pts)
+      p = ImagePoint{static_cast<int>(rng() % (w + 10)) - 5,
+                     static_cast<int>(rng() % (h + 10)) - 5};
+    if (trial % 5 == 0) pts.push_back(ImagePoint{-100, 3});  // its disc lies off the image
+    const int radius = static_cast<int>(rng() % 5);
+    const int support = static_cast<int>(rng() % 6);  // 0: every disc pixel
+    FloorHistogram got;
+    accumulate_point_histogram(cp, pts, radius, support, got);
+    const FloorHistogram ref = point_histogram_ref(y, u, v, pts, radius, support);
+    ASSERT_EQ(got.chroma, ref.chroma) << "trial " << trial;
+    ASSERT_EQ(got.luma, ref.luma) << "trial " << trial;
+    ASSERT_EQ(got.total, ref.total) << "trial " << trial;
+  }
+}
+
+TEST(FloorHistogram, APointHistogramNeedsPointsThatAgree) {
+  // Three points on one colour, one on another: support 3 keeps the three discs only,
+  // support 4 none, support 1 all four.
+  const int w = 40, h = 20;
+  Plane y(w, h), u(w, h), v(w, h);
+  for (int yy = 0; yy < h; ++yy)
+    for (int x = 0; x < w; ++x) {
+      const bool red = x >= 30;
+      y.at(x, yy) = red ? 90 : 150;
+      u.at(x, yy) = red ? 110 : 120;
+      v.at(x, yy) = red ? 190 : 140;
+    }
+  std::vector<std::uint16_t> codes(static_cast<std::size_t>(w * h));
+  const CodePlaneView cp{codes.data(), w, h, w};
+  colour_codes(y.cview(), u.cview(), v.cview(), cp);
+  const ImagePoint pts[] = {{5, 10}, {13, 10}, {21, 10}, {35, 10}};
+  const std::uint64_t disc = 13 * 255;  // radius 2: 13 pixels
+  for (const auto& [support, total] :
+       std::initializer_list<std::pair<int, std::uint64_t>>{{1, 4 * disc}, {3, 3 * disc}, {4, 0}}) {
+    FloorHistogram hist;
+    accumulate_point_histogram(cp, pts, 2, support, hist);
+    EXPECT_EQ(hist.total, total) << "support " << support;
+  }
+}
 
 TEST(SeedBelowLine, FollowsEquationTwoWithinFourSteps) {
   // HMMR eq. 2 in float: C = max(0, tanh(t)), t = signed distance below the line / scale.
@@ -1415,6 +1577,29 @@ TEST(GroundProjection, PointStraightAheadLandsOnTheCentreColumnBelowTheHorizon) 
   EXPECT_NEAR(p->y, 120 + 200 * std::tan(std::atan(0.3) - 0.2), 1e-9);
 }
 
+TEST(GroundProjection, APointAboveTheFloorIsSeenAtItsOwnAngle) {
+  // 200 mm up at 1 m: the ray is atan(100 / 1000) below level; level with the camera it is
+  // on the horizon (minus the pitch: y = cy - fy tan 0.2); z = 0 is the floor point's pixel.
+  CameraGeometry g;
+  g.fx = g.fy = 200;
+  g.cx = 160;
+  g.cy = 120;
+  g.height_mm = 300;
+  g.pitch_rad = 0.2;
+  const auto up = project_point(g, 1000, 0, 200);
+  ASSERT_TRUE(up.has_value());
+  EXPECT_NEAR(up->x, 160, 1e-9);
+  EXPECT_NEAR(up->y, 120 + 200 * std::tan(std::atan(0.1) - 0.2), 1e-9);
+  const auto level = project_point(g, 1000, 0, 300);
+  ASSERT_TRUE(level.has_value());
+  EXPECT_NEAR(level->y, 120 - 200 * std::tan(0.2), 1e-9);
+  const auto floor = project_point(g, 1000, 0, 0);
+  const auto floor2 = project_floor_point(g, 1000, 0);
+  ASSERT_TRUE(floor && floor2);
+  EXPECT_EQ(floor->y, floor2->y);
+  EXPECT_FALSE(project_point(g, -500, 0, 100).has_value()) << "behind the camera";
+}
+
 TEST(GroundProjection, PointToTheLeftAppearsLeftOfCentre) {
   CameraGeometry g;
   g.fx = g.fy = 200;
@@ -1833,8 +2018,16 @@ class ReferenceSegmenter {
                            : l[i];
       mem_.valid = true;
     }
+    // The ground points' mode.
+    const bool point_mode = p_.point_mode_min_support > 0 && geometric &&
+                            in.ground_points.size() >= std::size_t(p_.point_mode_min_support);
+    const FloorHistogram pts =
+        point_mode ? point_histogram_ref(y, u, v, in.ground_points, p_.point_radius_px,
+                                         p_.point_mode_min_support)
+                   : FloorHistogram{};
     r.model_valid = model_.update(cur, have_prev_ ? &prev_ : nullptr, p_.model,
-                                  geometric && p_.seed_memory_shift > 0 ? &mem_ : nullptr);
+                                  geometric && p_.seed_memory_shift > 0 ? &mem_ : nullptr,
+                                  point_mode ? &pts : nullptr);
     for (int yy = 0; yy < h_; ++yy)
       for (int x = 0; x < w_; ++x) {
         int sc = 0;
@@ -2502,11 +2695,117 @@ double share_floor(const Plane& mask, int x0, int x1, int y0, int y1) {
   return n == 0 ? 0.0 : static_cast<double>(f) / n;
 }
 
+// The make_scene() floor at the bottom and, from the horizon down to row 70, a covering of
+// another colour over the whole width: planks 6 columns wide whose luma steps by 12 from one
+// to the next (a texture the decal fill's tolerance cannot follow), and too large for it
+// (3520 pixels, 18% of the image, against fill_max_q8's 10%).
+Scene covering_scene(unsigned seed) {
+  Scene s = make_scene(160, 120, seed, false);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> n(-3, 3);
+  for (int yy = 120 * 2 / 5; yy < 70; ++yy)
+    for (int x = 0; x < 160; ++x) {
+      s.y.at(x, yy) = static_cast<std::uint8_t>(170 + 12 * ((x / 6) % 3) + n(rng));
+      s.u.at(x, yy) = static_cast<std::uint8_t>(138 + n(rng));
+      s.v.at(x, yy) = static_cast<std::uint8_t>(112 + n(rng));
+      s.truth.at(x, yy) = 255;
+    }
+  return s;
+}
+
+TEST(FloorSegmenter, ACoveringOfAnotherColourIsFloorWhereThreeGroundPointsAgree) {
+  // Gittoes & Green III.B-C: the regions around the ground features are the reference
+  // area. Three points on the covering make it floor; two (below the support), or the
+  // mode switched off, leave it obstacle; the brown floor is floor throughout.
+  const ImagePoint three[] = {{30, 55}, {80, 60}, {131, 52}};
+  for (const auto& [points, min_support, floor] : std::initializer_list<std::tuple<int, int, bool>>{
+           {3, 3, true}, {2, 3, false}, {3, 0, false}, {2, 2, true}}) {
+    SegmenterParams p;
+    p.point_mode_min_support = min_support;
+    FloorSegmenter seg(160, 120, p);
+    Plane mask(160, 120), conf(160, 120);
+    const Scene s = covering_scene(9);
+    SeedInputs in;
+    in.ground_points = std::span<const ImagePoint>(three, static_cast<std::size_t>(points));
+    ASSERT_TRUE(seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view())
+                    .model_valid);
+    const double covering = share_floor(mask, 0, 160, 50, 68);
+    if (floor) {
+      EXPECT_GE(covering, 0.9) << points << " points, support " << min_support;
+      EXPECT_TRUE(seg.model().point_mode());
+    } else {
+      EXPECT_LE(covering, 0.1) << points << " points, support " << min_support;
+    }
+    EXPECT_GE(share_floor(mask, 0, 160, 72, 120) - share_floor(s.truth, 0, 160, 72, 120), -0.02)
+        << points << " points, support " << min_support;
+  }
+}
+
+TEST(FloorSegmenter, ObstacleFeaturesVetoTheirColourUnlessTheFloorShowsIt) {
+  // The covering's colour is floor through three ground points (the test above). Obstacle
+  // features on a colour the geometric seeds never show join the negative sample
+  // (negative_model.hpp) and veto it, the points' mode notwithstanding; on the floor's own
+  // colour (a floor-coloured obstacle) they veto nothing (likelihood ratio near 1).
+  const ImagePoint three[] = {{30, 55}, {80, 60}, {131, 52}};
+  const ImagePoint on_covering[] = {{20, 52}, {60, 58}, {100, 54}, {140, 60}};
+  const ImagePoint on_floor[] = {{20, 100}, {60, 104}, {100, 98}, {140, 108}};
+  for (const auto& [obstacles, option, covering_floor] :
+       std::initializer_list<std::tuple<std::span<const ImagePoint>, bool, bool>>{
+           {{}, true, true},
+           {on_covering, true, false},
+           {on_covering, false, true},
+           {on_floor, true, true}}) {
+    SegmenterParams p;
+    p.negative_obstacle_points = option;
+    FloorSegmenter seg(160, 120, p);
+    Plane mask(160, 120), conf(160, 120);
+    const Scene s = covering_scene(9);
+    SeedInputs in;
+    in.ground_points = three;
+    in.obstacle_points = obstacles;
+    ASSERT_TRUE(seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view())
+                    .model_valid);
+    const double covering = share_floor(mask, 0, 160, 50, 68);
+    if (covering_floor)
+      EXPECT_GE(covering, 0.9) << obstacles.size() << " obstacle points, option " << option;
+    else
+      EXPECT_LE(covering, 0.1) << obstacles.size() << " obstacle points";
+    EXPECT_GE(share_floor(mask, 0, 80, 92, 120), 0.95) << "the floor beside the box";
+  }
+}
+
+TEST(FloorSegmenter, ThePointModeIsBitIdenticalToTheReferenceOverFrames) {
+  // Exact against the reference composition over frames whose points agree on the
+  // covering, on the box, and not at all; the covering is floor when three agree.
+  const SegmenterParams p;
+  FloorSegmenter seg(160, 120, p);
+  ReferenceSegmenter ref(160, 120, p);
+  Plane mask(160, 120), conf(160, 120), rmask(160, 120), rconf(160, 120);
+  const ImagePoint on_covering[] = {{30, 55}, {80, 60}, {131, 52}, {100, 100}};
+  const ImagePoint on_box[] = {{90, 70}, {100, 75}, {110, 80}};
+  const ImagePoint apart[] = {{30, 55}, {100, 75}, {20, 110}};
+  const std::span<const ImagePoint> frames[] = {on_covering, on_box, apart, on_covering, {}};
+  for (int frame = 0; frame < 5; ++frame) {
+    const Scene s = covering_scene(20 + static_cast<unsigned>(frame));
+    SeedInputs in;
+    in.ground_points = frames[frame];
+    const SegmentResult a =
+        seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
+    EXPECT_EQ(a.floor_pixels, b.floor_pixels) << "frame " << frame;
+    ASSERT_EQ(mask.px, rmask.px) << "frame " << frame;
+    ASSERT_EQ(conf.px, rconf.px) << "frame " << frame;
+    EXPECT_EQ(seg.model().point_mode(), frame <= 1 || frame == 3) << "frame " << frame;
+  }
+}
+
 TEST(FloorSegmenter, TwoWrongGroundPointsAFrameOnABoxFaceNeverMakeItFloor) {
   // Two points a frame on the box's face (inside it, where its colour is uniform: a stale
   // or mistracked feature) for 40 frames. The decal rule rejects the face (the wall is
-  // above it) and the points weigh the model only when the geometric seeds cannot make one
-  // (floor_segmenter.cpp step 1), so nothing they say builds up over the frames. Any rule
+  // above it) and the points weigh the first mode of the model only when the geometric
+  // seeds cannot make one (floor_segmenter.cpp step 1); their own mode needs three that
+  // agree (SegmenterParams::point_mode_min_support), so nothing they say builds up over the
+  // frames. Any rule
   // that lets the points' colours into the model over time must keep this: session 6
   // tried one (three agreeing points a frame for two frames, decay 1/2) that did, and with
   // its threshold at 48 instead of 80 the box became floor from the fifth frame.

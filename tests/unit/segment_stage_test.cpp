@@ -280,12 +280,73 @@ TEST(SeedLane, EachObstacleFeatureGivesABandAtTheFloorUnderItOverItsColumns) {
     EXPECT_NEAR(b.x0_q4 / 16.0, foot->x - w, 1.0 / 16);
     EXPECT_NEAR(b.x1_q4 / 16.0, foot->x + w, 1.0 / 16);
   }
-  // At most kMaxFeatureBands; none without a camera model.
+  // At most kMaxObstaclePoints features are used (100 at one spot: no joins of zero width);
+  // none without a camera model.
   const std::vector<mapping::FeaturePoint> many(100, mapping::FeaturePoint{1000, 0, 100});
-  EXPECT_EQ(lane.compute({}, nullptr, {}, 0, many).feature_band_count, SeedState::kMaxFeatureBands);
+  EXPECT_EQ(lane.compute({}, nullptr, {}, 0, many).feature_band_count,
+            SeedState::kMaxObstaclePoints);
   SeedLaneConfig blind = two_front_sonars();
   blind.camera.reset();
   EXPECT_EQ(SeedLane(blind).compute({}, nullptr, {}, 0, f).feature_band_count, 0u);
+}
+
+TEST(SeedLane, EachObstacleFeatureInTheViewGivesItsPixel) {
+  // The segmentation's negative sample (vision::SeedInputs::obstacle_points): the feature's
+  // own pixel, rounded, above the floor under it. Behind the camera or far off the view
+  // (the fourth: 2000 km to the left): none.
+  const SeedLaneConfig c = two_front_sonars();
+  const SeedLane lane(c);
+  const mapping::FeaturePoint f[] = {
+      {1000, 100, 150}, {-400, 0, 100}, {1500, -300, 60}, {1000, 2000000000, 80}};
+  const SeedState s = lane.compute({}, nullptr, {}, 0, f);
+  ASSERT_EQ(s.obstacle_point_count, 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const mapping::FeaturePoint& p = f[k == 0 ? 0 : 2];
+    const auto at = vision::project_point(*c.camera, p.x_mm, p.y_mm, p.z_mm);
+    const auto foot = vision::project_floor_point(*c.camera, p.x_mm, p.y_mm);
+    ASSERT_TRUE(at && foot);
+    EXPECT_EQ(s.obstacle_points[k].x, std::lround(at->x));
+    EXPECT_EQ(s.obstacle_points[k].y, std::lround(at->y));
+    EXPECT_LT(at->y, foot->y - 5) << "above the floor under it";
+  }
+  const std::vector<mapping::FeaturePoint> many(100, mapping::FeaturePoint{1000, 0, 100});
+  EXPECT_EQ(lane.compute({}, nullptr, {}, 0, many).obstacle_point_count,
+            SeedState::kMaxObstaclePoints);
+}
+
+TEST(SeedLane, FeaturesWhoseFeetAreCloseAreJoinedAlongTheLineThroughTheirFeet) {
+  // A face 1 m ahead with features 150 mm apart along it (feet 150 mm apart: joined), one
+  // 400 mm beyond the last (not joined), and one 1 m farther back between them in the image
+  // (its neighbours in column order are 1 m away: no join with it, and the face's two
+  // features on either side of it in the image are not neighbours any more).
+  const SeedLaneConfig c = two_front_sonars();
+  ASSERT_EQ(c.feature_join_mm, 200);
+  const SeedLane lane(c);
+  const mapping::FeaturePoint f[] = {{1000, 150, 100}, {1000, 0, 120}, {1000, -400, 80}};
+  const SeedState s = lane.compute({}, nullptr, {}, 0, f);
+  ASSERT_EQ(s.feature_band_count, 4u) << "three features and one join";
+  const vision::ObstacleBand& j = s.feature_bands[3];
+  const auto a = vision::project_floor_point(*c.camera, 1000, 150);  // left: smaller column
+  const auto b = vision::project_floor_point(*c.camera, 1000, 0);
+  ASSERT_TRUE(a && b);
+  ASSERT_LT(a->x, b->x);
+  EXPECT_NEAR(j.line.a.x_q4 / 16.0, a->x, 1.0 / 16);
+  EXPECT_NEAR(j.line.a.y_q4 / 16.0, a->y, 1.0 / 16);
+  EXPECT_NEAR(j.line.b.x_q4 / 16.0, b->x, 1.0 / 16);
+  EXPECT_NEAR(j.line.b.y_q4 / 16.0, b->y, 1.0 / 16);
+  EXPECT_NEAR(j.x0_q4 / 16.0, a->x, 1.0 / 16);
+  EXPECT_NEAR(j.x1_q4 / 16.0, b->x, 1.0 / 16);
+  // A feature far behind, between the two in the image: neither join is made.
+  const mapping::FeaturePoint g[] = {{1000, 150, 100}, {1000, 0, 120}, {2000, 150, 90}};
+  const auto back = vision::project_floor_point(*c.camera, 2000, 150);
+  ASSERT_TRUE(back && back->x > a->x && back->x < b->x);
+  EXPECT_EQ(lane.compute({}, nullptr, {}, 0, g).feature_band_count, 3u);
+  // Joins off: the features' own bands only; two at one spot: no join of zero width.
+  SeedLaneConfig off = two_front_sonars();
+  off.feature_join_mm = 0;
+  EXPECT_EQ(SeedLane(off).compute({}, nullptr, {}, 0, f).feature_band_count, 3u);
+  const mapping::FeaturePoint same[] = {{1000, 0, 100}, {1000, 0, 150}};
+  EXPECT_EQ(lane.compute({}, nullptr, {}, 0, same).feature_band_count, 2u);
 }
 
 TEST(SeedLane, WithoutACameraModelThereIsNoHorizonBand) {
