@@ -364,29 +364,6 @@ GE_VECTOR_CLONES void build_code_scores(const std::uint8_t* __restrict chroma_sc
   }
 }
 
-// The same for two modes (FloorModel: the seeds' and the ground points'): each code takes
-// the better of its two scores.
-GE_VECTOR_CLONES void build_code_scores_2(
-    const std::uint8_t* __restrict chroma_a, const std::uint8_t* __restrict luma_a,
-    const std::uint8_t* __restrict wide_a, const std::uint8_t* __restrict sure_a,
-    const std::uint8_t* __restrict chroma_b, const std::uint8_t* __restrict luma_b,
-    const std::uint8_t* __restrict wide_b, const std::uint8_t* __restrict sure_b,
-    std::uint8_t* __restrict out) noexcept {
-  for (std::size_t yq = 0; yq < kLumaBins; ++yq) {
-    const std::uint8_t la = luma_a[yq], wa = wide_a[yq];
-    const std::uint8_t lb = luma_b[yq], wb = wide_b[yq];
-    std::uint8_t* o = out + (yq << kCodeChromaBits);
-    for (std::size_t j = 0; j < kChromaBins; ++j) {
-      const std::uint8_t ca = chroma_a[j], cb = chroma_b[j];
-      const auto l1 = static_cast<std::uint8_t>((wa & sure_a[j]) | (la & ~sure_a[j]));
-      const auto l2 = static_cast<std::uint8_t>((wb & sure_b[j]) | (lb & ~sure_b[j]));
-      const std::uint8_t s1 = ca < l1 ? ca : l1;
-      const std::uint8_t s2 = cb < l2 ? cb : l2;
-      o[j] = s1 > s2 ? s1 : s2;
-    }
-  }
-}
-
 }  // namespace
 
 void update_seed_memory(SeedMemory& memory, const FloorHistogram& current, int shift) noexcept {
@@ -520,12 +497,12 @@ void FloorModel::rebuild_scores(const FloorModelParams& params,
   chroma_score_ = main.chroma;
   luma_score_ = main.luma;
   // The per-pixel table: one look-up per pixel instead of two plus the colourless test.
+  build_code_scores(main.chroma.data(), main.luma.data(), main.wide.data(), main.sure.data(),
+                    code_score_.data());
   point_mode_ = points != nullptr && points->total >= params.point_min_weight;
   if (!point_mode_) {
     point_chroma_score_.fill(0);
     point_luma_score_.fill(0);
-    build_code_scores(main.chroma.data(), main.luma.data(), main.wide.data(), main.sure.data(),
-                      code_score_.data());
     return;
   }
   std::array<std::uint32_t, kChromaBins> chroma_p;
@@ -536,9 +513,18 @@ void FloorModel::rebuild_scores(const FloorModelParams& params,
   mode_scores(chroma_p, luma_p, params, pm);
   point_chroma_score_ = pm.chroma;
   point_luma_score_ = pm.luma;
-  build_code_scores_2(main.chroma.data(), main.luma.data(), main.wide.data(), main.sure.data(),
-                      pm.chroma.data(), pm.luma.data(), pm.wide.data(), pm.sure.data(),
-                      code_score_.data());
+  // The points' mode raises the codes of the few chroma bins it scores at all (their
+  // colours and the smoothing's neighbours): a column of the table per such bin.
+  for (std::size_t j = 0; j < kChromaBins; ++j) {
+    const std::uint8_t sc = pm.chroma[j];
+    if (sc == 0) continue;
+    for (std::size_t yq = 0; yq < kLumaBins; ++yq) {
+      const std::uint8_t l = pm.sure[j] != 0 ? pm.wide[yq] : pm.luma[yq];
+      const std::uint8_t s2 = sc < l ? sc : l;
+      std::uint8_t& o = code_score_[(yq << kCodeChromaBits) | j];
+      o = o > s2 ? o : s2;
+    }
+  }
 }
 
 namespace {
