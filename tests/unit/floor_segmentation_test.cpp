@@ -2636,6 +2636,9 @@ TEST(FloorSegmenter, ASecondFloorToneTheSafeRegionSawAFewFramesAgoStaysFloor) {
   for (const int shift : {3, 0}) {
     SegmenterParams p;
     p.seed_memory_shift = shift;
+    // At the threshold the memory was made at (48), where the recall alone loses tone B here
+    // (at 32, the default since, its recall share keeps it even without the memory).
+    p.model.score_threshold = 48;
     FloorSegmenter seg(kW, kH, p);
     for (int frame = 0; frame < 6; ++frame) {
       const Scene s = two_tone_floor(kW, kH, frame * 4, frame >= 4);
