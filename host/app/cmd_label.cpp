@@ -39,6 +39,17 @@ std::optional<double> horizon_fraction(const RobotConfig& c) {
   return v / static_cast<double>(c.camera.height);
 }
 
+// The segmentation's parameters for still images and videos: the defaults, but the
+// classification's threshold at 48 (vision/floor_model.hpp), the one it had before the
+// running pipeline went to 40. The lower threshold is guarded there by the motion lane's
+// obstacle features (bands, joins, the negative sample), which a picture does not have, and
+// it was measured on the simulator only: on real photographs the stricter rule stands.
+vision::SegmenterParams label_params() {
+  vision::SegmenterParams p;
+  p.model.score_threshold = 48;
+  return p;
+}
+
 class Labeller {
  public:
   Labeller(const LabelArgs& a, std::optional<double> horizon) : args_(a), horizon_(horizon) {}
@@ -47,7 +58,7 @@ class Labeller {
   cv::Mat label(const cv::Mat& bgr) {
     const cv::Size ws = working_size(bgr.size(), args_.max_side);
     if (!segmenter_ || segmenter_->width() != ws.width || segmenter_->height() != ws.height) {
-      segmenter_ = std::make_unique<vision::FloorSegmenter>(ws.width, ws.height);
+      segmenter_ = std::make_unique<vision::FloorSegmenter>(ws.width, ws.height, label_params());
     }
     cv::Mat small;
     cv::resize(bgr, small, ws, 0, 0, cv::INTER_AREA);

@@ -174,16 +174,20 @@ struct FloorModelParams {
   // the mean gave mean Tanimoto 0.865/0.927, 0.867/0.926, 0.868/0.924, 0.863/0.923 and
   // obstacle miss 0.133/0.104, 0.120/0.084, 0.105/0.062, 0.104/0.049; 48 is the first that
   // lowered the miss rate on both seeds against the per-pixel rule at 32 (0.112/0.090).
-  // Back to 32 since the motion lane's obstacle features
-  // (their bands, joins and negative sample) and the points' mode took over what the strict
-  // threshold guarded: `groundeye sim --trials 100 --no-navigation --no-distance`, seeds 1 /
-  // 3, 48 -> 32 (pixel accuracy / obstacle miss / false obstacle / mean Tanimoto / frames >=
-  // 0.9): 0.9733 / 0.0194 / 0.0300 / 0.9605 / 0.895 -> 0.9753 / 0.0228 / 0.0256 / 0.9632 /
-  // 0.910 and 0.9675 / 0.0220 / 0.0376 / 0.9503 / 0.835 -> 0.9704 / 0.0259 / 0.0314 / 0.9547
-  // / 0.849; 40: 0.0207 / 0.0279 / 0.9619 on seed 1, 24: 0.0287 / 0.0228 / 0.9633.
-  // `scripts/trials --seed 1`: 85 -> 88 of 99 goals, the one collision trial (0) in both,
-  // median path ratio 1.019 -> 1.020. The distance trials (metrics.json distance) unchanged.
-  std::uint8_t score_threshold = 32;
+  // Lowered to 40 since the motion lane's obstacle features (their bands, joins and
+  // negative sample) and the points' mode took over what the strict threshold guarded.
+  // `groundeye sim --trials 100 --no-navigation --no-distance`, seeds 1 / 3 (pixel accuracy
+  // / obstacle miss / false obstacle / mean Tanimoto / frames >= 0.9): 48: 0.9733 / 0.0194 /
+  // 0.0300 / 0.9605 / 0.895 and 0.9675 / 0.0220 / 0.0376 / 0.9503 / 0.835; 40: 0.9743 /
+  // 0.0207 / 0.0279 / 0.9619 / 0.899 and 0.9694 / 0.0231 / 0.0343 / 0.9530 / 0.845; 32:
+  // 0.9753 / 0.0228 / 0.0256 / 0.9632 / 0.910 and 0.9704 / 0.0259 / 0.0314 / 0.9547 / 0.849;
+  // 24 on seed 1: miss 0.0287, false obstacle 0.0228, Tanimoto 0.9633. `scripts/trials`
+  // (goals, collision trials, median path ratio): seed 1 x 100: 48: 85 of 99, trial 0, 1.019;
+  // 40: 88 of 99, trial 0, 1.018; 32: 88 of 99, trial 0, 1.020. Seeds 3 / 7 / 11 x 20 at 40:
+  // 16 / 15 / 20 goals, no collision; at 32 seed 7 collides (trial 13: turning round a
+  // 207 mm box) where 40 and 48 time out. The distance trials (metrics.json distance) are the
+  // same at 32 and 48.
+  std::uint8_t score_threshold = 40;
   // The seed memory's weight in the model (Q8): F_n = max(F_n, g M) bin by bin (SeedMemory).
   // On the runs of SegmenterParams::seed_memory_shift (beta 1/8), seeds 3 / 11, against
   // obstacle miss 0.0638 / 0.0161 without the memory: g = 1 gave mean Tanimoto 0.8977 /

@@ -2637,7 +2637,7 @@ TEST(FloorSegmenter, ASecondFloorToneTheSafeRegionSawAFewFramesAgoStaysFloor) {
     SegmenterParams p;
     p.seed_memory_shift = shift;
     // At the threshold the memory was made at (48), where the recall alone loses tone B here
-    // (at 32, the default since, its recall share keeps it even without the memory).
+    // (at 32 its recall share keeps it even without the memory; the default is 40 since).
     p.model.score_threshold = 48;
     FloorSegmenter seg(kW, kH, p);
     for (int frame = 0; frame < 6; ++frame) {
