@@ -1562,13 +1562,19 @@ namespace {
 
 // ---- ground projection (HMMR eq. 1) against hand-worked pinhole geometry ------------------
 
-TEST(GroundProjection, PointStraightAheadLandsOnTheCentreColumnBelowTheHorizon) {
+// The hand-worked camera: f = 200 px, centre (160, 120), 300 mm up, pitched 0.2 rad down.
+CameraGeometry worked_camera() {
   CameraGeometry g;
   g.fx = g.fy = 200;
   g.cx = 160;
   g.cy = 120;
   g.height_mm = 300;
   g.pitch_rad = 0.2;
+  return g;
+}
+
+TEST(GroundProjection, PointStraightAheadLandsOnTheCentreColumnBelowTheHorizon) {
+  const CameraGeometry g = worked_camera();
   const auto p = project_floor_point(g, 1000, 0);
   ASSERT_TRUE(p.has_value());
   EXPECT_NEAR(p->x, 160, 1e-9);
@@ -1580,12 +1586,7 @@ TEST(GroundProjection, PointStraightAheadLandsOnTheCentreColumnBelowTheHorizon) 
 TEST(GroundProjection, APointAboveTheFloorIsSeenAtItsOwnAngle) {
   // 200 mm up at 1 m: the ray is atan(100 / 1000) below level; level with the camera it is
   // on the horizon (minus the pitch: y = cy - fy tan 0.2); z = 0 is the floor point's pixel.
-  CameraGeometry g;
-  g.fx = g.fy = 200;
-  g.cx = 160;
-  g.cy = 120;
-  g.height_mm = 300;
-  g.pitch_rad = 0.2;
+  const CameraGeometry g = worked_camera();
   const auto up = project_point(g, 1000, 0, 200);
   ASSERT_TRUE(up.has_value());
   EXPECT_NEAR(up->x, 160, 1e-9);
