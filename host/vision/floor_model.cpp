@@ -437,6 +437,25 @@ struct ModeScores {
   std::array<std::uint8_t, kChromaBins> sure{};
 };
 
+// The luma half of a mode's scores: [1 2 1] smoothing, scores, the widened scores.
+void luma_mode_scores(const std::array<std::uint32_t, kLumaBins>& luma_q16,
+                      const FloorModelParams& params, ModeScores& out) noexcept {
+  std::array<std::uint32_t, kLumaBins> ls{};
+  for (int i = 0; i < kLumaBins; ++i) {
+    const std::uint32_t l = i > 0 ? luma_q16[static_cast<std::size_t>(i - 1)] : 0;
+    const std::uint32_t r = i + 1 < kLumaBins ? luma_q16[static_cast<std::size_t>(i + 1)] : 0;
+    ls[static_cast<std::size_t>(i)] = l + 2 * luma_q16[static_cast<std::size_t>(i)] + r;
+  }
+  scores_q8(ls, out.luma);
+  const int bins = std::max(params.luma_widen_bins, 0);
+  for (int i = 0; i < kLumaBins; ++i) {
+    std::uint8_t best = 0;
+    for (int k = std::max(0, i - bins); k <= std::min(kLumaBins - 1, i + bins); ++k)
+      best = std::max(best, out.luma[static_cast<std::size_t>(k)]);
+    out.wide[static_cast<std::size_t>(i)] = best;
+  }
+}
+
 void mode_scores(const std::array<std::uint32_t, kChromaBins>& chroma_q16,
                  const std::array<std::uint32_t, kLumaBins>& luma_q16,
                  const FloorModelParams& params, ModeScores& out) noexcept {
@@ -467,25 +486,62 @@ void mode_scores(const std::array<std::uint32_t, kChromaBins>& chroma_q16,
     }
   }
   cs[kColourlessBin] = 17 * chroma_q16[kColourlessBin];  // same scale as a full 3 x 3 + 8
-  std::array<std::uint32_t, kLumaBins> ls{};
-  for (int i = 0; i < kLumaBins; ++i) {
-    const std::uint32_t l = i > 0 ? luma_q16[static_cast<std::size_t>(i - 1)] : 0;
-    const std::uint32_t r = i + 1 < kLumaBins ? luma_q16[static_cast<std::size_t>(i + 1)] : 0;
-    ls[static_cast<std::size_t>(i)] = l + 2 * luma_q16[static_cast<std::size_t>(i)] + r;
-  }
   scores_q8(cs, out.chroma);
-  scores_q8(ls, out.luma);
+  luma_mode_scores(luma_q16, params, out);
   const int bins = std::max(params.luma_widen_bins, 0);
-  for (int i = 0; i < kLumaBins; ++i) {
-    std::uint8_t best = 0;
-    for (int k = std::max(0, i - bins); k <= std::min(kLumaBins - 1, i + bins); ++k)
-      best = std::max(best, out.luma[static_cast<std::size_t>(k)]);
-    out.wide[static_cast<std::size_t>(i)] = best;
-  }
   for (int j = 0; j < kColourlessBin; ++j)
     out.sure[static_cast<std::size_t>(j)] =
         bins > 0 && out.chroma[static_cast<std::size_t>(j)] >= params.luma_widen_gate ? 255 : 0;
   out.sure[kColourlessBin] = 0;
+}
+
+// The points' mode's chroma scores, the same as mode_scores() gives from
+// normalise_q16(counts) (exact: the same floor divisions, by reciprocal_div()), but computed
+// only around the few bins the points' discs hold. Writes out.chroma and out.sure; returns
+// the number of bins listed in touched (those that may score above 0; a bin may repeat).
+std::size_t sparse_chroma_scores(const std::array<std::uint32_t, kChromaBins>& counts,
+                                 std::uint64_t total, const FloorModelParams& params,
+                                 ModeScores& out,
+                                 std::array<std::uint16_t, 9 * kChromaBins>& touched) noexcept {
+  const std::uint64_t d = std::max<std::uint64_t>(total, 1);
+  const std::uint64_t inv16 = (std::uint64_t{1} << 47) / d;  // as normalise_q16_n
+  std::array<std::uint32_t, kChromaBins> cs{};
+  std::size_t n = 0;
+  for (std::size_t b = 0; b < kChromaBins; ++b) {
+    if (counts[b] == 0) continue;
+    const std::uint32_t q = reciprocal_div(std::uint64_t{counts[b]} << 16, d, inv16, 47);
+    if (b == kColourlessBin) {
+      cs[b] += 17 * q;  // the colourless bin on its own (mode_scores())
+      touched[n++] = static_cast<std::uint16_t>(b);
+      continue;
+    }
+    const int uq = static_cast<int>(b) >> 5, vq = static_cast<int>(b) & 31;
+    for (int du = -1; du <= 1; ++du)
+      for (int dv = -1; dv <= 1; ++dv) {
+        const int a = uq + du, c = vq + dv;
+        if (a < 0 || a >= kChromaLevels || c < 0 || c >= kChromaLevels) continue;
+        const auto i = static_cast<std::size_t>(a * kChromaLevels + c);
+        cs[i] += q;
+        touched[n++] = static_cast<std::uint16_t>(i);
+      }
+    cs[b] += 8 * q;
+  }
+  out.chroma.fill(0);
+  out.sure.fill(0);
+  std::uint32_t peak = 0;
+  for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, cs[touched[k]]);
+  if (peak == 0) return 0;
+  // As scores_q8(): round(255 s / peak).
+  const std::uint64_t inv8 = (std::uint64_t{1} << 40) / peak;
+  const bool widen = params.luma_widen_bins > 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = touched[k];
+    const auto sc = static_cast<std::uint8_t>(
+        reciprocal_div(std::uint64_t{cs[i]} * 255 + peak / 2, peak, inv8, 40));
+    out.chroma[i] = sc;
+    out.sure[i] = widen && i != kColourlessBin && sc >= params.luma_widen_gate ? 255 : 0;
+  }
+  return n;
 }
 
 }  // namespace
@@ -505,17 +561,19 @@ void FloorModel::rebuild_scores(const FloorModelParams& params,
     point_luma_score_.fill(0);
     return;
   }
-  std::array<std::uint32_t, kChromaBins> chroma_p;
   std::array<std::uint32_t, kLumaBins> luma_p;
-  normalise_q16(points->chroma, points->total, chroma_p);
   normalise_q16(points->luma, points->total, luma_p);
   ModeScores pm;
-  mode_scores(chroma_p, luma_p, params, pm);
+  luma_mode_scores(luma_p, params, pm);
+  std::array<std::uint16_t, 9 * kChromaBins> touched;
+  const std::size_t n = sparse_chroma_scores(points->chroma, points->total, params, pm, touched);
   point_chroma_score_ = pm.chroma;
   point_luma_score_ = pm.luma;
   // The points' mode raises the codes of the few chroma bins it scores at all (their
-  // colours and the smoothing's neighbours): a column of the table per such bin.
-  for (std::size_t j = 0; j < kChromaBins; ++j) {
+  // colours and the smoothing's neighbours): a column of the table per such bin (a bin
+  // listed twice raises its column twice, to the same values).
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t j = touched[k];
     const std::uint8_t sc = pm.chroma[j];
     if (sc == 0) continue;
     for (std::size_t yq = 0; yq < kLumaBins; ++yq) {

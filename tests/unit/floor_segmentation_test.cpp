@@ -337,6 +337,47 @@ TEST(FloorModel, ThePointModeScoresEachCodeByTheBetterOfTwoModes) {
   for (int code = 0; code < kCodes; ++code) ASSERT_EQ(both.score(code), seeds.score(code));
 }
 
+TEST(FloorModel, ThePointModeEqualsADenseModelOfThePointsOverRandomHistograms) {
+  // Exact: the points' mode is scored only around the bins it holds (floor_model.cpp); over
+  // random few-bin histograms (bins on the (U, V) grid's edges and corners and the
+  // colourless bin included, weights up to 2^24 a bin), its scores and the table must be
+  // those of a model made densely from the same histogram.
+  std::mt19937 rng(8);
+  const FloorHistogram cur = random_histogram(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    FloorHistogram pts;
+    const int bins = 1 + static_cast<int>(rng() % 12);
+    for (int k = 0; k < bins; ++k) {
+      int c = static_cast<int>(rng() % kChromaBins);
+      if (k == 0 && trial % 4 == 0) c = kColourlessBin;
+      if (k == 1 && trial % 4 == 1) c = 0;                   // corner (0, 0)
+      if (k == 1 && trial % 4 == 2) c = kColourlessBin - 1;  // corner (31, 31)
+      if (k == 1 && trial % 4 == 3) c = 31 * kChromaLevels;  // corner (31, 0)
+      const std::uint32_t w = 1 + static_cast<std::uint32_t>(rng() % (1u << (trial % 24 + 1)));
+      pts.chroma[static_cast<std::size_t>(c)] += w;
+      pts.luma[static_cast<std::size_t>(rng() % kLumaBins)] += w;
+      pts.total += w;
+    }
+    FloorModelParams p;
+    p.point_min_weight = 1;
+    p.min_seed_weight = 1;  // the dense model of the points alone
+    p.luma_widen_bins = static_cast<int>(rng() % 3);
+    FloorModel both, seeds, points;
+    ASSERT_TRUE(both.update(cur, nullptr, p, nullptr, &pts));
+    ASSERT_TRUE(seeds.update(cur, nullptr, p));
+    ASSERT_TRUE(points.update(pts, nullptr, p));
+    ASSERT_TRUE(both.point_mode());
+    for (int i = 0; i < kChromaBins; ++i)
+      ASSERT_EQ(both.point_chroma_score(i), points.chroma_score(i))
+          << "trial " << trial << " bin " << i;
+    for (int i = 0; i < kLumaBins; ++i)
+      ASSERT_EQ(both.point_luma_score(i), points.luma_score(i)) << "trial " << trial;
+    for (int code = 0; code < kCodes; ++code)
+      ASSERT_EQ(both.score(code), std::max(seeds.score(code), points.score(code)))
+          << "trial " << trial << " code " << code;
+  }
+}
+
 TEST(ClassifyFloor, RunsOfEqualCodesEqualTheSession4LookUp) {
   // Runs of equal codes (one look-up per eight pixels) mixed with random codes, runs that
   // start anywhere, at widths leaving every tail; exact.
