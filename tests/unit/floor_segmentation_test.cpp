@@ -1575,10 +1575,13 @@ TEST(FloorSegmenter, SteadyStateFramesMakeNoAllocation) {
   FloorSegmenter seg(320, 240);
   Plane mask(320, 240), conf(320, 240);
   // The first point is on the tape (rows 145-149) every fourth frame: the decal is carried
-  // in between (floor_segmenter.hpp).
-  const ImagePoint pts[] = {{40, 147}, {200, 200}};
+  // in between (floor_segmenter.hpp). The other three agree on the floor (the points' mode),
+  // and two obstacle features on the box join the negative sample.
+  const ImagePoint pts[] = {{40, 147}, {200, 200}, {60, 210}, {280, 220}};
+  const ImagePoint on_box[] = {{190, 150}, {210, 160}};
   SeedInputs in;
   in.ground_points = pts;
+  in.obstacle_points = on_box;
   in.sonar_base_line = BaseLine{{0, 120 * 16}, {319 * 16, 110 * 16}};
   // A horizon band: the negative model's sample and veto run too (negative_model.hpp).
   const ObstacleBand horizon[] = {ObstacleBand{{{0, 40 * 16}, {319 * 16, 36 * 16}}, 0, 319 * 16}};
@@ -1593,6 +1596,7 @@ TEST(FloorSegmenter, SteadyStateFramesMakeNoAllocation) {
       },
       "FloorSegmenter::segment over 1000 frames");
   EXPECT_EQ(mask.at(100, 147), 255) << "the tape, carried";
+  EXPECT_TRUE(seg.model().point_mode());
 }
 
 }  // namespace

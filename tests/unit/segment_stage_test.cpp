@@ -80,9 +80,14 @@ TEST(SegmentStage, MarksTheMockScenesFloorAndNotItsBox) {
 TEST(SegmentStage, SteadyStateFramesMakeNoAllocation) {
   SegRig rig;
   SeedState s;
-  s.ground_point_count = 2;
+  // Three points (the points' mode may run) and two obstacle points (the negative sample).
+  s.ground_point_count = 3;
   s.ground_points[0] = {60, 200};
   s.ground_points[1] = {250, 220};
+  s.ground_points[2] = {100, 215};
+  s.obstacle_point_count = 2;
+  s.obstacle_points[0] = {150, 120};
+  s.obstacle_points[1] = {160, 125};
   rig.seeds.publish(s);
   for (int i = 0; i < 5; ++i) rig.frame();
   ge::test::expect_no_allocations(
@@ -347,6 +352,24 @@ TEST(SeedLane, FeaturesWhoseFeetAreCloseAreJoinedAlongTheLineThroughTheirFeet) {
   EXPECT_EQ(SeedLane(off).compute({}, nullptr, {}, 0, f).feature_band_count, 3u);
   const mapping::FeaturePoint same[] = {{1000, 0, 100}, {1000, 0, 150}};
   EXPECT_EQ(lane.compute({}, nullptr, {}, 0, same).feature_band_count, 2u);
+}
+
+TEST(SeedLane, ComputingWithObstacleFeaturesMakesNoAllocation) {
+  // Their pixels, bands and joins (a sort of the feet in a fixed-size array).
+  const SeedLaneConfig c = two_front_sonars();
+  const SeedLane lane(c);
+  std::vector<mapping::FeaturePoint> f;
+  for (int k = 0; k < 64; ++k) f.push_back({900 + 40 * (k % 7), -600 + 19 * k, 50 + 3 * k});
+  const SeedState first = lane.compute({}, nullptr, {}, 0, f);
+  ASSERT_GT(first.feature_band_count, first.obstacle_point_count) << "some joins";
+  ge::test::expect_no_allocations(
+      [&] {
+        for (int i = 0; i < 200; ++i) {
+          const SeedState s = lane.compute({}, nullptr, {}, i, f);
+          ASSERT_EQ(s.feature_band_count, first.feature_band_count);
+        }
+      },
+      "SeedLane::compute with 64 obstacle features, 200 times");
 }
 
 TEST(SeedLane, WithoutACameraModelThereIsNoHorizonBand) {
