@@ -132,6 +132,15 @@ BandColumns band_columns(const ObstacleBand& band, int width) noexcept {
   return {std::max(0, band.x0_q4 >> 4), std::min(width - 1, -((-band.x1_q4) >> 4))};
 }
 
+int band_whole_rows(const ObstacleBand& band, int width, int height,
+                    std::int32_t margin_px) noexcept {
+  const auto [x0, x1] = band_columns(band, width);
+  if (x0 > x1) return 0;
+  const BandLineRows line(band.line, x0);
+  return static_cast<int>(std::clamp<std::int64_t>(
+      std::min(line.row(), line.row_after(x1 - x0)) - margin_px, 0, std::max(height, 0)));
+}
+
 void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
                       std::int32_t margin_px) noexcept {
   const auto [x0, x1] = band_columns(band, mask.width);
@@ -140,8 +149,7 @@ void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
   // The rows above the line at both ends (the line is straight: above it everywhere
   // between) are cleared row by row, the column loop does the rest: a horizon band over
   // every column is mostly whole rows.
-  const int top = static_cast<int>(std::clamp<std::int64_t>(
-      std::min(line.row(), line.row_after(x1 - x0)) - margin_px, 0, mask.height));
+  const int top = band_whole_rows(band, mask.width, mask.height, margin_px);
   for (int y = 0; y < top; ++y) std::fill_n(mask.row(y) + x0, x1 - x0 + 1, std::uint8_t{0});
   for (int x = x0; x <= x1; ++x, line.next()) {
     const int rows =

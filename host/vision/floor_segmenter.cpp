@@ -70,6 +70,19 @@ CodePlaneView rows_of(const CodePlaneView& p, Rows r, int step) noexcept {
   return CodePlaneView{p.row(lo), p.width, std::max(0, r.hi - lo), p.stride};
 }
 
+// The rows [0, n) that the bands over every column of the image clear whole in step 4 (the
+// seed lane's horizon band: above the image of the floor far ahead nothing is floor).
+int rows_cleared_whole(std::span<const ObstacleBand> bands, int width, int height,
+                       std::int32_t margin_px) noexcept {
+  int rows = 0;
+  for (const ObstacleBand& b : bands) {
+    const BandColumns c = band_columns(b, width);
+    if (c.first == 0 && c.last == width - 1)
+      rows = std::max(rows, band_whole_rows(b, width, height, margin_px));
+  }
+  return rows;
+}
+
 }  // namespace
 
 BaseLine level_base_line(const BaseLine& line) noexcept {
@@ -211,19 +224,33 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
 
   // 3. Classification, the threshold on the scores' local mean (box_threshold.hpp) unless
   // score_box_radius is 0.
+  // Not of the rows that step 4 clears whole (`cleared`: the horizon's band, 8% of the demo
+  // camera's rows): only as many of them as the box mean and the clean-up of the rows below
+  // read (score_box_radius + 4 morph_radius: the opening and the closing each reach twice
+  // the radius), so that every row below is as if the whole image had been classified.
+  // Then they are set to what step 4 leaves of them, not floor and confidence 0, before the
+  // decal fill and the echo test see them.
+  const int cleared = rows_cleared_whole(in.bands, width_, height_, params_.band_margin_px);
+  const int reach = 4 * std::max(params_.morph_radius, 0) + std::max(params_.score_box_radius, 0);
+  const Rows work{std::max(0, cleared - reach), height_};
+  const PlaneView work_confidence = rows_of(confidence, work);
+  const PlaneView work_raw = rows_of(raw, work);
+  const CodePlaneView work_codes = rows_of(codes, work, 1);
   // With the box the per-pixel threshold would be overwritten: the scores alone then.
   if (params_.score_box_radius > 0 && result.model_valid) {
-    floor_scores(codes, model_, confidence);
+    floor_scores(work_codes, model_, work_confidence);
     // Floor needs some score of its own too (min_own_score): the box mean lets a pixel whose
     // colour the floor never shows (score 0) become floor when enough of its neighbours
     // are, and at an obstacle's edge (3 of 9 floor in a straight edge give a mean of 85) the
     // obstacle lost a row on every side; the first obstacle row above the floor is what the
     // distance to an obstacle is measured from (one row is 190 mm at 4 m at 320 x 240).
-    box_mean_threshold(confidence, params_.score_box_radius, params_.model.score_threshold, raw,
-                       box_, params_.min_own_score);
+    box_mean_threshold(work_confidence, params_.score_box_radius, params_.model.score_threshold,
+                       work_raw, box_, params_.min_own_score);
   } else {
-    classify_floor(codes, model_, params_.model, raw, confidence);
+    classify_floor(work_codes, model_, params_.model, work_raw, work_confidence);
   }
+  clear_plane(rows_of(confidence, Rows{0, cleared}));
+  clear_plane(rows_of(raw, Rows{0, work.lo}));  // rows work.lo.. still feed the clean-up
   if (!result.model_valid) {
     clear_plane(mask);
     have_previous_ = false;
@@ -232,7 +259,9 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   }
 
   // 4. Clean-up, the decal fill, then the floor connected to the seeds.
-  if (params_.morph_radius > 0) morph_open_close(raw, view(scratch_), params_.morph_radius);
+  if (params_.morph_radius > 0)
+    morph_open_close(work_raw, rows_of(view(scratch_), work), params_.morph_radius);
+  clear_plane(rows_of(raw, Rows{work.lo, cleared}));
   // Decal fill from the ground points over anomalous floor (Gittoes & Green III.D). On the
   // cleaned mask: the enclosure test then sees regions rather than speckle, and a thin strip
   // filled here is not opened away again.

@@ -227,7 +227,8 @@ class FloorSegmenter {
   FloorSegmenter(int width, int height, const SegmenterParams& params = {});
 
   // mask: 255 floor, 0 not floor; confidence: the model's Q8 floor score of each pixel's
-  // colour (before connectivity). Both width x height.
+  // colour (before connectivity), 0 in the rows a band of seeds.bands over every column
+  // clears whole (above the horizon: those are not classified). Both width x height.
   SegmentResult segment(const ConstPlaneView& y, const ConstPlaneView& u, const ConstPlaneView& v,
                         const SeedInputs& seeds, const PlaneView& mask,
                         const PlaneView& confidence) noexcept;

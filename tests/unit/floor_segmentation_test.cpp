@@ -2107,6 +2107,23 @@ class ReferenceSegmenter {
       return r;
     }
     if (p_.morph_radius > 0) morph_open_close(raw_.view(), scratch_.view(), p_.morph_radius);
+    // The rows above every line of the bands over all columns (by more than the margin),
+    // which the bands clear in the end, are not floor from here on and have confidence 0:
+    // found pixel by pixel on the line in double.
+    int cleared = 0;
+    for (const ObstacleBand& b : in.bands) {
+      if (std::floor(b.x0_q4 / 16.0) > 0 || std::ceil(b.x1_q4 / 16.0) < w_ - 1) continue;
+      int rows = h_;
+      for (int x = 0; x < w_; ++x)
+        rows = std::min(rows, static_cast<int>(std::floor(line_y_ref(b.line, x))) -
+                                  static_cast<int>(p_.band_margin_px));
+      cleared = std::max(cleared, std::clamp(rows, 0, h_));
+    }
+    for (int yy = 0; yy < cleared; ++yy)
+      for (int x = 0; x < w_; ++x) {
+        conf.at(x, yy) = 0;
+        raw_.at(x, yy) = 0;
+      }
     if (!in.ground_points.empty() || !carried_.empty()) {
       // The decal fills by the breadth-first definition (decal_ref(); DecalFiller equals
       // session 4's fill, DecalFiller.EqualsTheSession4Fill...), fresh points first, then
@@ -2163,6 +2180,9 @@ class ReferenceSegmenter {
                                           p_.echo_explain_min_columns));
     for (std::size_t k = 0; k < in.echo_bands.size(); ++k)
       if (apply[k]) clear_above_band(raw_.view(), in.echo_bands[k], p_.band_margin_px);
+    for (const ObstacleBand& b : in.bands) clear_above_band(raw_.view(), b, p_.band_margin_px);
+    for (const ObstacleBand& b : in.feature_bands)
+      clear_above_band(raw_.view(), b, p_.band_margin_px);
     r.floor_pixels =
         filler_.keep_connected(raw_.cview(), seeds_.cview(), p_.connect_min_seed, mask.view());
     r.seed_pixels = static_cast<std::uint32_t>(
@@ -2244,6 +2264,19 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
       const ImagePoint with_box[] = {{20, 75}, {100, 110}, {100, 70}};
       if (frame >= 5) in.horizon = BaseLine{{-40 * 16, 30 * 16 + 5}, {200 * 16, 50 * 16 + 3}};
       if (frame == 5 || frame == 6) in.ground_points = with_box;
+      // The horizon's band over every column from frame 5 on (rows 0..30 are cleared whole,
+      // and the segmenter classifies only the rows of them that the rows below read; the
+      // negative sample above it, which the reference does not model, holds only the wall,
+      // whose colours the floor never shows, and so vetoes nothing of the floor); on
+      // frame 6 with a band over part of the columns higher up (it clears no row whole) and a
+      // feature's band over the box's right half.
+      const ObstacleBand bands[] = {
+          ObstacleBand{*in.horizon, 0, 159 * 16},
+          ObstacleBand{{{0, 12 * 16 + 3}, {159 * 16, 12 * 16 + 3}}, 0, 100 * 16}};
+      const ObstacleBand feature[] = {
+          ObstacleBand{{{0, 88 * 16 + 7}, {159 * 16, 88 * 16 + 7}}, 101 * 16, 115 * 16}};
+      if (frame >= 5) in.bands = std::span(bands).first(frame == 6 ? 2 : 1);
+      if (frame == 6) in.feature_bands = feature;
       const SegmentResult a =
           seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
       const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
@@ -2263,6 +2296,60 @@ TEST(FloorSegmenter, IsBitIdenticalToTheReferenceCompositionOverFrames) {
         EXPECT_EQ(mask.at(100, 75), 255)
             << "the box taken by the open rule, recall step " << recall_step << " box " << box;
       }
+    }
+  }
+}
+
+TEST(FloorSegmenter, LeavesTheRowsABandClearsWholeUnclassifiedAndTheRowsBelowExact) {
+  // The rows above a band over every column (the horizon's) are classified only as far as
+  // the box mean and the clean-up of the rows below read (floor_segmenter.cpp, step 3). With
+  // the band's line across the floor and speckle of the wall's colour around it (right half),
+  // which the box mean and the opening and closing work on, the mask and the confidence must
+  // still be the reference's, which classifies every row: at several box and clean-up radii,
+  // with the line level, tilted, off the image's ends and below its bottom. Starting the
+  // classification two rows lower fails (one row lower does not: the speckle does not make
+  // the clean-up's worst case), as does leaving the cut rows as classified for the decal
+  // fill (frame 3: the tape is then taken).
+  const int w = 96, h = 72;
+  for (const auto& [box, morph] :
+       std::initializer_list<std::pair<int, int>>{{1, 1}, {0, 1}, {2, 1}, {1, 2}, {1, 0}}) {
+    SegmenterParams p;
+    p.score_box_radius = box;
+    p.morph_radius = morph;
+    // The reference has no sample of what is not floor (negative_model.hpp), which the
+    // segmenter takes above the bands: here they cross the floor.
+    p.negative_model = false;
+    FloorSegmenter seg(w, h, p);
+    ReferenceSegmenter ref(w, h, p);
+    Plane mask(w, h), conf(w, h), rmask(w, h), rconf(w, h);
+    // The last point is on the tape (rows 44..48), which the fourth band's rows cut: its
+    // decal candidate sees the rows above the cut as not floor, as the reference's does.
+    const ImagePoint pts[] = {{10, 60}, {80, 66}, {30, 47}};
+    const ObstacleBand lines[] = {
+        ObstacleBand{{{0, 40 * 16 + 5}, {95 * 16, 40 * 16 + 5}}, 0, 95 * 16},
+        ObstacleBand{{{-20 * 16, 36 * 16 + 3}, {120 * 16, 46 * 16 + 11}}, -16, 100 * 16},
+        ObstacleBand{{{0, 90 * 16 + 3}, {95 * 16, 80 * 16 + 1}}, 0, 95 * 16},
+        ObstacleBand{{{0, 48 * 16 + 5}, {95 * 16, 48 * 16 + 9}}, 0, 95 * 16}};
+    std::mt19937 rng(7);
+    for (int frame = 0; frame < 8; ++frame) {
+      Scene s = make_scene(w, h, 90 + static_cast<unsigned>(frame), true);
+      for (int yy = 30; yy < 56; ++yy)
+        for (int x = w / 2; x < w; ++x)
+          if (rng() % 4 == 0) {
+            s.y.at(x, yy) = 215;
+            s.u.at(x, yy) = 128;
+            s.v.at(x, yy) = 128;
+          }
+      SeedInputs in;
+      in.ground_points = pts;
+      in.bands = std::span(lines).subspan(static_cast<std::size_t>(frame % 4), 1);
+      const SegmentResult a =
+          seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+      const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
+      ASSERT_TRUE(b.model_valid) << "frame " << frame;
+      EXPECT_EQ(a.floor_pixels, b.floor_pixels) << "box " << box << " morph " << morph;
+      ASSERT_EQ(mask.px, rmask.px) << "box " << box << " morph " << morph << " frame " << frame;
+      ASSERT_EQ(conf.px, rconf.px) << "box " << box << " morph " << morph << " frame " << frame;
     }
   }
 }
@@ -2293,6 +2380,11 @@ TEST(FloorSegmenter, IsBitIdenticalToTheSession4KernelsAtSeveralSizes) {
                        (w / 2 + 1) * 16,
                        (w * 3 / 4 - 1) * 16}};
       if (frame == 3) in.echo_bands = echoes;
+      // From frame 1 on, a slightly tilted horizon band over every column about a sixth of
+      // the way down.
+      const ObstacleBand horizon[] = {ObstacleBand{
+          {{0, (h / 6) * 16 + 5}, {(w - 1) * 16, (h / 6) * 16 + 13}}, 0, (w - 1) * 16}};
+      if (frame >= 1) in.bands = horizon;
       const SegmentResult a =
           seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
       const SegmentResult b = ref.segment(s.y, s.u, s.v, in, rmask, rconf);
