@@ -39,6 +39,8 @@ const PlannerConfig& validated(const PlannerConfig& c) {
   require(c.joystick_deadband >= 0 && c.joystick_deadband < 1, "joystick_deadband",
           c.joystick_deadband, "must be in [0, 1)");
   require(c.replan_period_ms > 0, "replan_period_ms", c.replan_period_ms, "must be > 0");
+  require(c.path_switch_ratio >= 0 && c.path_switch_ratio <= 10, "path_switch_ratio",
+          c.path_switch_ratio, "must be in [0, 10]");
   require(c.lookahead_mm >= c.cell_mm, "lookahead_mm", c.lookahead_mm, "must be >= cell_mm");
   require(c.stale_perception_ms > 0, "stale_perception_ms", c.stale_perception_ms, "must be > 0");
   require(c.latency_ms >= 0, "latency_ms", c.latency_ms, "must be >= 0");
@@ -149,6 +151,8 @@ Planner::Planner(const PlannerConfig& config)
       slip_(slip_of(config)) {
   path_cells_.assign(config.max_map_cells, Cell{});
   path_.assign(config.max_map_cells, Pose{});
+  kept_.assign(config.max_map_cells, Pose{});
+  rest_cells_.assign(config.max_map_cells, Cell{});
 }
 
 PlannerOutput Planner::stop(StopReason why) noexcept {
@@ -211,6 +215,19 @@ bool Planner::line_of_sight(double x0, double y0, double x1, double y1) const no
 
 bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
                      bool pull_back_goal) noexcept {
+  // Path hysteresis (PlannerConfig::path_switch_ratio): the path being driven, from the point
+  // nearest the robot on, is kept aside with what it aimed at. On `scripts/trials --seed 1`
+  // the robot of trial 3 turned back and forth on the spot for 14 s: every replan (500 ms)
+  // chose the other way round a box, the two costing within a few cells of each other as the
+  // camera map changed a cell here and there while it turned.
+  std::size_t kept_n = 0;
+  const bool had_path = have_plan_ && !partial_ && !pull_back_goal && goal_ && planned_goal_ &&
+                        distance(*goal_, *planned_goal_) < 1e-6;
+  const Pose kept_target = target_;
+  if (config_.path_switch_ratio > 0 && had_path && progress_ < path_len_) {
+    kept_n = path_len_ - progress_;
+    std::copy_n(path_.begin() + static_cast<std::ptrdiff_t>(progress_), kept_n, kept_.begin());
+  }
   last_plan_ns_ = now_ns;
   planned_goal_ = goal_;
   ++replans_;
@@ -315,13 +332,74 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
     case PlanStatus::kStartBlocked: plan_failure_ = StopReason::kStartBlocked; return false;
     case PlanStatus::kTooLarge: plan_failure_ = StopReason::kBadMap; return false;
   }
-  for (std::size_t i = 0; i < r.length; ++i) {
-    path_[i] = {g.centre_x_mm(path_cells_[i].x), g.centre_y_mm(path_cells_[i].y), 0.0};
+  // The kept path stays unless the new one is cheaper by more than path_switch_ratio of its
+  // cost (both to the same target: the goal, or the same cell beside it). It is re-costed on
+  // the new map up to its last cell inside the window, and continued from there by A* (the
+  // window moves with the robot: a path that left it at the border then ends inside it).
+  bool keep = false;
+  const Cell aim = g.cell_of(target_.x_mm, target_.y_mm);
+  if (kept_n > 0 && r.status == PlanStatus::kFound && !partial_ &&
+      aim == g.cell_of(kept_target.x_mm, kept_target.y_mm)) {
+    if (const std::optional<KeptCost> old = kept_cost(kept_n, start)) {
+      const PlanResult rest = astar_.plan(g, old->last, aim, rest_cells_);
+      const std::size_t lead = g.cell_of(kept_[0].x_mm, kept_[0].y_mm) == start ? 0 : 1;
+      keep = rest.status == PlanStatus::kFound && rest.length > 0 &&
+             lead + old->inside + rest.length - 1 <= path_.size() &&
+             static_cast<double>(old->cost + rest.cost) <=
+                 static_cast<double>(r.cost) * (1.0 + config_.path_switch_ratio);
+      if (keep) {
+        std::size_t n = 0;
+        if (lead == 1) path_[n++] = {g.centre_x_mm(start.x), g.centre_y_mm(start.y), 0.0};
+        for (std::size_t i = 0; i < old->inside; ++i) path_[n++] = kept_[i];
+        for (std::size_t i = 1; i < rest.length; ++i)
+          path_[n++] = {g.centre_x_mm(rest_cells_[i].x), g.centre_y_mm(rest_cells_[i].y), 0.0};
+        path_len_ = n;
+        ++paths_kept_;
+      }
+    }
   }
-  path_len_ = r.length;
+  if (!keep) {
+    for (std::size_t i = 0; i < r.length; ++i) {
+      path_[i] = {g.centre_x_mm(path_cells_[i].x), g.centre_y_mm(path_cells_[i].y), 0.0};
+    }
+    path_len_ = r.length;
+  }
   have_plan_ = true;
   plan_failed_ = false;
   return true;
+}
+
+std::optional<Planner::KeptCost> Planner::kept_cost(std::size_t n, Cell start) const noexcept {
+  const CostGrid& g = inflator_.grid();
+  if (n == 0 || !g.inside(start)) return std::nullopt;
+  const AStarConfig a = astar_of(config_);
+  const auto enterable = [&](Cell from, Cell to) {
+    return g.inside(to) && AStar::step_weight(g.at(from), g.at(to), a) > 0;
+  };
+  Cell prev = start;
+  KeptCost k;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Cell c = g.cell_of(kept_[i].x_mm, kept_[i].y_mm);
+    if (!g.inside(c)) break;  // the window has moved: the rest is outside it now
+    const std::int32_t dx = std::abs(c.x - prev.x), dy = std::abs(c.y - prev.y);
+    if (i == 0 && std::max(dx, dy) > 2) return std::nullopt;
+    if (dx == 0 && dy == 0) {
+      ++k.inside;
+      continue;
+    }
+    const std::uint32_t w = AStar::step_weight(g.at(prev), g.at(c), a);
+    if (w == 0) return std::nullopt;
+    // A diagonal step needs both cells beside it enterable, as in A* (no corner cutting).
+    if (dx == 1 && dy == 1 &&
+        (!enterable(prev, Cell{c.x, prev.y}) || !enterable(prev, Cell{prev.x, c.y})))
+      return std::nullopt;
+    k.cost += std::uint64_t{AStar::octile(prev, c)} * w;
+    prev = c;
+    ++k.inside;
+  }
+  if (k.inside == 0) return std::nullopt;
+  k.last = prev;
+  return k;
 }
 
 std::optional<Pose> Planner::free_cell_near_goal(const Pose& pose) const noexcept {

@@ -9,7 +9,8 @@
 //      every replan_period_ms and whenever the goal moves; no path (or a goal inside an
 //      obstacle), autonomous mode: the partial path to the reachable cell nearest the goal,
 //      reported as kNoPath (kGoalBlocked) while driving it and standing at its end (facing
-//      the goal); joystick mode: no path = stop;
+//      the goal); joystick mode: no path = stop; a replan keeps the path being driven
+//      unless it is blocked or the new one is cheaper by path_switch_ratio (hysteresis);
 //   4. look-ahead: the furthest path point within lookahead_mm that the straight segment
 //      reaches through free cells of the inflated grid (the line-of-sight shortcut; also
 //      HMMR's trajectory feasibility check against the floor map);
@@ -80,6 +81,11 @@ struct PlannerConfig {
   std::uint32_t caution_weight = 4;
   std::uint32_t unknown_weight = 2;
   double replan_period_ms = 500;
+  // Path hysteresis: a replan keeps the path the robot is driving, re-costed on the new map
+  // from the point nearest the robot, unless that path is no longer enterable or the new one
+  // is cheaper by more than this share of the new one's cost (planner.cpp). 0: always the
+  // new path.
+  double path_switch_ratio = 0.25;
   double lookahead_mm = 800;
   // Safety and speed.
   double stale_perception_ms = 500;
@@ -147,6 +153,8 @@ class Planner {
   [[nodiscard]] std::size_t sweep_overrides() const noexcept { return sweep_overrides_; }
   [[nodiscard]] const CostGrid& inflated() const noexcept { return inflator_.grid(); }
   [[nodiscard]] std::size_t replans() const noexcept { return replans_; }
+  // Replans that kept the path being driven (PlannerConfig::path_switch_ratio).
+  [[nodiscard]] std::size_t paths_kept() const noexcept { return paths_kept_; }
 
  private:
   [[nodiscard]] PlannerOutput stop(StopReason why) noexcept;
@@ -157,6 +165,16 @@ class Planner {
   [[nodiscard]] std::optional<Pose> free_cell_near_goal(const Pose& pose) const noexcept;
   [[nodiscard]] bool line_of_sight(double x0, double y0, double x1, double y1) const noexcept;
   [[nodiscard]] Pose lookahead_point(const Pose& pose) noexcept;
+  // The path kept_[0, n) re-costed on the inflated grid from start as A* counts it, up to
+  // its last point inside the grid (how many points that is, and that cell); nullopt when
+  // it takes a step A* would not (into an inflated or occupied cell, or cutting a corner) or
+  // starts more than two cells from start.
+  struct KeptCost {
+    std::uint64_t cost = 0;
+    std::size_t inside = 0;
+    Cell last{};
+  };
+  [[nodiscard]] std::optional<KeptCost> kept_cost(std::size_t n, Cell start) const noexcept;
   void update_slip(const PlannerInput& in) noexcept;
   // Backs out straight for reverse_time_s from now_ns (while the rear stays clear).
   void start_backing_out(core::Nanos now_ns) noexcept;
@@ -170,6 +188,8 @@ class Planner {
   SlipEstimator slip_;
   std::vector<Cell> path_cells_;
   std::vector<Pose> path_;
+  std::vector<Pose> kept_;  // the path driven until a replan, from the point nearest the robot
+  std::vector<Cell> rest_cells_;  // A*'s path from the kept path's end on
   std::size_t path_len_ = 0;
   std::size_t progress_ = 0;  // index of the path point nearest the robot
   bool have_plan_ = false;
@@ -197,6 +217,7 @@ class Planner {
   std::int8_t sweep_spin_ = 0;        // turning the long way round (+1 left), 0 not
   core::Nanos backing_until_ns_ = 0;  // backing out until then
   std::size_t replans_ = 0;
+  std::size_t paths_kept_ = 0;
   std::size_t sweep_overrides_ = 0;
 };
 

@@ -207,6 +207,65 @@ TEST_F(PlannerTest, APartialTargetIsKeptUntilAnotherIsNearerTheGoalByMoreThanTwo
   EXPECT_GT(direct.path.back().x_mm, 2700.0);
 }
 
+// The side (+1 above, -1 below) on which a path passes x = 1000 mm, 0 when it does not.
+int side_at_1000(const PlannerOutput& out) {
+  for (const Pose& p : out.path)
+    if (std::abs(p.x_mm - 1000) < 30) return p.y_mm > 0 ? 1 : -1;
+  return 0;
+}
+
+TEST_F(PlannerTest, APathIsKeptUntilAnotherIsCheaperByTheSwitchRatio) {
+  // A box across the way to the goal, 400 mm wide and 800 mm tall, centred on the line: the
+  // ways round it above and below cost the same, and the first plan takes one of them. A
+  // strip of unknown cells (twice the cost to cross) across that way, 200 mm wide, makes the
+  // other the cheaper by a few cells, under the 25% of path_switch_ratio: the robot keeps
+  // its way (a fresh planner takes the other). With the whole of that side unknown the other
+  // way is far cheaper: it switches. A wall across the kept way switches at once, and with
+  // the ratio 0 the planner takes the cheaper way every replan.
+  const auto replan = [&](Planner& p) {
+    in.now_ns += 600 * kMs;
+    in.map_stamp_ns = in.now_ns;
+    return p.step(in);
+  };
+  box(800, -400, 1200, 400);
+  const int side = side_at_1000(planner.step(in));
+  ASSERT_NE(side, 0);
+  const auto unknown = [&](double x0, double x1) {
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 120; ++x) {
+        const double cx = -3000 + (x + 0.5) * 50, cy = -3000 + (y + 0.5) * 50;
+        auto& c = cells[static_cast<std::size_t>(y * 120 + x)];
+        if (c == 0 && cx >= x0 && cx <= x1 && cy * side > 0) c = -1;
+      }
+  };
+  unknown(900, 1100);
+  EXPECT_EQ(side_at_1000(replan(planner)), side) << "kept: the other way is a little cheaper";
+  EXPECT_EQ(planner.paths_kept(), 1u);
+  Planner fresh(config);
+  EXPECT_EQ(side_at_1000(fresh.step(in)), -side) << "without a path to keep, the cheaper way";
+  PlannerConfig eager_config = config;
+  eager_config.path_switch_ratio = 0;
+  Planner eager(eager_config);
+  std::fill(cells.begin(), cells.end(), std::int8_t{0});
+  box(800, -400, 1200, 400);
+  EXPECT_EQ(side_at_1000(eager.step(in)), side);
+  unknown(900, 1100);
+  EXPECT_EQ(side_at_1000(replan(eager)), -side) << "ratio 0: the cheaper way at once";
+  unknown(-3000, 3000);
+  EXPECT_EQ(side_at_1000(replan(planner)), -side) << "switched: the other way is far cheaper";
+  // A wall across the way kept.
+  std::fill(cells.begin(), cells.end(), std::int8_t{0});
+  box(800, -400, 1200, 400);
+  Planner walled(config);
+  EXPECT_EQ(side_at_1000(walled.step(in)), side);
+  if (side > 0) {
+    box(950, 400, 1050, 2900);
+  } else {
+    box(950, -2900, 1050, -400);
+  }
+  EXPECT_EQ(side_at_1000(replan(walled)), -side) << "the kept path runs into the wall";
+}
+
 TEST_F(PlannerTest, AReachedGoalStaysReachedWithinTheHysteresis) {
   // Reached at 140 mm; coasting to 200 mm (within 150 + 100) it stays reached and stopped
   // (it drove off again before, and came back: "goal reached" for a cycle at a time).
@@ -644,6 +703,7 @@ TEST_F(PlannerTest, StepsWithoutAllocating) {
       },
       "Planner::step");
   EXPECT_GT(planner.replans(), 10u);
+  EXPECT_GT(planner.paths_kept(), 2u);  // the path hysteresis' re-costing and A* continuation
 }
 
 }  // namespace
