@@ -73,12 +73,13 @@ struct BandColumns {
 };
 [[nodiscard]] BandColumns band_columns(const ObstacleBand& band, int width) noexcept;
 // Clears mask above the band's line (by more than margin_px) within its columns.
-// The rows [0, band_whole_rows()) it clears in every one of those columns: the rows above
-// the line at both of its ends (the line is straight); 0 for a band with no columns.
-[[nodiscard]] int band_whole_rows(const ObstacleBand& band, int width, int height,
-                                  std::int32_t margin_px) noexcept;
 void clear_above_band(const PlaneView& mask, const ObstacleBand& band,
                       std::int32_t margin_px) noexcept;
+// The rows [0, band_whole_rows()) clear_above_band() clears in every one of the band's
+// columns: the rows above the line at both of its ends (the line is straight); 0 for a band
+// with no columns.
+[[nodiscard]] int band_whole_rows(const ObstacleBand& band, int width, int height,
+                                  std::int32_t margin_px) noexcept;
 // Whether the camera already sees what a sonar cone's echo came from: in at least
 // min_columns of the band's columns, the mask (255 floor) has a non-floor pixel within rows
 // [line - margin_px - rows_above, line + rows_below] of the band's line, i.e. an obstacle
