@@ -13,6 +13,10 @@ namespace ge::nav {
 
 namespace {
 
+// While a turn off a shut corridor is latched, the reactive layer aims just past the shut
+// cone's edge on the latched side: the free sector nearest there (step 5).
+constexpr double kClosedEdgeRad = 0.01;
+
 void require(bool ok, const char* field, double value, const char* what) {
   if (!ok) {
     throw std::invalid_argument(std::string("nav planner config: ") + field + " = " +
@@ -165,6 +169,7 @@ PlannerOutput Planner::stop(StopReason why) noexcept {
   last_forward_mm_s_ = 0;
   steady_cycles_ = 0;
   sweep_spin_ = 0;
+  closed_turn_ = 0;
   backing_until_ns_ = 0;
   return out;
 }
@@ -608,10 +613,24 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   // heading points into it: an obstacle beside the heading's sector, at a front corner.
   // Standing there forever helps nobody; avoidance picks the nearest direction outside the
   // corridor's angle instead, and the robot turns toward it until the corridor opens.
-  if (fused.free_ahead_mm <= config_.stop_margin_mm && !fused.all_blocked) {
-    const double closed = std::atan2(config_.robot_width_mm / 2 + config_.inflation_margin_mm,
-                                     config_.robot_length_mm / 2);
-    if (std::fabs(fused.heading_rad) < closed) fused = histogram_.fuse(bearing, closed);
+  // The turn is latched: its side is kept until the corridor has opened by a cell beyond the
+  // stop margin. Without the latch the robot rocked on the spot for good, a few degrees either
+  // way at the margin (seed 3 trial 62 of `scripts/trials`, 20 s of it): the side flipped
+  // with the path's bearing jittering about straight ahead, or the corridor opened by a
+  // millimetre and the reactive heading turned the robot straight back into it (seed 1
+  // trial 61).
+  const double closed = std::atan2(config_.robot_width_mm / 2 + config_.inflation_margin_mm,
+                                   config_.robot_length_mm / 2);
+  if (fused.all_blocked ||
+      (closed_turn_ != 0 && fused.free_ahead_mm >= config_.stop_margin_mm + config_.cell_mm)) {
+    closed_turn_ = 0;
+  }
+  if (closed_turn_ != 0) {
+    fused = histogram_.fuse(closed_turn_ * (closed + kClosedEdgeRad), closed);
+  } else if (fused.free_ahead_mm <= config_.stop_margin_mm && !fused.all_blocked &&
+             std::fabs(fused.heading_rad) < closed) {
+    fused = histogram_.fuse(bearing, closed);
+    if (!fused.all_blocked) closed_turn_ = static_cast<std::int8_t>(fused.heading_rad > 0 ? 1 : -1);
   }
 
   // 6. Speed governor, heading control, eq. 11.

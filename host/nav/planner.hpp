@@ -215,6 +215,7 @@ class Planner {
   double last_forward_mm_s_ = 0;      // the forward speed last asked for
   std::uint32_t steady_cycles_ = 0;   // cycles the command has been unchanged
   std::int8_t sweep_spin_ = 0;        // turning the long way round (+1 left), 0 not
+  std::int8_t closed_turn_ = 0;       // turning off a shut corridor (+1 left), 0 not (step 5)
   core::Nanos backing_until_ns_ = 0;  // backing out until then
   std::size_t replans_ = 0;
   std::size_t paths_kept_ = 0;

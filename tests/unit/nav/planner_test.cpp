@@ -499,6 +499,53 @@ TEST_F(PlannerTest, AnObstacleAtAFrontCornerTurnsTheRobotInsteadOfFreezingIt) {
   EXPECT_GT(std::abs(out.command.left_mm_s), 50);
 }
 
+TEST_F(PlannerTest, ATurnOffAShutCorridorKeepsItsSideUntilTheCorridorIsOpenByACell) {
+  // Seed 3 trial 62 of `scripts/trials`: the path straight ahead, the corridor shut at a front
+  // corner, and the side of the turn following the path's bearing as it jittered about 0: the
+  // robot rocked on the spot for 20 s. The side is latched while the corridor stays within a
+  // cell of the stop margin.
+  config.robot_radius_mm = 175;
+  Planner p(config);
+  box(210, -240, 240, -210);  // 25 mm ahead of the right front corner
+  in.goal = Pose{2000, 20, 0};
+  const PlannerOutput first = p.step(in);
+  ASSERT_EQ(first.stop, StopReason::kNone);
+  ASSERT_LE(first.free_ahead_mm, config.stop_margin_mm);
+  ASSERT_EQ(first.command.left_mm_s, -first.command.right_mm_s);
+  ASSERT_LT(first.command.left_mm_s, -50) << "counter-clockwise: the goal a hair to the left";
+  // The goal a hair to the right: a fresh planner turns clockwise, the latched one does not.
+  in.goal = Pose{2000, -20, 0};
+  in.now_ns += 33 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  Planner fresh(config);
+  const PlannerOutput other = fresh.step(in);
+  ASSERT_GT(other.command.left_mm_s, 50) << "clockwise without the latch";
+  const PlannerOutput second = p.step(in);
+  EXPECT_EQ(second.command.left_mm_s, -second.command.right_mm_s);
+  EXPECT_LT(second.command.left_mm_s, -50) << "still counter-clockwise";
+  // The corridor open by less than a cell past the margin: still turning the same way, where
+  // a fresh planner drives on.
+  std::fill(cells.begin(), cells.end(), std::int8_t{0});
+  box(320, -180, 330, -170);  // the cell centred at (325, -175): in the corridor, at its right
+  in.now_ns += 33 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  const PlannerOutput third = p.step(in);
+  ASSERT_GT(third.free_ahead_mm, config.stop_margin_mm);
+  ASSERT_LT(third.free_ahead_mm, config.stop_margin_mm + config.cell_mm);
+  EXPECT_EQ(third.command.left_mm_s, -third.command.right_mm_s);
+  EXPECT_LT(third.command.left_mm_s, -50) << "still counter-clockwise";
+  Planner fresh2(config);
+  const PlannerOutput drive = fresh2.step(in);
+  EXPECT_NE(drive.command.left_mm_s, -drive.command.right_mm_s) << "a fresh planner drives on";
+  // Open by a cell: the latch lets go, and the robot drives on.
+  std::fill(cells.begin(), cells.end(), std::int8_t{0});
+  in.now_ns += 33 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  const PlannerOutput open = p.step(in);
+  EXPECT_GT(open.free_ahead_mm, config.stop_margin_mm + config.cell_mm);
+  EXPECT_GT(open.command.left_mm_s + open.command.right_mm_s, 0) << "forward";
+}
+
 TEST_F(PlannerTest, APathIntoTheCautionBandIsFollowedNotAimedAtTheCellUnderTheRobot) {
   // A corridor whose cells are all in the caution band (walls 300 mm either side of its
   // centre line: inside the 266 + 60 mm band, outside the 175 + 60 mm lethal zone) starts
