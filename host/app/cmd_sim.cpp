@@ -219,6 +219,8 @@ struct TrialResult {
   double final_x_mm = 0.0, final_y_mm = 0.0, final_yaw_deg = 0.0;
   std::uint64_t sonar_valid = 0, sonar_no_echo = 0, imu_samples = 0;
   SegmentationScore segmentation;
+  // The same, frame by frame in the order scored (a trial's views: view k is entry k).
+  std::vector<SegmentationScore> segmentation_by_frame;
   NavigationResult navigation;
   std::string digest;
   std::vector<std::string> images;
@@ -589,6 +591,7 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
                       core::Nanos step_ns, std::uint32_t overlays, const std::string& image_prefix,
                       RunReport report, const char* progress_label) {
   const bool trajectory = report == RunReport::kFull;
+  const bool keep_frame_scores = report == RunReport::kNone;  // a trial's views (a few frames)
   sim::SimWorld sim_world(world, s.base, s.clock);
   s.pipeline->reset_world_state();  // each run starts knowing nothing of its world
   Drivers d = make_drivers(s.config, s.clock, {.pace_camera = true, .sim_world = &sim_world});
@@ -742,7 +745,10 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
         digest.add(t->depth_mm.data(), t->depth_mm.size() * sizeof(std::uint16_t));
         // Frames without a floor model count too (their mask is empty), so a failure to
         // segment is never left out of the figures.
-        score_frame(*f, *t, width, factor, r.segmentation);
+        SegmentationScore one;
+        score_frame(*f, *t, width, factor, one);
+        r.segmentation.add(one);
+        if (keep_frame_scores) r.segmentation_by_frame.push_back(one);
         if (s.ground_points > 0 || s.obstacle_points > 0)
           features.select(f->plane(pipeline::FrameRecord::Plane::kY), *t);
         const std::uint64_t k = r.frames - 1;
@@ -1097,6 +1103,23 @@ void write_metrics(const Session& s, const std::string& world_name, std::uint64_
       if (it == by_scenario.end()) it = by_scenario.insert(by_scenario.end(), {tag, {}});
       it->second.add(r.segmentation);
     }
+  }
+  // Per view (trials only): view k of every trial together. View 0 is the first frame the
+  // pipeline sees in its room: no previous floor (HMMR eq. 5's recall) and no ground or
+  // obstacle feature points yet (the motion lane needs a frame before), so it is scored on
+  // the safe region and the rangers alone.
+  std::vector<SegmentationScore> by_view;
+  for (const TrialResult& r : trials) {
+    if (by_view.size() < r.segmentation_by_frame.size())
+      by_view.resize(r.segmentation_by_frame.size());
+    for (std::size_t k = 0; k < r.segmentation_by_frame.size(); ++k)
+      by_view[k].add(r.segmentation_by_frame[k]);
+  }
+  if (trial_mode && all.frames > 0 && !by_view.empty()) {
+    j << "  \"segmentation_by_view\": [\n";
+    for (std::size_t k = 0; k < by_view.size(); ++k)
+      j << "    " << json_segmentation(by_view[k]) << (k + 1 < by_view.size() ? ",\n" : "\n");
+    j << "  ],\n";
   }
   if (trial_mode && all.frames > 0 && !by_scenario.empty()) {
     std::sort(by_scenario.begin(), by_scenario.end(),

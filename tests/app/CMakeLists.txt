@@ -17,6 +17,15 @@ function(ge_cli_test name rc regex)
   set_tests_properties(Cli.${name} PROPERTIES LABELS "app")
 endfunction()
 
+# The same, and a file the command writes must match file_regex.
+function(ge_cli_file_test name rc regex file file_regex)
+  add_test(NAME Cli.${name}
+           COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:groundeye>;${ARGN}" -DEXPECT_RC=${rc}
+                   "-DEXPECT=${regex}" "-DEXPECT_FILE=${file}" "-DEXPECT_FILE_MATCHES=${file_regex}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_cli.cmake)
+  set_tests_properties(Cli.${name} PROPERTIES LABELS "app")
+endfunction()
+
 ge_cli_test(HelpListsTheSubcommands 0 "run.*config" --help)
 ge_cli_test(VersionIsPrinted 0 "groundeye 0\\.1\\.0" --version)
 ge_cli_test(NoSubcommandIsAnError 2 "subcommand is required" )
@@ -75,6 +84,15 @@ ge_cli_test(SimRunsAScenarioWorld 0 "outdoor-stones, seed 18: 5 frames"
             --no-distance --out ${GE_CLI_OUT}/sim-outdoor)
 ge_cli_test(SimTrialsRunRandomWorlds 0 "random x2 trials, seed 3: 20 frames.*goals reached [0-9]+/[0-9]+"
             sim --trials 2 --seed 3 --trial-seconds 2 --no-distance -q --out ${GE_CLI_OUT}/sim-trials)
+# metrics.json scores the trials' views one by one too: view k of both rooms together, 10
+# entries of 2 frames each (CMake's regex has no {n}: the entry is written out 10 times).
+set(view_entry "\\{\"pixel_accuracy\": [0-9.e-]+, [^}]*\"frames\": 2\\}")
+string(REPEAT "${view_entry}, +" 9 nine_views)
+ge_cli_file_test(SimTrialsScoreEachViewAcrossTheRooms 0 "random x2 trials, seed 3: 20 frames"
+                 ${GE_CLI_OUT}/sim-trials-views/metrics.json
+                 "\"segmentation_by_view\": \\[ +${nine_views}${view_entry} +\\],"
+                 sim --trials 2 --seed 3 --no-navigation --no-distance -q
+                 --out ${GE_CLI_OUT}/sim-trials-views)
 # --out: sim creates its folder before it loads the world; the default out/sim is relative to
 # the working directory that the other tests' runs share.
 ge_cli_test(SimBadWorldFileIsNamed 2 "bad_world\\.yaml:4:[0-9]+: obstacles\\[0\\]\\.height_mm: -5 is not allowed"
