@@ -31,7 +31,16 @@
 //
 // Each candidate is judged once per frame: a later point inside it grows nothing. A dropped
 // oversized candidate is judged as far as it was grown; a point in the part beyond grows the
-// rest anew, and the dropped part then borders it as not floor.
+// rest anew, and the dropped part then borders it as not floor. A carried decal (refill())
+// does not grow into a candidate judged this frame either.
+// Tried and dropped (session 18): judging it on its own kept point there instead (only the
+// floor stopping it), as a point near a strip's lower edge is a possible foot and its
+// rejection dropped the carry of a tape (`groundeye sim --trials 100 --seed 3` trial 56).
+// `--trials 100 --no-navigation --no-distance` seeds 1 / 3: false obstacle 0.0279 / 0.0343
+// -> 0.0274 / 0.0340, obstacle miss 0.0207 / 0.0231 -> 0.0207 / 0.0232; taped-floor.yaml
+// false obstacle 0.0309 -> 0.0198; but floor-covering-change.yaml obstacle miss 0.0348 ->
+// 0.0383 (its box was floor for 3 frames: the kept point's open verdict took what the fresh
+// point's enclosure refused), and `scripts/trials` 90 of 99 + 91 of 98 against 91 + 91.
 //
 // Carrying a decal to the next frame (refill()): an accepted candidate reports a kept point
 // (DecalResult::kept: its pixel nearest to its centroid, so the middle of a strip or sheet,

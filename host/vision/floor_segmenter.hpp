@@ -125,6 +125,15 @@ struct SegmenterParams {
   // the floor beyond them, and extrapolated over the whole width it cuts through whatever
   // the cones did not see (a low box under the beams, a second obstacle), painting its
   // face as seed. Rows below both points are below every measured obstacle base.
+  //
+  // The first frame in a room (no previous floor, no ground points: the motion lane needs a
+  // frame before) scores worst: `groundeye sim --trials 100 --no-navigation --no-distance`
+  // seed 1, view 0 against views 1-9 (metrics.json segmentation_by_view), false obstacle
+  // 0.062 against 0.019-0.031, frames with Tanimoto >= 0.9 0.77 against 0.85-0.96. Tried
+  // there (session 18) and dropped: the base line at full gain on such a frame, seeds 1 / 3
+  // frames >= 0.9 0.899 / 0.845 -> 0.903 / 0.849, obstacle miss 0.0207 / 0.0231 -> 0.0207 /
+  // 0.0233 (a rule for one frame in ten of the bench, not of a robot's run); segmenting it
+  // twice, the first pass's floor the second's recall: 0.899 / 0.845 unchanged.
   std::uint32_t line_model_gain_q8 = 64;
   std::int32_t band_margin_px = 2;  // obstacle band: floor may reach this far above its line
   // An echo band is not applied where the mask, before the bands, already shows the
@@ -192,6 +201,10 @@ struct SegmenterParams {
   // 0.0293 false obstacle, 0.0247 miss; support 5: 0.0304, 0.0246. Support 1 let one wrong
   // point a frame make a box face floor (the tests below it pin); `scripts/trials --seed 1`
   // with support 1: 86 of 99 goals, collision trials 0 and 32; support 3: 85 of 99, trial 0.
+  // Support 2 (session 18, against 3 on the same code): seeds 1 / 3 0.9744 / 0.0208 / 0.0277
+  // / 0.9621 / 0.900 and 0.9700 / 0.0236 / 0.0331 / 0.9538 / 0.851 (3: 0.9743 / 0.0207 /
+  // 0.0279 / 0.9619 / 0.899 and 0.9694 / 0.0231 / 0.0343 / 0.9530 / 0.845); `scripts/trials`
+  // seed 1 92 of 99 (collision trial 0 as with 3), seed 3 88 of 98, against 91 and 91.
   int point_mode_min_support = 3;
 };
 
