@@ -1106,7 +1106,7 @@ void write_metrics(const Session& s, const std::string& world_name, std::uint64_
   }
   // Per view (trials only): view k of every trial together. View 0 is the first frame the
   // pipeline sees in its room: no previous floor (HMMR eq. 5's recall) and no ground or
-  // obstacle feature points yet (the motion lane needs a frame before), so it is scored on
+  // obstacle feature points yet (the motion lane needs a frame before), so it is segmented from
   // the safe region and the rangers alone.
   std::vector<SegmentationScore> by_view;
   for (const TrialResult& r : trials) {
