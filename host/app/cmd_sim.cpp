@@ -456,6 +456,7 @@ struct Session {
   GroundTest ground_test;
   bool quiet = false;
   bool tty = false;
+  bool trial_drive_log = false;               // --trial K: the drive writes trialNNN_drive.csv
   nav::PlannerConfig planner;                 // from the robot file (sim_navigation.hpp)
   std::vector<nav::RangerPlacement> rangers;  // the planner's view of the rangers
 };
@@ -646,6 +647,24 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
     }
   }
   DeadReckoning dead_reckoning(sim_world);
+  // The planner's cycles as CSV (drive.csv, or trialNNN_drive.csv for a trial looked into
+  // alone), to plot or read when a drive goes wrong: the truth, the pose the planner drove
+  // on, its command and why it stopped. Written as the run goes.
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> drive_log(nullptr, &std::fclose);
+  if (planner && (report == RunReport::kFull ||
+                  (report == RunReport::kTrajectory && s.trial_drive_log))) {
+    const std::string file =
+        (fs::path(s.out) / ((report == RunReport::kFull ? std::string() : image_prefix) +
+                            "drive.csv"))
+            .string();
+    drive_log.reset(std::fopen(file.c_str(), "w"));
+    if (!drive_log) throw std::runtime_error("cannot write " + file);
+    std::fputs(
+        "t_s,true_x_mm,true_y_mm,true_yaw_deg,pose_x_mm,pose_y_mm,pose_yaw_deg,goal_x_mm,"
+        "goal_y_mm,left_mm_s,right_mm_s,speed_mm_s,heading_deg,free_ahead_mm,stop,path_points,"
+        "sweep_overrides,collisions\n",
+        drive_log.get());
+  }
   // A world map for the whole run (the local grid covers only the robot's surroundings):
   // the room's extent plus 2 m, at twice the local cell, fed from the local grid every few
   // frames before its cells scroll out (mapping/world_map.hpp). Report runs only.
@@ -800,6 +819,19 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
       in.now_ns = s.clock.now_ns();
       const nav::PlannerOutput out = planner->step(in);
       command = out.command;
+      if (drive_log) {
+        const sim::BaseState& b = sim_world.base();
+        std::fprintf(drive_log.get(),
+                     "%.3f,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.1f,%.1f,%d,%d,%.1f,%.2f,%.0f,\"%s\",%zu,%zu,"
+                     "%llu\n",
+                     sim_world.time_s(), b.x_mm, b.y_mm, b.yaw_rad * 180.0 / kPi, pose.x_mm,
+                     pose.y_mm, pose.yaw_rad * 180.0 / kPi, out.goal ? out.goal->x_mm : 0.0,
+                     out.goal ? out.goal->y_mm : 0.0, out.command.left_mm_s,
+                     out.command.right_mm_s, out.speed_mm_s, out.heading_rad * 180.0 / kPi,
+                     out.free_ahead_mm, nav::to_string(out.stop), out.path.size(),
+                     planner->sweep_overrides(),
+                     static_cast<unsigned long long>(sim_world.collision_count()));
+      }
       digest.add_value(command);
       ++stop_cycles[std::min<std::size_t>(static_cast<std::size_t>(out.stop),
                                           stop_cycles.size() - 1)];
@@ -1202,6 +1234,7 @@ int run_sim(const SimArgs& a) {
       a.ground_features == "corners" ? FeatureChoice::kCorners : FeatureChoice::kUniform;
   s.ground_test.baseline_mm = a.ground_test_baseline_mm;
   s.tty = isatty(STDERR_FILENO) != 0;
+  s.trial_drive_log = a.only_trial.has_value();
   s.planner = planner_config(s.config);
   s.rangers = ranger_placements(s.config);
   fs::create_directories(a.out);
@@ -1377,7 +1410,8 @@ Command add_sim_command(CLI::App& app) {
       "outline, predicted floor when the segmentation has a model), trajectory.png, the\n"
       "occupancy grid (map.png, map.pgm + map.yaml for ROS map_server, map_occupancy.int8)\n"
       "and metrics.json. A world with a goal is driven there by the planner; one with a\n"
-      "joystick script semi-autonomously; others follow their scripted path. --trials runs\n"
+      "joystick script semi-autonomously (drive.csv: the planner's pose, command and stop\n"
+      "reason each cycle); others follow their scripted path. --trials runs\n"
       "random rooms: 10 views for the segmentation figures (trialNNN_view0009.png), then a\n"
       "drive to a goal 3-5 m ahead for the navigation figures (trialNNN_trajectory.png,\n"
       "trialNNN_map.png: the local grid at the end).\n"
@@ -1448,8 +1482,9 @@ Command add_sim_command(CLI::App& app) {
                   "With --trials N: run only room K (0-based) of those N, the same room as in the\n"
                   "full run (to look into one trial's outcome); writes --overlays of its 10\n"
                   "views (trialNNN_viewFFFF.png) instead of the last one alone and --overlays of\n"
-                  "its drive (trialNNN_driveFFFF.png), and the room as trialNNN_world.yaml (with\n"
-                  "its goal) to edit or rerun with -w.")
+                  "its drive (trialNNN_driveFFFF.png), the drive's planner cycles as\n"
+                  "trialNNN_drive.csv, and the room as trialNNN_world.yaml (with its goal) to\n"
+                  "edit or rerun with -w.")
       ->needs(trials);
   cmd->add_flag("-q,--quiet", args->quiet, "Print only the summary line.");
   return {cmd, [args] { return run_sim(*args); }};

@@ -93,6 +93,17 @@ ge_cli_file_test(SimTrialsScoreEachViewAcrossTheRooms 0 "random x2 trials, seed 
                  "\"segmentation_by_view\": \\[ +${nine_views}${view_entry} +\\],"
                  sim --trials 2 --seed 3 --no-navigation --no-distance -q
                  --out ${GE_CLI_OUT}/sim-trials-views)
+# A trial looked into alone (--trial K) logs its drive: the header, then a row per planner
+# cycle, 2 s at 30 frames/s (61 cycles, none in collision).
+# (CMake's regex takes few groups: the 14 numbers of a row are written out.)
+string(REPEAT "[-0-9.]+," 14 drive_numbers)
+set(drive_row " ${drive_numbers}\"[a-z][^\"]*\",[0-9]+,[0-9]+,0")
+string(REPEAT "${drive_row}" 61 drive_rows)
+ge_cli_file_test(SimTrialWritesItsDriveLog 0 "random x3 trials, seed 3: 10 frames"
+                 ${GE_CLI_OUT}/sim-trial-drive/trial001_drive.csv
+                 "^t_s,true_x_mm,[a-z_,]+,stop,path_points,sweep_overrides,collisions${drive_rows} $"
+                 sim --trials 3 --trial 1 --seed 3 --trial-seconds 2 --overlays 0 --no-distance -q
+                 --out ${GE_CLI_OUT}/sim-trial-drive)
 # --out: sim creates its folder before it loads the world; the default out/sim is relative to
 # the working directory that the other tests' runs share.
 ge_cli_test(SimBadWorldFileIsNamed 2 "bad_world\\.yaml:4:[0-9]+: obstacles\\[0\\]\\.height_mm: -5 is not allowed"
