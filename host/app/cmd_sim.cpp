@@ -651,11 +651,11 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   // alone), to plot or read when a drive goes wrong: the truth, the pose the planner drove
   // on, its command and why it stopped. Written as the run goes.
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> drive_log(nullptr, &std::fclose);
-  if (planner && (report == RunReport::kFull ||
-                  (report == RunReport::kTrajectory && s.trial_drive_log))) {
+  if (planner &&
+      (report == RunReport::kFull || (report == RunReport::kTrajectory && s.trial_drive_log))) {
     const std::string file =
-        (fs::path(s.out) / ((report == RunReport::kFull ? std::string() : image_prefix) +
-                            "drive.csv"))
+        (fs::path(s.out) /
+         ((report == RunReport::kFull ? std::string() : image_prefix) + "drive.csv"))
             .string();
     drive_log.reset(std::fopen(file.c_str(), "w"));
     if (!drive_log) throw std::runtime_error("cannot write " + file);
@@ -821,16 +821,16 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
       command = out.command;
       if (drive_log) {
         const sim::BaseState& b = sim_world.base();
-        std::fprintf(drive_log.get(),
-                     "%.3f,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.1f,%.1f,%d,%d,%.1f,%.2f,%.0f,\"%s\",%zu,%zu,"
-                     "%llu\n",
-                     sim_world.time_s(), b.x_mm, b.y_mm, b.yaw_rad * 180.0 / kPi, pose.x_mm,
-                     pose.y_mm, pose.yaw_rad * 180.0 / kPi, out.goal ? out.goal->x_mm : 0.0,
-                     out.goal ? out.goal->y_mm : 0.0, out.command.left_mm_s,
-                     out.command.right_mm_s, out.speed_mm_s, out.heading_rad * 180.0 / kPi,
-                     out.free_ahead_mm, nav::to_string(out.stop), out.path.size(),
-                     planner->sweep_overrides(),
-                     static_cast<unsigned long long>(sim_world.collision_count()));
+        std::fprintf(
+            drive_log.get(),
+            "%.3f,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.1f,%.1f,%d,%d,%.1f,%.2f,%.0f,\"%s\",%zu,%zu,"
+            "%llu\n",
+            sim_world.time_s(), b.x_mm, b.y_mm, b.yaw_rad * 180.0 / kPi, pose.x_mm, pose.y_mm,
+            pose.yaw_rad * 180.0 / kPi, out.goal ? out.goal->x_mm : 0.0,
+            out.goal ? out.goal->y_mm : 0.0, out.command.left_mm_s, out.command.right_mm_s,
+            out.speed_mm_s, out.heading_rad * 180.0 / kPi, out.free_ahead_mm,
+            nav::to_string(out.stop), out.path.size(), planner->sweep_overrides(),
+            static_cast<unsigned long long>(sim_world.collision_count()));
       }
       digest.add_value(command);
       ++stop_cycles[std::min<std::size_t>(static_cast<std::size_t>(out.stop),
