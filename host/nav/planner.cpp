@@ -60,6 +60,9 @@ const PlannerConfig& validated(const PlannerConfig& c) {
   require(c.reverse_speed_mm_s >= 0 && c.reverse_speed_mm_s <= c.max_speed_mm_s,
           "reverse_speed_mm_s", c.reverse_speed_mm_s, "must be in [0, max_speed_mm_s]");
   require(c.reverse_time_s >= 0, "reverse_time_s", c.reverse_time_s, "must be >= 0");
+  require(c.final_approach_mm >= 0, "final_approach_mm", c.final_approach_mm, "must be >= 0");
+  require(c.final_approach_speed_mm_s > 0, "final_approach_speed_mm_s", c.final_approach_speed_mm_s,
+          "must be > 0");
   require(c.heading_gain > 0, "heading_gain", c.heading_gain, "must be > 0");
   require(c.turn_in_place_rad > 0 && c.turn_in_place_rad <= kPi, "turn_in_place_rad",
           c.turn_in_place_rad, "must be in (0, pi]");
@@ -577,14 +580,46 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       config_.latency_ms / 1e3 + static_cast<double>(std::max<core::Nanos>(age_ns, 0)) / 1e9;
   const TrackParams tp{config_.track_width_mm, slip_.slip_left(), slip_.slip_right(),
                        config_.max_speed_mm_s};
-  if (partial_ && distance(target_, in.pose) <= config_.goal_tolerance_mm) {
+  constexpr double kFaceGoalRad = 0.25;
+  const double to_goal = wrap_angle(
+      std::atan2(goal_->y_mm - in.pose.y_mm, goal_->x_mm - in.pose.x_mm) - in.pose.yaw_rad);
+  // The final approach (PlannerConfig::final_approach_mm): facing the goal, straight at it at
+  // a creep while the footprint sweep finds the way clear; nothing when it does not.
+  const auto creep_to_goal = [&]() -> std::optional<PlannerOutput> {
+    if (joystick_mode || config_.final_approach_mm <= 0 || config_.sweep_extra_s <= 0 ||
+        goal_dist > config_.final_approach_mm || std::fabs(to_goal) > kFaceGoalRad) {
+      return std::nullopt;
+    }
+    const double v = std::min(config_.final_approach_speed_mm_s,
+                              std::sqrt(2.0 * config_.max_decel_mm_s2 * goal_dist));
+    const double w = std::clamp(config_.heading_gain * to_goal, -config_.max_yaw_rate_rad_s,
+                                config_.max_yaw_rate_rad_s);
+    sweep_.gather(in.map, in.pose, sweep_reach_mm_);
+    if (sweep_.first_contact_s({v, w, latency_s, config_.max_decel_mm_s2, config_.sweep_extra_s}) !=
+        FootprintSweep::kNever) {
+      return std::nullopt;
+    }
+    const TrackSpeeds t = body_to_tracks({v, w}, tp);
+    PlannerOutput out;
+    out.command = {static_cast<std::int32_t>(std::lround(t.left_mm_s)),
+                   static_cast<std::int32_t>(std::lround(t.right_mm_s))};
+    out.stop = partial_ ? partial_reason_ : StopReason::kNone;
+    out.heading_rad = wrap_angle(in.pose.yaw_rad + to_goal);
+    out.speed_mm_s = v;
+    out.goal = goal_;
+    out.path = {path_.data(), path_len_};
+    last_command_ = out.command;
+    last_forward_mm_s_ = v;
+    return out;
+  };
+  // At the partial target, or past it toward the goal (the final approach's creep).
+  if (partial_ && (distance(target_, in.pose) <= config_.goal_tolerance_mm ||
+                   goal_dist < distance(target_, *goal_))) {
     // Standing there it turns on the spot to face the goal (within kFaceGoalRad), when the
     // footprint sweep finds the turn clear: the camera sees only a narrow view ahead, and
     // what shuts the way lies toward the goal; arriving along a detour, the robot faced
     // elsewhere and never looked at it again (seed 1 trial 71).
-    constexpr double kFaceGoalRad = 0.25;
-    const double to_goal = wrap_angle(
-        std::atan2(goal_->y_mm - in.pose.y_mm, goal_->x_mm - in.pose.x_mm) - in.pose.yaw_rad);
+    if (std::optional<PlannerOutput> creep = creep_to_goal()) return *creep;
     PlannerOutput out = stop(partial_reason_);
     if (std::fabs(to_goal) <= kFaceGoalRad || config_.sweep_extra_s <= 0) return out;
     const double turn =
@@ -624,6 +659,17 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   if (fused.all_blocked ||
       (closed_turn_ != 0 && fused.free_ahead_mm >= config_.stop_margin_mm + config_.cell_mm)) {
     closed_turn_ = 0;
+  }
+  // Near the goal with the corridor toward it shut (the goal by a wall: the corridor's
+  // inflation and stop margin reach the wall first), the final approach creeps on where the
+  // footprint is clear; turning off the corridor and back rocked the robot on the spot 200
+  // mm from the goal for 15 s (seed 1 trial 17 of `scripts/trials`).
+  if (fused.free_ahead_mm <= config_.stop_margin_mm && !partial_) {
+    if (std::optional<PlannerOutput> creep = creep_to_goal()) {
+      closed_turn_ = 0;
+      sweep_spin_ = 0;
+      return *creep;
+    }
   }
   if (closed_turn_ != 0) {
     fused = histogram_.fuse(closed_turn_ * (closed + kClosedEdgeRad), closed);

@@ -66,6 +66,12 @@ struct PlannerConfig {
   // tolerance circle's edge, the robot (or its pose estimate) coasting a few mm back out must
   // not set it driving again.
   double goal_hysteresis_mm = 100;
+  // The final approach: within this of the goal, facing it, with the corridor toward it shut
+  // (its inflation and stop margin reach an obstacle first: a goal by a wall) or at the end of
+  // a partial plan (a goal inside the inflation), the robot creeps straight at the goal at
+  // final_approach_speed_mm_s while the footprint sweep finds the way clear. 0: off.
+  double final_approach_mm = 400;
+  double final_approach_speed_mm_s = 100;
   double joystick_scale_mm = 1500;  // HMMR eq. 8's s
   double joystick_deadband = 0.05;
   // Map and planning.

@@ -309,16 +309,62 @@ TEST_F(PlannerTest, AGoalBesideABoxIsApproachedAroundItNotFromBehindIt) {
   EXPECT_NE(g.at(g.cell_of(end.x_mm, end.y_mm)), kInflated);
   ASSERT_TRUE(out.goal.has_value());
   EXPECT_DOUBLE_EQ(out.goal->x_mm, 2000.0);
-  // There it stands and says so.
-  in.pose = Pose{end.x_mm, end.y_mm, kPi};
+  // There, facing the goal, it creeps at it (PlannerConfig::final_approach_mm: the goal is
+  // within the inflation, not within the footprint's reach of the box) and says kGoalBlocked
+  // still; with the final approach off it stands there and says so.
+  PlannerConfig no_approach = config;
+  no_approach.final_approach_mm = 0;
+  Planner stands(no_approach);
+  const PlannerInput first = in;
+  ASSERT_EQ(stands.step(first).stop, StopReason::kGoalBlocked);
+  in.pose = Pose{end.x_mm, end.y_mm, std::atan2(-end.y_mm, 2000 - end.x_mm)};
   in.now_ns += 600 * kMs;
   in.map_stamp_ns = in.now_ns;
-  const PlannerOutput there = planner.step(in);
+  const PlannerOutput there = stands.step(in);
   expect_stopped(there, StopReason::kGoalBlocked);
   EXPECT_FALSE(there.goal_reached);
+  const PlannerOutput creep = planner.step(in);
+  EXPECT_EQ(creep.stop, StopReason::kGoalBlocked);
+  EXPECT_DOUBLE_EQ(creep.speed_mm_s, config.final_approach_speed_mm_s);
+  EXPECT_GT(creep.command.left_mm_s + creep.command.right_mm_s, 0) << "forward";
+  // Within the tolerance the goal is reached.
+  PlannerInput closer = in;
+  closer.pose.x_mm = end.x_mm + (2000 - end.x_mm) * 0.5;
+  closer.pose.y_mm = end.y_mm * 0.5;
+  closer.now_ns += 100 * kMs;
+  closer.map_stamp_ns = closer.now_ns;
+  ASSERT_LT(std::hypot(2000 - closer.pose.x_mm, closer.pose.y_mm), config.goal_tolerance_mm);
+  expect_stopped(planner.step(closer), StopReason::kGoalReached);
   // Partial plans allocate nothing (a replan every cycle: the goal moves).
   expect_replans_for_a_moving_goal_allocate_nothing(planner, in,
                                                     "Planner::step with a partial plan");
+}
+
+TEST_F(PlannerTest, NearAGoalWhoseCorridorIsShutItCreepsOnWhereTheFootprintIsClear) {
+  // Issue 8, seed 1 trial 17 of `scripts/trials`: the goal 230 mm from a wall, the robot 200
+  // mm from the goal and facing it. The corridor ahead (its inflation margin and stop margin
+  // beyond the footprint) reached the wall, so the robot turned off it, turned back toward
+  // the goal, and rocked there on the spot for 15 s. A cell at the corridor's right edge, 50
+  // mm beyond the front, shuts it here; the goal 390 mm off, 0.24 rad left, is outside every
+  // cell's inflation.
+  box(270, -230, 280, -220);
+  in.goal = Pose{390 * std::cos(0.24), 390 * std::sin(0.24), 0};
+  PlannerConfig no_approach = config;
+  no_approach.final_approach_mm = 0;
+  const PlannerOutput without = Planner(no_approach).step(in);
+  ASSERT_EQ(without.stop, StopReason::kNone);
+  ASSERT_LE(without.free_ahead_mm, config.stop_margin_mm) << "the corridor is shut";
+  EXPECT_EQ(without.command.left_mm_s, -without.command.right_mm_s) << "on the spot";
+  const PlannerOutput out = planner.step(in);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  EXPECT_DOUBLE_EQ(out.speed_mm_s, config.final_approach_speed_mm_s);
+  EXPECT_GT(out.command.left_mm_s + out.command.right_mm_s, 0) << "forward";
+  EXPECT_GT(out.command.right_mm_s, out.command.left_mm_s) << "toward the goal, on the left";
+  // Further off than final_approach_mm it does not creep.
+  in.goal = Pose{600 * std::cos(0.24), 600 * std::sin(0.24), 0};
+  in.now_ns += 100 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  EXPECT_NE(Planner(config).step(in).speed_mm_s, config.final_approach_speed_mm_s);
 }
 
 TEST_F(PlannerTest, StopsOnAMapOfTheWrongCellSize) {
