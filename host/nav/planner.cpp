@@ -746,8 +746,12 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       // margin: at the margin the governor leaves a creep of a few mm/s that the sweep
       // always finds clear, so the robot stood pinned there, never turning or backing out
       // (seed 7 trial 7 and seed 3 trial 10 of `groundeye sim --trials 20`, for the last
-      // 10 to 15 s).
-      if (v > 0 && fused.free_ahead_mm >= config_.stop_margin_mm + config_.cell_mm && clear(v, 0)) {
+      // 10 to 15 s). Nor at a creep of heading control's own: with the heading error near
+      // turn_in_place_rad its cosine leaves a mm/s or two, and the robot crept straight on
+      // at that for 5 s (seed 3 trial 56 of `scripts/trials`).
+      constexpr double kMinStraightOnMmS = 20;
+      if (v >= kMinStraightOnMmS &&
+          fused.free_ahead_mm >= config_.stop_margin_mm + config_.cell_mm && clear(v, 0)) {
         omega = 0;
       } else if (clear(0, spin)) {
         v = 0;

@@ -754,6 +754,22 @@ TEST_F(PlannerTest, NearTheStopMarginTheSweepDoesNotCreepStraightOnForGood) {
   EXPECT_LT(out.command.left_mm_s, 0) << "counter-clockwise, away from the rear cell";
 }
 
+TEST_F(PlannerTest, TheSweepDoesNotCreepStraightOnAtHeadingControlsOwnCreep) {
+  // Issue 8, seed 3 trial 56 of `scripts/trials`: the heading 0.78 rad off, just inside
+  // turn_in_place_rad, so heading control's speed (cosine-scaled) was a few mm/s; the turn
+  // it asked for swung a corner into a cell, and the sweep took "straight on" at that speed,
+  // clear every cycle: the robot crept on at 1 mm/s for 5 s. Below 20 mm/s it turns instead.
+  box(-180, -230, -170, -220);  // the counter-clockwise turn swings into this one
+  in.goal = Pose{2000 * std::cos(0.78), 2000 * std::sin(0.78), 0};
+  const PlannerOutput out = planner.step(in);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  ASSERT_EQ(planner.sweep_overrides(), 1u);
+  EXPECT_FALSE(out.command.left_mm_s == out.command.right_mm_s && out.command.left_mm_s > 0)
+      << "straight on at " << out.command.left_mm_s << " mm/s";
+  EXPECT_EQ(out.command.left_mm_s, -out.command.right_mm_s) << "on the spot";
+  EXPECT_GT(out.command.left_mm_s, 0) << "clockwise, away from the cell";
+}
+
 TEST(StopReason, EveryReasonHasItsOwnName) {
   std::set<std::string> names;
   for (int r = 0; r <= static_cast<int>(StopReason::kNoSafeMove); ++r) {
