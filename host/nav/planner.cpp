@@ -585,11 +585,19 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       std::atan2(goal_->y_mm - in.pose.y_mm, goal_->x_mm - in.pose.x_mm) - in.pose.yaw_rad);
   // The final approach (PlannerConfig::final_approach_mm): facing the goal, straight at it at
   // a creep while the footprint sweep finds the way clear; nothing when it does not.
+  // Not when a ranger echoes closer ahead than the map's cells reach (glass, a box the
+  // colour of the floor): the sweep checks the footprint against the map alone.
+  bool histogram_built = false;
   const auto creep_to_goal = [&]() -> std::optional<PlannerOutput> {
     if (joystick_mode || config_.final_approach_mm <= 0 || config_.sweep_extra_s <= 0 ||
         goal_dist > config_.final_approach_mm || std::fabs(to_goal) > kFaceGoalRad) {
       return std::nullopt;
     }
+    if (!histogram_built) {
+      histogram_.build(in.map, in.pose, in.ranges, in.rangers, in.now_ns);
+      histogram_built = true;
+    }
+    if (histogram_.free_ahead_mm() < histogram_.map_free_ahead_mm()) return std::nullopt;
     const double v = std::min(config_.final_approach_speed_mm_s,
                               std::sqrt(2.0 * config_.max_decel_mm_s2 * goal_dist));
     const double w = std::clamp(config_.heading_gain * to_goal, -config_.max_yaw_rate_rad_s,
@@ -642,7 +650,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   const Pose target = lookahead_point(in.pose);
   const double bearing = wrap_angle(
       std::atan2(target.y_mm - in.pose.y_mm, target.x_mm - in.pose.x_mm) - in.pose.yaw_rad);
-  histogram_.build(in.map, in.pose, in.ranges, in.rangers, in.now_ns);
+  if (!histogram_built) histogram_.build(in.map, in.pose, in.ranges, in.rangers, in.now_ns);
   ReactiveResult fused = histogram_.fuse(bearing);
   // The corridor straight ahead is shut (the governor would give zero) while the chosen
   // heading points into it: an obstacle beside the heading's sector, at a front corner.

@@ -103,6 +103,7 @@ void PolarHistogram::build(const LocalMap* map, const Pose& pose,
       }
     }
   }
+  map_free_ahead_mm_ = free_ahead_mm_;
   const std::size_t nr = std::min(ranges.size(), rangers.size());
   const auto max_age_ns = static_cast<std::int64_t>(config_.ranger_max_age_ms * 1e6);
   for (std::size_t i = 0; i < nr; ++i) {

@@ -68,6 +68,10 @@ class PolarHistogram {
   [[nodiscard]] std::span<const std::uint32_t> density() const noexcept { return density_; }
   [[nodiscard]] std::span<const double> clearance_mm() const noexcept { return clearance_; }
   [[nodiscard]] double free_ahead_mm() const noexcept { return free_ahead_mm_; }
+  // The corridor's free distance from the map's cells alone, before the rangers' echoes: a
+  // free_ahead_mm() below it is an echo of something the map does not hold (glass, a box
+  // the colour of the floor).
+  [[nodiscard]] double map_free_ahead_mm() const noexcept { return map_free_ahead_mm_; }
   [[nodiscard]] std::size_t sector_of(double bearing_rad) const noexcept;
   [[nodiscard]] double sector_centre_rad(std::size_t s) const noexcept;
   [[nodiscard]] const ReactiveConfig& config() const noexcept { return config_; }
@@ -83,6 +87,7 @@ class PolarHistogram {
   std::vector<std::uint32_t> density_;
   std::vector<double> clearance_;
   double free_ahead_mm_ = 0;
+  double map_free_ahead_mm_ = 0;
 };
 
 }  // namespace ge::nav

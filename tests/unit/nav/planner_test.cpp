@@ -360,6 +360,16 @@ TEST_F(PlannerTest, NearAGoalWhoseCorridorIsShutItCreepsOnWhereTheFootprintIsCle
   EXPECT_DOUBLE_EQ(out.speed_mm_s, config.final_approach_speed_mm_s);
   EXPECT_GT(out.command.left_mm_s + out.command.right_mm_s, 0) << "forward";
   EXPECT_GT(out.command.right_mm_s, out.command.left_mm_s) << "toward the goal, on the left";
+  // Nor with a ranger echo closer ahead than the map's cell (glass, a box the colour of the
+  // floor): the sweep checks the map alone.
+  const std::vector<RangerPlacement> rangers{{200, 0, 0, 4500, 0.26}};
+  const std::vector<hal::RangeReading> echo{{30, hal::RangeStatus::kValid, in.now_ns}};
+  PlannerInput glass = in;
+  glass.rangers = rangers;
+  glass.ranges = echo;
+  const PlannerOutput held = Planner(config).step(glass);
+  EXPECT_NE(held.speed_mm_s, config.final_approach_speed_mm_s);
+  EXPECT_FALSE(held.command.left_mm_s + held.command.right_mm_s > 0) << "not forward";
   // Further off than final_approach_mm it does not creep.
   in.goal = Pose{600 * std::cos(0.24), 600 * std::sin(0.24), 0};
   in.now_ns += 100 * kMs;
