@@ -607,15 +607,15 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
         FootprintSweep::kNever) {
       return std::nullopt;
     }
+    // stop() for the rest of the output and the turn, backing and slip-sample state (a turn
+    // or a backing-out is over; the new command has not been held yet), then the creep.
+    PlannerOutput out = stop(partial_ ? partial_reason_ : StopReason::kNone);
     const TrackSpeeds t = body_to_tracks({v, w}, tp);
-    PlannerOutput out;
     out.command = {static_cast<std::int32_t>(std::lround(t.left_mm_s)),
                    static_cast<std::int32_t>(std::lround(t.right_mm_s))};
-    out.stop = partial_ ? partial_reason_ : StopReason::kNone;
     out.heading_rad = wrap_angle(in.pose.yaw_rad + to_goal);
     out.speed_mm_s = v;
-    out.goal = goal_;
-    out.path = {path_.data(), path_len_};
+    out.free_ahead_mm = histogram_.free_ahead_mm();
     last_command_ = out.command;
     last_forward_mm_s_ = v;
     return out;
@@ -673,11 +673,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   // footprint is clear; turning off the corridor and back rocked the robot on the spot 200
   // mm from the goal for 15 s (seed 1 trial 17 of `scripts/trials`).
   if (fused.free_ahead_mm <= config_.stop_margin_mm && !partial_) {
-    if (std::optional<PlannerOutput> creep = creep_to_goal()) {
-      closed_turn_ = 0;
-      sweep_spin_ = 0;
-      return *creep;
-    }
+    if (std::optional<PlannerOutput> creep = creep_to_goal()) return *creep;
   }
   if (closed_turn_ != 0) {
     fused = histogram_.fuse(closed_turn_ * (closed + kClosedEdgeRad), closed);
