@@ -45,6 +45,8 @@ const PlannerConfig& validated(const PlannerConfig& c) {
   require(c.replan_period_ms > 0, "replan_period_ms", c.replan_period_ms, "must be > 0");
   require(c.path_switch_ratio >= 0 && c.path_switch_ratio <= 10, "path_switch_ratio",
           c.path_switch_ratio, "must be in [0, 10]");
+  require(c.path_commit_s >= 0 && c.path_commit_s <= 600, "path_commit_s", c.path_commit_s,
+          "must be in [0, 600] s");
   require(c.lookahead_mm >= c.cell_mm, "lookahead_mm", c.lookahead_mm, "must be >= cell_mm");
   require(c.stale_perception_ms > 0, "stale_perception_ms", c.stale_perception_ms, "must be > 0");
   require(c.latency_ms >= 0, "latency_ms", c.latency_ms, "must be >= 0");
@@ -344,17 +346,45 @@ bool Planner::replan(const LocalMap& map, const Pose& pose, core::Nanos now_ns,
   // cost (both to the same target: the goal, or the same cell beside it). It is re-costed on
   // the new map up to its last cell inside the window, and continued from there by A* (the
   // window moves with the robot: a path that left it at the border then ends inside it).
+  //
+  // Commitment (PlannerConfig::path_commit_s): when the kept path is blocked and the new one
+  // turns the robot round, the new one is kept for path_commit_s against any cheaper one,
+  // until it is blocked in turn. The camera map flickers with the distance it sees a floor
+  // covering from: tiles it calls floor from 2 m off become a false wall from close by. On
+  // `scripts/trials` (seed 3 trial 7, seed 1 trial 74) the robot turned round each time the
+  // way it had left opened again in the cells it had stopped looking at, drove back to it,
+  // found it shut, and turned round again: four to ten times in 30 s.
   bool keep = false;
   const Cell aim = g.cell_of(target_.x_mm, target_.y_mm);
   if (kept_n > 0 && r.status == PlanStatus::kFound && !partial_ &&
       aim == g.cell_of(kept_target.x_mm, kept_target.y_mm)) {
-    if (const std::optional<KeptCost> old = kept_cost(kept_n, start)) {
-      const PlanResult rest = astar_.plan(g, old->last, aim, rest_cells_);
+    const std::optional<KeptCost> old = kept_cost(kept_n, start);
+    PlanResult rest;
+    if (old) rest = astar_.plan(g, old->last, aim, rest_cells_);
+    const bool blocked = !old || rest.status != PlanStatus::kFound || rest.length == 0;
+    if (blocked) {
+      // Only a switch that turns the robot round: the two paths' points half the look-ahead
+      // along them lie more than 90 degrees apart as seen from the robot. A path blocked
+      // a cell here and there by the map's flicker is mostly replaced by a way round the
+      // same side, and the cheaper way back is taken at once (seed 3 trial 52: committed to
+      // such a detour, even for 4 s, it drove past a low box whose flank the map had lost,
+      // and into it).
+      const auto k = static_cast<std::size_t>(config_.lookahead_mm / 2 / g.cell_mm);
+      const Pose& was = kept_[std::min(kept_n - 1, k)];
+      const Cell now_at = path_cells_[std::min(r.length - 1, k)];
+      const double turn = wrap_angle(
+          std::atan2(g.centre_y_mm(now_at.y) - pose.y_mm, g.centre_x_mm(now_at.x) - pose.x_mm) -
+          std::atan2(was.y_mm - pose.y_mm, was.x_mm - pose.x_mm));
+      if (std::fabs(turn) > kPi / 2) {
+        committed_until_ns_ =
+            now_ns + static_cast<core::Nanos>(config_.path_commit_s * core::kNanosPerSecond);
+      }
+    } else {
       const std::size_t lead = g.cell_of(kept_[0].x_mm, kept_[0].y_mm) == start ? 0 : 1;
-      keep = rest.status == PlanStatus::kFound && rest.length > 0 &&
-             lead + old->inside + rest.length - 1 <= path_.size() &&
-             static_cast<double>(old->cost + rest.cost) <=
-                 static_cast<double>(r.cost) * (1.0 + config_.path_switch_ratio);
+      const bool committed = now_ns < committed_until_ns_;
+      keep = lead + old->inside + rest.length - 1 <= path_.size() &&
+             (committed || static_cast<double>(old->cost + rest.cost) <=
+                               static_cast<double>(r.cost) * (1.0 + config_.path_switch_ratio));
       if (keep) {
         std::size_t n = 0;
         if (lead == 1) path_[n++] = {g.centre_x_mm(start.x), g.centre_y_mm(start.y), 0.0};
@@ -567,7 +597,10 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
 
   // 3. Deliberative layer.
   const bool goal_moved = !planned_goal_ || distance(*goal_, *planned_goal_) > config_.cell_mm;
-  if (goal_moved) partial_target_.reset();  // the rule keeps a partial target for one goal
+  if (goal_moved) {
+    partial_target_.reset();  // the rule keeps a partial target for one goal
+    committed_until_ns_ = 0;  // and the commitment a path to it
+  }
   const bool due = static_cast<double>(in.now_ns - last_plan_ns_) >= config_.replan_period_ms * 1e6;
   if (goal_moved || due || (!have_plan_ && !plan_failed_)) {
     (void)replan(*in.map, in.pose, in.now_ns, joystick_mode);

@@ -10,7 +10,8 @@
 //      obstacle), autonomous mode: the partial path to the reachable cell nearest the goal,
 //      reported as kNoPath (kGoalBlocked) while driving it and standing at its end (facing
 //      the goal); joystick mode: no path = stop; a replan keeps the path being driven
-//      unless it is blocked or the new one is cheaper by path_switch_ratio (hysteresis);
+//      unless it is blocked or the new one is cheaper by path_switch_ratio (hysteresis;
+//      a path that turned the robot round is kept for path_commit_s);
 //   4. look-ahead: the furthest path point within lookahead_mm that the straight segment
 //      reaches through free cells of the inflated grid (the line-of-sight shortcut; also
 //      HMMR's trajectory feasibility check against the floor map);
@@ -92,6 +93,11 @@ struct PlannerConfig {
   // is cheaper by more than this share of the new one's cost (planner.cpp). 0: always the
   // new path.
   double path_switch_ratio = 0.25;
+  // Commitment: after a replan left the kept path because it was blocked, for a path that
+  // turns the robot round (its point half the look-ahead along lies over 90 degrees from the
+  // old one's, seen from the robot), that path is kept for this long unless it is blocked in
+  // turn, however much cheaper another becomes (planner.cpp). 0: the switch ratio alone.
+  double path_commit_s = 8;
   double lookahead_mm = 800;
   // Safety and speed.
   double stale_perception_ms = 500;
@@ -202,6 +208,7 @@ class Planner {
   bool plan_failed_ = false;
   StopReason plan_failure_ = StopReason::kNoPath;
   core::Nanos last_plan_ns_ = 0;
+  core::Nanos committed_until_ns_ = 0;  // PlannerConfig::path_commit_s
   std::optional<Pose> goal_;
   std::optional<Pose> planned_goal_;
   Pose target_;                      // what A* aims at: the goal, or the point before it

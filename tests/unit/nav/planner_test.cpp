@@ -266,6 +266,100 @@ TEST_F(PlannerTest, APathIsKeptUntilAnotherIsCheaperByTheSwitchRatio) {
   EXPECT_EQ(side_at_1000(replan(walled)), -side) << "the kept path runs into the wall";
 }
 
+// The side (+1 right, -1 left) on which a path passes y = 500 mm, 0 when it does not.
+int side_at_y500(const PlannerOutput& out) {
+  for (const Pose& p : out.path)
+    if (std::abs(p.y_mm - 500) < 30) return p.x_mm > 0 ? 1 : -1;
+  return 0;
+}
+
+TEST_F(PlannerTest, APathThatTurnedTheRobotRoundIsKeptForTheCommitment) {
+  // The goal behind a wall (y = 400 to 600, x = -2000 to 2000) from the robot at the
+  // origin facing +x: the ways round its two ends cost the same, and leave the robot in
+  // opposite directions. A wall across the way taken switches to the other, turning the
+  // robot round; then that wall goes (the camera map clears cells it stopped looking at)
+  // and the whole of the new way's side turns unknown, so the first way is far cheaper
+  // again. Within path_commit_s the planner keeps the way it turned round for (it turned
+  // round and back four to ten times in 30 s on seed 3 trial 7 and seed 1 trial 74 of
+  // `scripts/trials`); after it, or with the commitment 0, it takes the cheaper way. A wall
+  // across the way it is committed to switches at once.
+  in.goal = Pose{0, 1500, 0};
+  const auto at = [&](Planner& p, core::Nanos dt_ms) {
+    in.now_ns += dt_ms * kMs;
+    in.map_stamp_ns = in.now_ns;
+    return p.step(in);
+  };
+  const auto reset = [&] {
+    std::fill(cells.begin(), cells.end(), std::int8_t{0});
+    box(-2000, 400, 2000, 600);
+  };
+  const auto wall = [&](int s) { box(s * 2400 - 100, -2900, s * 2400 + 100, 600); };
+  const auto unknown_side = [&](int s) {
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 120; ++x) {
+        const double cx = -3000 + (x + 0.5) * 50;
+        auto& c = cells[static_cast<std::size_t>(y * 120 + x)];
+        if (c == 0 && cx * s > 0) c = -1;
+      }
+  };
+  const auto forced_switch = [&](Planner& p) {
+    reset();
+    const int side = side_at_y500(at(p, 0));
+    wall(side);
+    EXPECT_EQ(side_at_y500(at(p, 600)), -side) << "the kept path runs into the wall";
+    reset();
+    unknown_side(-side);
+    return side;
+  };
+  const int side = forced_switch(planner);
+  ASSERT_NE(side, 0);
+  EXPECT_EQ(side_at_y500(at(planner, 600)), -side) << "committed: the way it turned round for";
+  EXPECT_EQ(side_at_y500(at(planner, 6000)), -side) << "6.6 s after the switch, still committed";
+  EXPECT_EQ(side_at_y500(at(planner, 1500)), side) << "8.1 s after it: the cheaper way";
+
+  PlannerConfig uncommitted_config = config;
+  uncommitted_config.path_commit_s = 0;
+  Planner uncommitted(uncommitted_config);
+  const int first = forced_switch(uncommitted);
+  EXPECT_EQ(side_at_y500(at(uncommitted, 600)), first) << "no commitment: the cheaper way";
+
+  Planner walled(config);
+  const int s0 = forced_switch(walled);
+  wall(-s0);
+  EXPECT_EQ(side_at_y500(at(walled, 600)), s0) << "the committed path runs into a wall";
+}
+
+TEST_F(PlannerTest, ASwitchThatDoesNotTurnTheRobotRoundCommitsToNothing) {
+  // The box of APathIsKeptUntilAnotherIsCheaperByTheSwitchRatio: both ways round it leave
+  // the robot forward. A wall across the way taken switches to the other; with the wall
+  // gone and the new way's side unknown, the first way is far cheaper, and it is taken at
+  // once (seed 3 trial 52 of `scripts/trials`: a detour kept for 4 s led past a low box
+  // whose flank the map had lost, and into it).
+  const auto at = [&](core::Nanos dt_ms) {
+    in.now_ns += dt_ms * kMs;
+    in.map_stamp_ns = in.now_ns;
+    return planner.step(in);
+  };
+  box(800, -400, 1200, 400);
+  const int side = side_at_1000(at(0));
+  ASSERT_NE(side, 0);
+  if (side > 0) {
+    box(950, 400, 1050, 2900);
+  } else {
+    box(950, -2900, 1050, -400);
+  }
+  EXPECT_EQ(side_at_1000(at(600)), -side) << "the kept path runs into the wall";
+  std::fill(cells.begin(), cells.end(), std::int8_t{0});
+  box(800, -400, 1200, 400);
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 120; ++x) {
+      const double cy = -3000 + (y + 0.5) * 50;
+      auto& c = cells[static_cast<std::size_t>(y * 120 + x)];
+      if (c == 0 && cy * -side > 0) c = -1;
+    }
+  EXPECT_EQ(side_at_1000(at(600)), side) << "no commitment: the cheaper way at once";
+}
+
 TEST_F(PlannerTest, AReachedGoalStaysReachedWithinTheHysteresis) {
   // Reached at 140 mm; coasting to 200 mm (within 150 + 100) it stays reached and stopped
   // (it drove off again before, and came back: "goal reached" for a cycle at a time).
@@ -639,7 +733,7 @@ TEST_F(PlannerTest, ATurnThatWouldSwingACornerIntoABoxGoesTheOtherWayRound) {
   // counter-clockwise, which swings the rear right corner into the cell. The sweep turns
   // it clockwise instead.
   box(-180, -230, -170, -220);
-  in.goal = Pose{0, 2000, 0};
+  in.goal = Pose{0, 1500, 0};
   PlannerConfig off = config;
   off.sweep_extra_s = 0;
   const PlannerOutput unchecked = Planner(off).step(in);
@@ -674,7 +768,7 @@ TEST_F(PlannerTest, ATurnTheLongWayRoundGoesOnAfterBackingOut) {
   // way, long way, back out, short way, for 6 s. Backing out makes room for the turn it
   // was making; it goes on with it.
   box(-180, -230, -170, -220);  // the counter-clockwise turn swings into this one
-  in.goal = Pose{0, 2000, 0};
+  in.goal = Pose{0, 1500, 0};
   PlannerOutput out = planner.step(in);
   ASSERT_EQ(out.stop, StopReason::kNone);
   ASSERT_GT(out.command.left_mm_s, 0) << "clockwise, the long way round";
@@ -715,7 +809,7 @@ TEST_F(PlannerTest, ATurnTheLongWayRoundGoesOnAfterBackingOut) {
 TEST_F(PlannerTest, BoxedInOnThreeSidesItBacksOutAndOnFourItStopsAndSaysSo) {
   box(-180, -230, -170, -220);  // swings into this one counter-clockwise
   box(-180, 220, -170, 230);    // and into this one clockwise
-  in.goal = Pose{0, 2000, 0};
+  in.goal = Pose{0, 1500, 0};
   box(270, -60, 280, 60);  // and 40 mm ahead of the (grown) front edge
   PlannerOutput out = Planner(config).step(in);
   ASSERT_EQ(out.stop, StopReason::kNone);
@@ -797,6 +891,14 @@ TEST(PlannerConfigTest, BadConfigNamesTheField) {
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_decel_mm_s2"), std::string::npos) << e.what();
+  }
+  PlannerConfig commit;
+  commit.path_commit_s = -1;
+  try {
+    Planner p(commit);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("path_commit_s"), std::string::npos) << e.what();
   }
 }
 
