@@ -44,6 +44,16 @@ struct Fixture : ::testing::Test {
       }
     }
   }
+  // The free cells whose centres lie in the rectangle become unknown (obstacles stay).
+  void unknown(double x0, double y0, double x1, double y1) {
+    for (int y = 0; y < 120; ++y) {
+      for (int x = 0; x < 120; ++x) {
+        const double cx = -3000 + (x + 0.5) * 50, cy = -3000 + (y + 0.5) * 50;
+        auto& c = cells[static_cast<std::size_t>(y * 120 + x)];
+        if (c == 0 && cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1) c = -1;
+      }
+    }
+  }
 };
 
 void expect_stopped(const PlannerOutput& out, StopReason why) {
@@ -294,13 +304,12 @@ TEST_F(PlannerTest, APathThatTurnedTheRobotRoundIsKeptForTheCommitment) {
     box(-2000, 400, 2000, 600);
   };
   const auto wall = [&](int s) { box(s * 2400 - 100, -2900, s * 2400 + 100, 600); };
-  const auto unknown_side = [&](int s) {
-    for (int y = 0; y < 120; ++y)
-      for (int x = 0; x < 120; ++x) {
-        const double cx = -3000 + (x + 0.5) * 50;
-        auto& c = cells[static_cast<std::size_t>(y * 120 + x)];
-        if (c == 0 && cx * s > 0) c = -1;
-      }
+  const auto unknown_side = [&](int s) {  // the half x * s > 0
+    if (s > 0) {
+      unknown(0, -3000, 3000, 3000);
+    } else {
+      unknown(-3000, -3000, 0, 3000);
+    }
   };
   const auto forced_switch = [&](Planner& p) {
     reset();
@@ -351,12 +360,11 @@ TEST_F(PlannerTest, ASwitchThatDoesNotTurnTheRobotRoundCommitsToNothing) {
   EXPECT_EQ(side_at_1000(at(600)), -side) << "the kept path runs into the wall";
   std::fill(cells.begin(), cells.end(), std::int8_t{0});
   box(800, -400, 1200, 400);
-  for (int y = 0; y < 120; ++y)
-    for (int x = 0; x < 120; ++x) {
-      const double cy = -3000 + (y + 0.5) * 50;
-      auto& c = cells[static_cast<std::size_t>(y * 120 + x)];
-      if (c == 0 && cy * -side > 0) c = -1;
-    }
+  if (side > 0) {
+    unknown(-3000, -3000, 3000, 0);  // the new way's side, y * side < 0
+  } else {
+    unknown(-3000, 0, 3000, 3000);
+  }
   EXPECT_EQ(side_at_1000(at(600)), side) << "no commitment: the cheaper way at once";
 }
 
