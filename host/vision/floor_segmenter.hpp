@@ -163,6 +163,17 @@ struct SegmenterParams {
   // horizon) veto the codes the floor hardly shows. neg_margin_px: the sample stays this far
   // above the band lines (8 instead of 4, the obstacle band sampled too: mean Tanimoto 0.8702 /
   // 0.9317 against 0.8703 / 0.9325 on the runs of negative_model.hpp).
+  // The veto compares the sample with the first mode's shares, not the ground points'
+  // mode's, so it takes back a covering that mode admits: seed 1 trial 30 of
+  // `scripts/trials`, from a carpet, the grey parquet beyond (its points' discs in the
+  // mode's colourless bin) scores 26 on average with the veto, 142 without (at 15 s). Tried
+  // (session 21) on `groundeye sim --trials 100 --no-navigation --no-distance`, seeds 1 / 3
+  // (false obstacle, obstacle miss; 0.0279 / 0.0343 and 0.0207 / 0.0231 before):
+  //   - no veto while that mode is on: 0.0265 / 0.0339, 0.0513 / 0.0470;
+  //   - the veto, then the codes that mode scores raised back to its scores: 0.0267 /
+  //     0.0341, 0.0434 / 0.0413: the veto also takes back obstacle colours the points' mode
+  //     admits (wrong ground points that agree), and those come back with the covering.
+  //   - the points' colourless pixels scored on their own luma, at full chroma: unchanged.
   bool negative_model = true;
   NegativeRule negative;
   std::int32_t neg_margin_px = 4;
