@@ -173,6 +173,7 @@ struct SegmenterParams {
   //   - the veto, then the codes that mode scores raised back to its scores: 0.0267 /
   //     0.0341, 0.0434 / 0.0413: the veto also takes back obstacle colours the points' mode
   //     admits (wrong ground points that agree), and those come back with the covering.
+  //   - the same for the colourless bin alone: 0.0274 / 0.0342, 0.0218 / 0.0235;
   //   - the points' colourless pixels scored on their own luma, at full chroma: unchanged.
   bool negative_model = true;
   NegativeRule negative;
