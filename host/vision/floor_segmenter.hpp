@@ -175,6 +175,14 @@ struct SegmenterParams {
   //     admits (wrong ground points that agree), and those come back with the covering.
   //   - the same for the colourless bin alone: 0.0274 / 0.0342, 0.0218 / 0.0235;
   //   - the points' colourless pixels scored on their own luma, at full chroma: unchanged.
+  // The cause is the veto's product of the sample's chroma and luma marginals: a white wall
+  // and a blue box in the sample veto grey at the box's luma too. A veto by the sample's own
+  // codes (a count per code, kept for the codes counted) gave seeds 1 / 3 obstacle miss
+  // 0.0137 / 0.0196, false obstacle 0.0282 / 0.0346, mean Tanimoto 0.9650 / 0.9545, frames
+  // with Tanimoto >= 0.9 0.905 / 0.852 (against 0.0207 / 0.0231, 0.0279 / 0.0343, 0.9619 /
+  // 0.9530, 0.899 / 0.845), but `scripts/trials` (stopped at 85 and 48 of the 100 rooms)
+  // failed 9 of seed 1's first 85 (6 of 99 before) and collided in seed 3 trial 47 (none
+  // before): not kept yet (session 21); the navigation's losses are not looked into.
   bool negative_model = true;
   NegativeRule negative;
   std::int32_t neg_margin_px = 4;
