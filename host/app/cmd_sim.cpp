@@ -205,6 +205,10 @@ struct NavigationResult {
   std::vector<nav::Pose> planned;                // the last planned path, for the picture
   std::vector<std::pair<double, double>> goals;  // joystick goals as they moved
   double slip_left = 0.0, slip_right = 0.0;      // estimated at the end
+  // The segmentation of the drive's own frames (every one scored against the truth, as the
+  // views are): what the map and the planner were fed, where the views' figures (issue 4's)
+  // come from a short scripted path at the start. Not in the run's digest.
+  SegmentationScore segmentation;
 };
 
 struct TrialResult {
@@ -1020,7 +1024,9 @@ std::string json_navigation(const NavigationResult& n) {
   for (std::size_t i = 0; i < n.stops.size(); ++i) {
     j << (i ? ", " : "") << json_string(n.stops[i].first) << ": " << n.stops[i].second;
   }
-  j << "}}";
+  j << "}";
+  if (n.segmentation.frames > 0) j << ", \"segmentation\": " << json_segmentation(n.segmentation);
+  j << "}";
   return j.str();
 }
 
@@ -1100,9 +1106,11 @@ void write_metrics(const Session& s, const std::string& world_name, std::uint64_
   // Navigation summary (issue 8): over the runs the planner drove to a goal.
   std::uint64_t nav_runs = 0, nav_reached = 0, nav_collisions = 0;
   std::vector<double> ratios;
+  SegmentationScore drives;
   for (const TrialResult& r : trials) {
     if (!r.navigation.enabled || r.navigation.joystick) continue;
     ++nav_runs;
+    drives.add(r.navigation.segmentation);
     if (r.navigation.reached) ++nav_reached;
     nav_collisions += r.navigation.collisions;
     if (r.navigation.reached && r.navigation.shortest_mm && *r.navigation.shortest_mm > 0) {
@@ -1121,7 +1129,12 @@ void write_metrics(const Session& s, const std::string& world_name, std::uint64_
       << static_cast<double>(nav_reached) / static_cast<double>(nav_runs)
       << ", \"collisions\": " << nav_collisions << ", \"median_path_ratio\": " << median
       << ", \"path_ratio_over\": \"runs that reached their goal: distance driven / shortest "
-         "collision-free path in the true map\"},\n";
+         "collision-free path in the true map\"";
+    if (drives.frames > 0)
+      j << ", \"segmentation\": " << json_segmentation(drives)
+        << ", \"segmentation_over\": \"every frame of those drives (the figures above the "
+           "navigation summary are the trials' scripted views)\"";
+    j << "},\n";
   }
   // A concern the pipeline does not have yet is absent (distance, navigation); segmentation
   // only when the segment stage produced floor models.
@@ -1305,6 +1318,7 @@ int run_sim(const SimArgs& a) {
               run_world(s, drive, nav_frames, period, a.only_trial ? a.overlays : 0, prefix,
                         RunReport::kTrajectory, nullptr);
           results.back().navigation = std::move(nav_run.navigation);
+          results.back().navigation.segmentation = nav_run.segmentation;
           results.back().collisions += nav_run.collisions;
           results.back().events.insert(results.back().events.end(), nav_run.events.begin(),
                                        nav_run.events.end());

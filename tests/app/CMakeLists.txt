@@ -93,6 +93,14 @@ ge_cli_file_test(SimTrialsScoreEachViewAcrossTheRooms 0 "random x2 trials, seed 
                  "\"segmentation_by_view\": \\[ +${nine_views}${view_entry} +\\],"
                  sim --trials 2 --seed 3 --no-navigation --no-distance -q
                  --out ${GE_CLI_OUT}/sim-trials-views)
+# The drives are scored too, every frame (2 s at 30 frames/s: 61), in the trial's navigation
+# and in the navigation summary (the second room has no reachable goal and is not driven).
+set(drive_seg "\"segmentation\": \\{\"pixel_accuracy\": [0-9.e-]+, [^}]*\"frames\": 61\\}")
+ge_cli_file_test(SimTrialsScoreEveryFrameOfTheDrives 0 "random x2 trials, seed 3: 20 frames"
+                 ${GE_CLI_OUT}/sim-trials-drives/metrics.json
+                 "\"navigation\": \\{\"runs\": 1, [^\n]*${drive_seg}.*\"planner_cycles_by_stop_reason\": \\{[^}]*\\}, ${drive_seg}\\}"
+                 sim --trials 2 --seed 3 --trial-seconds 2 --no-distance -q
+                 --out ${GE_CLI_OUT}/sim-trials-drives)
 # A trial looked into alone (--trial K) logs its drive: the header, then a row per planner
 # cycle, 2 s at 30 frames/s (61 cycles, none in collision).
 # (CMake's regex takes few groups: the 14 numbers of a row are written out.)
