@@ -180,9 +180,19 @@ struct SegmenterParams {
   // codes (a count per code, kept for the codes counted) gave seeds 1 / 3 obstacle miss
   // 0.0137 / 0.0196, false obstacle 0.0282 / 0.0346, mean Tanimoto 0.9650 / 0.9545, frames
   // with Tanimoto >= 0.9 0.905 / 0.852 (against 0.0207 / 0.0231, 0.0279 / 0.0343, 0.9619 /
-  // 0.9530, 0.899 / 0.845), but `scripts/trials` (stopped at 85 and 48 of the 100 rooms)
-  // failed 9 of seed 1's first 85 (6 of 99 before) and collided in seed 3 trial 47 (none
-  // before): not kept yet (session 21); the navigation's losses are not looked into.
+  // 0.9530, 0.899 / 0.845), but `scripts/trials` reached fewer goals: seeds 1 / 3 / 5, 89 of
+  // 99 / 89 of 98 / 92 of 96 against 93 / 92 / 94, collision runs seed 1 trial 0 as before
+  // and seed 3 trial 47 (a box flank never in view, its far corner 500 mm from any cell seen
+  // occupied, past hidden_body_mm; host/nav/README.md item 7). Over the drives' own frames
+  // (metrics.json navigation.segmentation, seed 1 trials 0-39) it was no better: mean
+  // Tanimoto 0.9757 against 0.9790, false obstacle 0.0177 / 0.0171, obstacle miss 0.0082 /
+  // 0.0078; per trial the median change was 0.0001, 6 drives worse by over 0.002 and 3
+  // better. The worst, trial 17 (0.0858 lower), read parts of a shaded grey wall as floor; a
+  // wall spread over several luma bins may have no code that holds the 1/16 of the sample
+  // min_joint_q32 asks for (not traced). A lower share (1/32, 1/64) improved the views again
+  // (obstacle miss 0.0119 / 0.0173, mean Tanimoto 0.9656 / 0.9553) but was not driven.
+  // Not kept (sessions 21-22): the views are a cold start on a scripted path, and their
+  // figures did not carry over to what the planner was fed.
   bool negative_model = true;
   NegativeRule negative;
   std::int32_t neg_margin_px = 4;
