@@ -529,7 +529,13 @@ void write_map_report(const Session& s, const sim::SimWorld& world,
 // The pose the planner and the grid stage get: dead reckoning from the encoders' travel
 // (SimWorld's odometry, which carries the encoders' scale error and the tracks' slip),
 // corrected by the planner's slip estimate, with the heading from the IMU's yaw (offset to
-// the start). What a robot without external localisation has.
+// the start). What a robot without external localisation has. The simulated IMU's yaw
+// drifts at the gyro's z bias (up to 3 mrad/s in the random trials, 5 degrees in a 30 s
+// drive). Tried and dropped (session 22): the gyro bias the slip estimator finds (the third
+// unknown of its eq. 11 yaw row) integrated and taken off the IMU's yaw. On `scripts/trials
+// --seed 1` the pose error at the drive's end fell (median 63.2 -> 34.6 mm, 90th percentile
+// 110 -> 70 mm over the 99 drives), but 88 of 99 goals were reached with collision runs 0, 31
+// and 94, against 93 of 99 and trial 0 (not looked into).
 class DeadReckoning {
  public:
   explicit DeadReckoning(const sim::SimWorld& w)
