@@ -79,7 +79,9 @@ DecalFiller::DecalFiller(int width, int height)
              static_cast<std::size_t>(height) + 16),
       region_(stack_.size()),
       match_(label_.size()),
-      row_ready_(static_cast<std::size_t>(height)) {}
+      row_ready_(static_cast<std::size_t>(height)),
+      col_top_(static_cast<std::size_t>(width)),
+      col_bottom_(static_cast<std::size_t>(width)) {}
 
 void DecalFiller::begin_frame() noexcept {
   frame_first_ = next_;
@@ -153,6 +155,7 @@ DecalResult DecalFiller::grow(const ConstPlaneView& y, const ConstPlaneView& u,
   std::size_t top = 0;
   std::size_t spans = 0;
   std::uint32_t added = 0;
+  int top_row = seed.y;
   stack_[top++] = Span{static_cast<std::int16_t>(seed.x), static_cast<std::int16_t>(seed.x),
                        static_cast<std::int16_t>(seed.y)};
   while (top > 0) {
@@ -174,6 +177,7 @@ DecalResult DecalFiller::grow(const ConstPlaneView& y, const ConstPlaneView& u,
       res.too_large = true;
       return res;
     }
+    top_row = std::min(top_row, row);
     region_[spans++] = Span{static_cast<std::int16_t>(l), static_cast<std::int16_t>(r),
                             static_cast<std::int16_t>(row)};
     if (x1 > r + 1) {
@@ -200,6 +204,40 @@ DecalResult DecalFiller::grow(const ConstPlaneView& y, const ConstPlaneView& u,
     }
   }
   res.pixels = added;
+  if (top_row < rule.min_row) {
+    // Reaches above the rows the rule allows (DecalRule::min_row): judged, refused.
+    res.too_high = true;
+    return res;
+  }
+  if (rule.band_depth_q8 > 0) {
+    // Thin in every column (DecalRule::band_depth_q8): the extent per column over the spans.
+    for (std::size_t k = 0; k < spans; ++k) {
+      const Span s = region_[k];
+      std::fill(col_top_.begin() + s.x0, col_top_.begin() + s.x1 + 1, std::int16_t{INT16_MAX});
+      std::fill(col_bottom_.begin() + s.x0, col_bottom_.begin() + s.x1 + 1, std::int16_t{-1});
+    }
+    for (std::size_t k = 0; k < spans; ++k) {
+      const Span s = region_[k];
+      for (int x = s.x0; x <= s.x1; ++x) {
+        col_top_[static_cast<std::size_t>(x)] =
+            std::min(col_top_[static_cast<std::size_t>(x)], s.y);
+        col_bottom_[static_cast<std::size_t>(x)] =
+            std::max(col_bottom_[static_cast<std::size_t>(x)], s.y);
+      }
+    }
+    for (std::size_t k = 0; k < spans; ++k) {
+      const Span s = region_[k];
+      for (int x = s.x0; x <= s.x1; ++x) {
+        const std::int64_t t = col_top_[static_cast<std::size_t>(x)];
+        const std::int64_t rows = col_bottom_[static_cast<std::size_t>(x)] - t + 1;
+        if (rows * 256 > static_cast<std::int64_t>(rule.band_depth_q8) *
+                             (t - std::int64_t{rule.band_horizon_row})) {
+          res.too_thick = true;
+          return res;
+        }
+      }
+    }
+  }
 
   // The border: left and right of each span (never members: a span is a maximal run), and
   // the non-member pixels above and below it.

@@ -54,8 +54,10 @@
 // membership test of each row the fill reaches, nothing per image pixel (labels carry a candidate
 // id, so no plane is cleared per frame).
 
+#include <algorithm>
 #include <climits>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "host/vision/floor_seeds.hpp"
@@ -78,6 +80,18 @@ struct DecalRule {
   std::uint32_t foot_q8 = 0;
   std::uint32_t open_enclosed_q8 = 0;
   std::uint32_t open_top_enclosed_q8 = 0;
+  // The candidate is refused when it reaches a row above min_row (0: never). The thin bands'
+  // fills (scan_thin_bands()) pass the row below the horizon band, and row 1 at least: what
+  // lies flat on the floor is seen below the horizon, while a band that is the unlit face of
+  // a leg or a box edge whose lit face reads as floor grows up to the top of the view.
+  std::int32_t min_row = 0;
+  // And when band_depth_q8 > 0, refused unless it is thin in every column it covers: its
+  // rows there (from its top row t to its bottom row b in that column) satisfy
+  // (b - t + 1) * 256 <= band_depth_q8 * (t - band_horizon_row), the rule by which
+  // scan_thin_bands() found its start (a flat strip is thin all along; the non-floor part of
+  // a floor-coloured box whose face reads as floor in places is not).
+  std::uint32_t band_depth_q8 = 0;
+  std::int32_t band_horizon_row = 0;
 };
 
 struct DecalColour {
@@ -91,14 +105,130 @@ struct DecalResult {
   std::uint32_t top = 0;           // border pixels directly above the region
   std::uint32_t top_floor = 0;     // of which floor
   bool too_large = false;
-  bool foot = false;      // judged as a possible foot point (the enclosure shares)
-  bool accepted = false;  // the candidate was written into the mask
+  bool too_high = false;   // reaches above DecalRule::min_row (refused; no border counted)
+  bool too_thick = false;  // a column fails DecalRule::band_depth_q8 (refused; no border)
+  bool foot = false;       // judged as a possible foot point (the enclosure shares)
+  bool accepted = false;   // the candidate was written into the mask
   // When accepted: the region's pixel nearest to its centroid (squared distance to the
   // centroid rounded down, ties to the smaller row, then column) and the colour it was grown
   // with; refill() takes them next frame.
   ImagePoint kept;
   DecalColour colour;
 };
+
+// Thin bands: the decal fill's start points where no ground point lies (SegmenterParams::
+// thin_band_depth_q8, floor_segmenter.hpp). Row r below the horizon row r_h sees the floor at
+// D(r) = H f / (r - r_h) (small angles). A flat strip lying across a column from row b (its
+// near edge, distance D) up to row t (its far edge, D + w) spans (b - t) / (t - r_h) = w / D
+// of it; a face of height h standing at D spans up to the row whose ray passes over its top,
+// which meets the floor at D H / (H - h): (b - t) / (t - r_h) = h / (H - h) however far it
+// stands. So a run of non-floor rows with floor below and above it and
+// (b - t + 1) * 256 <= depth_q8 * (t - r_h) lies flat, or is a face lower than
+// H depth / (1 + depth) (depth = depth_q8 / 256; 39 mm for 38 at the stand-in's H = 300 mm,
+// as low as what the motion lane's ground test passes as floor, 35 mm: host/app/
+// sim_ground_features.hpp), or is the non-floor part of something whose rest reads as floor.
+// Its middle is handed to DecalFiller::fill(), whose enclosure rule judges it (the caller
+// passes no horizon, so the shares all round and above always apply), and whose candidate
+// must stay below the horizon's rows (DecalRule::min_row: the unlit face of a leg whose lit
+// face reads as floor is a band with "floor" above it too, but it rises past the horizon).
+// Per column x = column_step / 2, then every column_step columns, from the bottom row up to
+// the rows just below the horizon (rows > r_h + 2; r_h is the horizon row floor(y) of the line
+// at x, at least -1): a run [t, b] of mask == 0 rows counts when rows b + 1 and b + 2 are floor
+// and rows t - 1 and t - 2 are floor below the horizon rows (t - 2 > r_h + 1). A run that
+// reaches the bottom two rows (the robot's own foot of the view: nothing below it to tell a
+// strip from a face) ends the column, so does a run without two floor rows above it; a run
+// without two floor rows below it is passed over. on_band(p) is called with
+// p = (x, (t + b) / 2) for each band until max_points were found, columns left to right and
+// each bottom up; the caller may change mask in between (an accepted fill makes the band
+// floor; the scan reads the mask as it is then). No allocation: scratch (2 x mask.height
+// entries; a smaller one makes the scan jump nothing) holds, per row, the nearest row at or
+// above it that is not floor all across, and the nearest that is not obstacle all across,
+// made by one pass over the mask before the scan, so a column jumps over the rows that are
+// floor (a fill only makes floor: they stay so) or, until the first band is handed out
+// (after which a fill may have changed them), obstacle all across. A column at a time over
+// the mask's bytes without the jumps cost 8 us a 320 x 240 frame here, most of it walking up
+// walls; a row at a time with a state per column was slower still (22 us: a branch per
+// column per row).
+template <class OnBand>
+void scan_thin_bands(const ConstPlaneView& mask, const BaseLine& horizon, std::uint32_t depth_q8,
+                     int column_step, int max_points, std::span<std::int16_t> scratch,
+                     OnBand&& on_band) noexcept {
+  if (column_step <= 0 || max_points <= 0) return;
+  const int h = mask.height;
+  const int w = mask.width;
+  const bool jumps = static_cast<int>(scratch.size()) >= 2 * h;
+  std::int16_t* const not_floor_above = scratch.data();
+  std::int16_t* const not_obstacle_above = scratch.data() + (jumps ? h : 0);
+  if (jumps) {
+    // Only the rows below every column's horizon rows are read (the line's rows are extreme
+    // at its ends); the row above them counts as neither, which ends a jump there as the
+    // horizon would.
+    auto clamped_row = [&horizon, h](int x) {
+      return static_cast<int>(std::clamp<std::int64_t>(BandLineRows(horizon, x).row(), -1, h));
+    };
+    const int from = std::clamp(std::min(clamped_row(0), clamped_row(w - 1)) + 3, 0, h);
+    int not_floor = from - 1, not_obstacle = from - 1;  // filled top down
+    for (int r = from; r < h; ++r) {
+      const std::uint8_t* const row = mask.row(r);
+      std::uint8_t all = 255, any = 0;
+      for (int x = 0; x < w; ++x) {
+        all &= row[x];
+        any |= row[x];
+      }
+      // The mask holds 0 and 255 (and any non-zero is floor): all == 0 misses a row of
+      // other non-zero values only when they share no bit, which jumps nothing wrongly.
+      if (all == 0) not_floor = r;
+      if (any != 0) not_obstacle = r;
+      not_floor_above[r] = static_cast<std::int16_t>(not_floor);
+      not_obstacle_above[r] = static_cast<std::int16_t>(not_obstacle);
+    }
+  }
+  bool obstacle_jumps = jumps;
+  int found = 0;
+  for (int x = column_step / 2; x < w && found < max_points; x += column_step) {
+    const std::int64_t rh64 = BandLineRows(horizon, x).row();
+    // A horizon above the image counts as row -1 (stricter: t - r_h is smaller), so that
+    // every row read lies in the image.
+    const int rh = static_cast<int>(std::clamp<std::int64_t>(rh64, -1, h));
+    auto floor_at = [&mask, x](int row) noexcept { return mask.row(row)[x] != 0; };
+    int row = h - 1;
+    while (row > rh + 2 && row > 1 && found < max_points) {
+      // Up over floor rows (a row floor all across in one jump: to -1 when all above are).
+      while (row > rh + 2) {
+        if (jumps && not_floor_above[row] < row) {
+          row = not_floor_above[row];
+        } else if (floor_at(row)) {
+          --row;
+        } else {
+          break;
+        }
+      }
+      const int b = row;
+      if (b >= h - 2 || b <= rh + 2) break;
+      const bool floor_below = floor_at(b + 1) && floor_at(b + 2);
+      // Up over the run's rows (a row obstacle all across in one jump, while no band has been
+      // handed out).
+      while (row > rh + 2) {
+        if (obstacle_jumps && not_obstacle_above[row] < row) {
+          row = not_obstacle_above[row];
+        } else if (!floor_at(row)) {
+          --row;
+        } else {
+          break;
+        }
+      }
+      if (!floor_below) continue;
+      const int t = row + 1;
+      if (row <= rh + 2 || !floor_at(row - 1)) break;
+      if (static_cast<std::int64_t>(b - t + 1) * 256 <=
+          static_cast<std::int64_t>(depth_q8) * (t - rh)) {
+        on_band(ImagePoint{x, (t + b) / 2});
+        obstacle_jumps = false;
+        ++found;
+      }
+    }
+  }
+}
 
 class DecalFiller {
  public:
@@ -144,6 +274,10 @@ class DecalFiller {
   // a time when the fill first reaches the row (row_ready_), cleared as spans are labelled.
   std::vector<std::uint8_t> match_;
   std::vector<std::uint8_t> row_ready_;
+  // The candidate's top and bottom row per column (DecalRule::band_depth_q8), set only over
+  // the columns its spans cover.
+  std::vector<std::int16_t> col_top_;
+  std::vector<std::int16_t> col_bottom_;
   std::uint8_t frame_first_ = 1;  // first candidate id of this frame
   std::uint8_t next_ = 1;         // id of the next candidate
 };

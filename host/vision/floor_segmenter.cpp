@@ -104,7 +104,8 @@ FloorSegmenter::FloorSegmenter(int width, int height, const SegmenterParams& par
       codes_(seeds_.size()),
       box_(box_threshold_scratch(width)),
       filler_(width, height),
-      decals_(width, height) {}
+      decals_(width, height),
+      thin_rows_(static_cast<std::size_t>(2 * height)) {}
 
 void FloorSegmenter::reset() noexcept {
   model_.reset();
@@ -274,7 +275,8 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
   // fresh points first (a carried decal a point accepts again is not grown twice: its pixels
   // are floor by then), then the carried ones, each judged by the same rule as a fresh one,
   // so a carried point that slid onto an obstacle face does not make it floor.
-  if (!in.ground_points.empty() || carried_n_ > 0) {
+  const bool thin = params_.thin_band_depth_q8 > 0 && in.horizon.has_value();
+  if (!in.ground_points.empty() || carried_n_ > 0 || thin) {
     decals_.begin_frame();
     DecalRule rule;
     rule.tol = params_.fill_tolerance;
@@ -311,6 +313,23 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
     }
     std::copy_n(carried_next_.begin(), n, carried_.begin());
     carried_n_ = n;
+    // Thin bands (decal_fill.hpp scan_thin_bands()): a strip lying flat across the view
+    // with floor below and above it is grown and judged like a decal without a ground point
+    // on it, always by the enclosure shares, and refused when it grows up to the horizon's
+    // rows or the top of the view (DecalRule::min_row).
+    if (thin) {
+      DecalRule flat = rule;
+      flat.horizon_row = DecalRule::kNoHorizon;
+      scan_thin_bands(raw, *in.horizon, params_.thin_band_depth_q8, params_.thin_band_column_step,
+                      params_.thin_band_max_points, thin_rows_, [&](ImagePoint p) noexcept {
+                        const std::int64_t below_horizon = std::int64_t{horizon_at(p.x)} + 3;
+                        flat.min_row = static_cast<std::int32_t>(
+                            std::clamp<std::int64_t>(below_horizon, 1, INT32_MAX));
+                        flat.band_depth_q8 = params_.thin_band_region_depth_q8;
+                        flat.band_horizon_row = horizon_at(p.x);
+                        (void)decals_.fill(y, u, v, p, flat, raw);
+                      });
+    }
   }
   // The rangers' echoes overrule appearance above the obstacle's base (sensor fusion in the
   // spirit of HMMR III: the sonar finds what the camera cannot tell from the floor).

@@ -16,7 +16,8 @@
 //   4. clean-up: opening then closing (Yu et al. eqs. 8-9);
 //   5. decal fill from each ground feature point, absorbing anomalous floor such as tape
 //      (III.D) when the region it grows is small and enclosed by floor (decal_fill.hpp),
-//      and the decals accepted in the last frames grown again from where they were;
+//      the decals accepted in the last frames grown again from where they were, and, with a
+//      horizon, the fill of each thin band lying flat across the view (scan_thin_bands());
 //   6. the rangers' obstacle band, SeedInputs::bands and SeedInputs::feature_bands (the
 //      motion lane's obstacle features, Gittoes & Green III.A), then only floor connected
 //      to a seed is kept.
@@ -111,6 +112,44 @@ struct SegmenterParams {
   // 0.9728 on the default world.
   int decal_carry_frames = 15;
   int decal_carry_probe_rows = 4;
+  // Thin bands (decal_fill.hpp scan_thin_bands()): with a horizon (a calibrated camera), a
+  // run of non-floor rows in a column, with floor below and above it, whose rows span at most
+  // thin_band_depth_q8 / 256 of its top row's rows below the horizon (a strip lying flat
+  // whose width is at most that share of its distance, or a face lower than about 39 mm at
+  // a 300 mm camera height), starts a decal fill judged by the enclosure shares above, as a
+  // ground point would: dark tape read as an obstacle when no point lands on it laid a wall
+  // of occupied cells across the grid, and seed 3 trial 56 of `scripts/trials` stood boxed
+  // in between one and a cylinder for 21 s. Every thin_band_column_step-th column, at most
+  // thin_band_max_points fills a frame (columns left to right, rows bottom up); 0: off.
+  std::uint32_t thin_band_depth_q8 = 38;
+  int thin_band_column_step = 4;
+  int thin_band_max_points = 24;
+  // A thin band's fill is refused when it reaches the horizon's rows or the view's top row
+  // (the unlit face of a leaning leg whose lit face reads as floor: seed 1 trial 0 of
+  // `scripts/trials` drove into a table leg it had read as floor up to the top of the view)
+  // or when in some column its rows span more than thin_band_region_depth_q8 / 256 of its
+  // top row's rows below the horizon (DecalRule::band_depth_q8: a floor-coloured box whose
+  // face reads as floor in places, the rest a thin band; `groundeye sim --trials 100
+  // --seed 1` trial 31 read the whole box as floor in its first view). 152 (4 x 38) leaves
+  // room for a tape's blurred edges and its slant across a column; at 76 the tapes lost
+  // more than the boxes gained (`--no-navigation --no-distance` seed 1 false obstacle
+  // 0.0227 against 0.0213, obstacle miss 0.0206 both).
+  std::uint32_t thin_band_region_depth_q8 = 152;
+  // Measured (session 24) against the same code without thin bands:
+  //   `groundeye sim --trials 100 --seed S --no-navigation --no-distance` (the views), pixel
+  //   accuracy / obstacle miss / false obstacle / mean Tanimoto / frames with Tanimoto >= 0.9:
+  //   seed 1 0.9743 / 0.0207 / 0.0279 / 0.9619 / 0.899 -> 0.9789 / 0.0206 / 0.0213 / 0.9686 /
+  //   0.925; seed 3 0.9694 / 0.0231 / 0.0343 / 0.9530 / 0.845 -> 0.9733 / 0.0233 / 0.0284 /
+  //   0.9586 / 0.864. Without the two refusals above: obstacle miss 0.0217 / 0.0238.
+  //   `scripts/trials --seed S`, goals: seed 1 93 of 99 -> 90 (collision runs 0 -> 0 and 31),
+  //   seed 3 92 of 98 -> 93, seed 5 94 of 96 -> 95, none with a collision; over the drives'
+  //   frames mean Tanimoto 0.9792 -> 0.9754, 0.9835 -> 0.9852, 0.9833 -> 0.9846. The goals
+  //   changed both ways (seed 1 lost 19, 31, 64, 72, 82 and gained 4, 74; seed 3 lost 58, 62
+  //   and gained 7, 56, 69; seed 5 lost 43 and gained 38, 41), a drive's path moving with any
+  //   change of its frames: 279 -> 278 of 293 is no change we can tell. Seed 1 trial 31's
+  //   collision is a floor-coloured box's far corner, mapped free, clipped turning past it on
+  //   the route the tape read as floor opened.
+  //   `tests/bench` segmentation at 320 x 240 with one ground point: 44 -> 52 us a frame.
   std::int32_t point_radius_px = 3;     // seed disc around a ground point
   std::uint8_t connect_min_seed = 128;  // seeds this sure anchor the connected floor
   std::int32_t line_scale_div = 24;     // eq. 2's t is in units of height / line_scale_div
@@ -311,6 +350,7 @@ class FloorSegmenter {
   FloorModel model_;
   RegionFiller filler_;
   DecalFiller decals_;
+  std::vector<std::int16_t> thin_rows_;  // scan_thin_bands() scratch, two per row
   struct CarriedDecal {
     ImagePoint point;    // DecalResult::kept of its last acceptance
     DecalColour colour;  // of the ground point's pixel that first grew it

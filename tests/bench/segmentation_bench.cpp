@@ -88,6 +88,8 @@ void BM_Segment_Groundeye(benchmark::State& state) {
   ge::vision::SeedInputs in;
   in.ground_points = pts;
   in.bands = horizon;
+  in.horizon = horizon[0].line;  // as the stage has it from the calibration (the decal fill's
+                                 // foot test and the thin bands' scan run)
   for (auto _ : state) {
     seg.segment(y, u, v, in, m, c);
     benchmark::DoNotOptimize(mask.data());

@@ -985,6 +985,27 @@ DecalRef decal_ref(const Plane& y, const Plane& u, const Plane& v, const Plane& 
     out.res.too_large = true;
     return out;
   }
+  for (auto [x, yy] : out.region)
+    if (yy < rule.min_row) {
+      out.res.too_high = true;
+      return out;
+    }
+  if (rule.band_depth_q8 > 0) {
+    // Thin in every column: per column, the region's top and bottom row.
+    std::map<int, std::pair<int, int>> col;
+    for (auto [x, yy] : out.region) {
+      auto it = col.try_emplace(x, yy, yy).first;
+      it->second.first = std::min(it->second.first, yy);
+      it->second.second = std::max(it->second.second, yy);
+    }
+    for (auto& [x, tb] : col) {
+      const double rows = tb.second - tb.first + 1;
+      if (rows > rule.band_depth_q8 / 256.0 * (double(tb.first) - rule.band_horizon_row)) {
+        out.res.too_thick = true;
+        return out;
+      }
+    }
+  }
   for (auto [x, yy] : out.region) {
     const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     for (auto& n : nb) {
@@ -1065,7 +1086,8 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
   DecalFiller f(w, h);
   DecalRule rule;
   rule.max_pixels = w * h;  // no early stop here: the next test covers it
-  int accepted = 0, rejected = 0, refilled = 0, feet = 0, open = 0;
+  int accepted = 0, rejected = 0, refilled = 0, feet = 0, open = 0, too_high = 0, too_thick = 0,
+      thin = 0;
   for (int frame = 0; frame < 120; ++frame) {
     Plane y(w, h), u(w, h, 128), v(w, h, 128), mask(w, h), judged(w, h);
     // Blobs of a few colours on a floor mask with holes, so candidates of every shape occur.
@@ -1083,6 +1105,12 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
         rng() % 8 == 0 ? DecalRule::kNoHorizon : static_cast<std::int32_t>(rng() % 60) - 20;
     rule.open_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
     rule.open_top_enclosed_q8 = static_cast<std::uint32_t>(rng() % 257);
+    // The candidate's highest row allowed (DecalRule::min_row): none in half the frames.
+    rule.min_row = rng() % 2 == 0 ? 0 : static_cast<std::int32_t>(rng() % (h + 4)) - 2;
+    // Thin in every column (DecalRule::band_depth_q8): off in half the frames, else up to
+    // twice the rows below a horizon above, in or below the view.
+    rule.band_depth_q8 = rng() % 2 == 0 ? 0 : static_cast<std::uint32_t>(1 + rng() % 512);
+    rule.band_horizon_row = static_cast<std::int32_t>(rng() % 60) - 40;
     f.begin_frame();
     Plane got = mask;
     for (int k = 0; k < 5; ++k) {
@@ -1095,7 +1123,14 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
       ASSERT_EQ(r.top, ref.res.top);
       ASSERT_EQ(r.top_floor, ref.res.top_floor);
       ASSERT_EQ(r.accepted, ref.res.accepted) << "frame " << frame << " seed " << k;
-      if (r.pixels > 0 && !r.too_large) {
+      ASSERT_EQ(r.too_high, ref.res.too_high) << "frame " << frame << " seed " << k;
+      ASSERT_EQ(r.too_thick, ref.res.too_thick) << "frame " << frame << " seed " << k;
+      too_high += r.too_high ? 1 : 0;
+      too_thick += r.too_thick ? 1 : 0;
+      thin += rule.band_depth_q8 > 0 && r.pixels > 0 && !r.too_large && !r.too_high && !r.too_thick
+                  ? 1
+                  : 0;
+      if (r.pixels > 0 && !r.too_large && !r.too_high && !r.too_thick) {
         ASSERT_EQ(r.foot, ref.res.foot) << "frame " << frame << " seed " << k;
         (r.foot ? feet : open) += 1;
       }
@@ -1140,7 +1175,10 @@ TEST(DecalFiller, MatchesTheBreadthFirstRuleOverManyFramesAndSeeds) {
   EXPECT_GT(accepted, 50);  // both outcomes are exercised
   EXPECT_GT(rejected, 50);
   EXPECT_GT(refilled, 50);
-  EXPECT_GT(feet, 50);  // both sides of the foot test too
+  EXPECT_GT(too_high, 50);   // refused for reaching above DecalRule::min_row
+  EXPECT_GT(too_thick, 20);  // refused for a column failing DecalRule::band_depth_q8
+  EXPECT_GT(thin, 20);       // or passing it in every column
+  EXPECT_GT(feet, 50);       // both sides of the foot test too
   EXPECT_GT(open, 50);
 }
 
@@ -1291,6 +1329,148 @@ TEST(DecalFiller, ACoveringThatRunsUnderAnObstacleIsKeptFromAPointInsideIt) {
   }
 }
 
+// The thin bands' scan (decal_fill.hpp) against its statement, on static masks: each
+// column's runs of non-floor rows listed first, then walked from the bottom up.
+std::vector<ImagePoint> thin_bands_ref(const Plane& m, const BaseLine& horizon,
+                                       std::uint32_t depth_q8, int step, int max_points) {
+  struct Found {
+    int made_out, x, b;
+  };
+  std::vector<Found> found;
+  if (step <= 0 || max_points <= 0) return {};
+  for (int x = step / 2; x < m.w; x += step) {
+    double yq4 = horizon.a.y_q4;
+    if (horizon.b.x_q4 != horizon.a.x_q4)
+      yq4 += (16.0 * x - horizon.a.x_q4) * (horizon.b.y_q4 - horizon.a.y_q4) /
+             double(horizon.b.x_q4 - horizon.a.x_q4);
+    const int rh = std::clamp(static_cast<int>(std::floor(yq4 / 16.0)), -1, m.h);
+    auto fl = [&](int r) { return m.at(x, r) != 0; };
+    std::vector<std::pair<int, int>> runs;  // (t, b), bottom first
+    for (int r = m.h - 1; r >= 0;) {
+      if (fl(r)) {
+        --r;
+        continue;
+      }
+      const int b = r;
+      while (r >= 0 && !fl(r)) --r;
+      runs.emplace_back(r + 1, b);
+    }
+    for (auto [t, b] : runs) {
+      if (b <= rh + 2 || b >= m.h - 2) break;  // the horizon's rows; no floor below the first
+      if (t - 1 <= rh + 2) break;              // the run reaches the horizon's rows
+      if (!(fl(b + 1) && fl(b + 2))) continue;
+      if (!fl(t - 2)) break;  // a single floor row above: the column ends
+      if ((b - t + 1) * 256 <= static_cast<int>(depth_q8) * (t - rh))
+        found.push_back({t - 2, x, b});
+    }
+  }
+  std::vector<ImagePoint> out;  // columns left to right, each bottom up
+  for (const Found& f : found) {
+    if (static_cast<int>(out.size()) == max_points) break;
+    out.push_back({f.x, (f.made_out + 2 + f.b) / 2});
+  }
+  return out;
+}
+
+TEST(ScanThinBands, MatchesItsStatementOnRandomMasks) {
+  std::mt19937 rng(5);
+  int total = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int w = 8 + static_cast<int>(rng() % 40), h = 6 + static_cast<int>(rng() % 90);
+    Plane m(w, h);
+    for (int x = 0; x < w; ++x) {
+      bool floor = rng() % 2 == 0;
+      for (int r = h - 1; r >= 0;) {
+        const int len = 1 + static_cast<int>(rng() % (floor ? 12 : 6));
+        for (int k = 0; k < len && r >= 0; ++k, --r) m.at(x, r) = floor ? 255 : 0;
+        floor = !floor;
+      }
+    }
+    // Rows floor or obstacle all across, which the scan jumps over with its scratch.
+    for (int r = 0; r < h; ++r) {
+      const auto pick = rng() % 6;
+      if (pick < 2)
+        for (int x = 0; x < w; ++x) m.at(x, r) = 255;
+      else if (pick == 2)
+        for (int x = 0; x < w; ++x) m.at(x, r) = 0;
+    }
+    const int a = static_cast<int>(rng() % (h + 20)) - 10;
+    const int tilt = static_cast<int>(rng() % 41) - 20;
+    const BaseLine horizon{{0, a * 16 + static_cast<int>(rng() % 16)},
+                           {(w - 1) * 16, (a + tilt) * 16 + static_cast<int>(rng() % 16)}};
+    const std::uint32_t depth = static_cast<std::uint32_t>(rng() % 300);
+    const int step = 1 + static_cast<int>(rng() % 5);
+    const int max_points = trial % 3 == 0 ? 3 : 1000;
+    std::vector<ImagePoint> got;
+    // Half the trials without the scratch (no jumps): the same points either way.
+    std::vector<std::int16_t> scratch(trial % 2 == 0 ? static_cast<std::size_t>(2 * h) : 0);
+    scan_thin_bands(m.cview(), horizon, depth, step, max_points, scratch,
+                    [&](ImagePoint p) { got.push_back(p); });
+    const std::vector<ImagePoint> want = thin_bands_ref(m, horizon, depth, step, max_points);
+    ASSERT_EQ(got.size(), want.size()) << "trial " << trial;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].x, want[k].x) << "trial " << trial << " point " << k;
+      EXPECT_EQ(got[k].y, want[k].y) << "trial " << trial << " point " << k;
+    }
+    total += static_cast<int>(got.size());
+    // A caller that makes floor as bands are handed out (a 5 x 5 square and the rows of a
+    // random column above the point, as an accepted fill might): the jumps must not skip
+    // what it changed, so with and without the scratch the same points come out.
+    std::vector<std::int16_t> jumps(static_cast<std::size_t>(2 * h));
+    Plane m1 = m, m2 = m;
+    std::vector<ImagePoint> p1, p2;
+    std::mt19937 paint(static_cast<unsigned>(trial));
+    auto make_floor = [&](Plane& pm, std::mt19937& g, ImagePoint p) {
+      for (int yy = p.y - 2; yy <= p.y + 2; ++yy)
+        for (int x = p.x - 2; x <= p.x + 2; ++x)
+          if (x >= 0 && yy >= 0 && x < w && yy < h) pm.at(x, yy) = 255;
+      const int cx = static_cast<int>(g() % static_cast<unsigned>(w));
+      for (int yy = 0; yy < p.y; ++yy) pm.at(cx, yy) = g() % 2 == 0 ? 255 : pm.at(cx, yy);
+    };
+    std::mt19937 g1 = paint, g2 = paint;
+    scan_thin_bands(m1.cview(), horizon, depth, step, 1000, jumps, [&](ImagePoint p) {
+      p1.push_back(p);
+      make_floor(m1, g1, p);
+    });
+    scan_thin_bands(m2.cview(), horizon, depth, step, 1000, std::span<std::int16_t>{},
+                    [&](ImagePoint p) {
+                      p2.push_back(p);
+                      make_floor(m2, g2, p);
+                    });
+    ASSERT_EQ(p1.size(), p2.size()) << "trial " << trial;
+    for (std::size_t k = 0; k < p1.size(); ++k) {
+      EXPECT_EQ(p1[k].x, p2[k].x) << "trial " << trial << " point " << k;
+      EXPECT_EQ(p1[k].y, p2[k].y) << "trial " << trial << " point " << k;
+    }
+  }
+  EXPECT_GT(total, 100) << "the random masks must hold thin bands";
+}
+
+TEST(ScanThinBands, FindsAFlatStripButNotAFaceOrAStripWithoutFloorAround) {
+  // Horizon at row 40; column 2: a 3-row strip at rows 80-82 (3 / 40 of the rows below the
+  // horizon: flat); column 6: a 30-row face at rows 60-89 (30 / 20: standing); column 10: a
+  // strip at the image's bottom rows (no floor below); column 14: a strip with one floor row
+  // above it, then obstacle up to the horizon.
+  Plane m(16, 100);
+  for (int x = 0; x < 16; ++x)
+    for (int r = 0; r < 100; ++r) m.at(x, r) = 255;
+  for (int r = 80; r <= 82; ++r) m.at(2, r) = 0;
+  for (int r = 60; r <= 89; ++r) m.at(6, r) = 0;
+  for (int r = 97; r <= 99; ++r) m.at(10, r) = 0;
+  for (int r = 80; r <= 82; ++r) m.at(14, r) = 0;
+  for (int r = 0; r <= 78; ++r) m.at(14, r) = 0;
+  const BaseLine horizon{{0, 40 * 16}, {15 * 16, 40 * 16}};
+  std::vector<ImagePoint> got;
+  std::vector<std::int16_t> scratch(200);
+  scan_thin_bands(m.cview(), horizon, 38, 4, 100, scratch, [&](ImagePoint p) { got.push_back(p); });
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].x, 2);
+  EXPECT_EQ(got[0].y, 81);
+  got.clear();
+  scan_thin_bands(m.cview(), horizon, 0, 4, 100, scratch, [&](ImagePoint p) { got.push_back(p); });
+  EXPECT_TRUE(got.empty()) << "depth 0 admits no band";
+}
+
 TEST(DecalFiller, SteadyStateFramesMakeNoAllocation) {
   DecalScene s;
   DecalFiller f(60, 40);
@@ -1389,7 +1569,9 @@ TEST(FloorSegmenter, TapeIsFloorOnlyWithAGroundPointOnIt) {
   {
     FloorSegmenter seg(160, 120);
     seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), SeedInputs{}, mask.view(), conf.view());
-    EXPECT_EQ(mask.at(20, 75), 0) << "without a ground point the tape looks like an obstacle";
+    EXPECT_EQ(mask.at(20, 75), 0)
+        << "without a ground point (nor a horizon for the thin bands) the tape looks like an "
+           "obstacle";
   }
   FloorSegmenter seg(160, 120);
   const ImagePoint on_tape[] = {{20, 75}};
@@ -1399,6 +1581,151 @@ TEST(FloorSegmenter, TapeIsFloorOnlyWithAGroundPointOnIt) {
   EXPECT_EQ(mask.at(20, 75), 255);
   EXPECT_EQ(mask.at(70, 75), 255);  // the fill followed the strip up to the box
   EXPECT_GE(iou(mask, s.truth), 0.95);
+}
+
+// A dark strip 3 rows deep across the view (rows 92-94) below the box, cut short to rows
+// 61-80 so that floor lies between them, and above the safe region (rows 96 on): 44 rows
+// below the horizon (row 48), its rows span 3 / 44 of the rows below the horizon, a strip
+// lying flat (SegmenterParams::thin_band_depth_q8 = 38 admits up to 38 / 256 = 0.148).
+Scene thin_strip_scene(unsigned seed) {
+  Scene s = make_scene(160, 120, seed, false);
+  for (int yy = 81; yy < 90; ++yy)
+    for (int x = 81; x < 120; ++x) {
+      s.y.at(x, yy) = 130;
+      s.u.at(x, yy) = 112;
+      s.v.at(x, yy) = 146;
+    }
+  for (int yy = 92; yy <= 94; ++yy)
+    for (int x = 0; x < 160; ++x) {
+      s.y.at(x, yy) = 22;
+      s.u.at(x, yy) = 128;
+      s.v.at(x, yy) = 128;
+    }
+  return s;
+}
+
+TEST(FloorSegmenter, AThinStripAcrossTheViewIsFloorWithoutAGroundPointGivenTheHorizon) {
+  const Scene s = thin_strip_scene(11);
+  Plane mask(160, 120), conf(160, 120);
+  SeedInputs in;
+  {
+    FloorSegmenter seg(160, 120);
+    seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    EXPECT_EQ(mask.at(20, 93), 0) << "without the horizon (uncalibrated) the strip stays obstacle";
+  }
+  in.horizon = BaseLine{{0, 48 * 16}, {159 * 16, 48 * 16}};
+  FloorSegmenter seg(160, 120);
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  for (int x : {2, 20, 80, 100, 157}) EXPECT_EQ(mask.at(x, 93), 255) << "column " << x;
+  EXPECT_EQ(mask.at(100, 75), 0) << "the box (29 rows from 20 below the horizon) is no thin band";
+  EXPECT_EQ(mask.at(80, 10), 0);
+  SegmenterParams off;
+  off.thin_band_depth_q8 = 0;
+  FloorSegmenter seg_off(160, 120, off);
+  seg_off.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(20, 93), 0) << "thin_band_depth_q8 = 0 turns the rule off";
+}
+
+TEST(FloorSegmenter, AThinBandWithTheWallAboveItIsNotFloor) {
+  // The same strip with a post of the wall's colour standing on it from the wall down
+  // (columns 20-40): above the strip there, the post, not floor; the strip's border is
+  // then less than 3/4 floor above, and the enclosure rule keeps it an obstacle.
+  Scene s = thin_strip_scene(12);
+  for (int yy = 40; yy < 92; ++yy)
+    for (int x = 20; x <= 40; ++x) {
+      s.y.at(x, yy) = 215;
+      s.u.at(x, yy) = 128;
+      s.v.at(x, yy) = 128;
+    }
+  // The strip is cut at columns 60-62 (floor there), so the post's part (columns 0-59) is a
+  // candidate of its own.
+  for (int yy = 92; yy <= 94; ++yy)
+    for (int x = 60; x <= 62; ++x) {
+      s.y.at(x, yy) = 130;
+      s.u.at(x, yy) = 112;
+      s.v.at(x, yy) = 146;
+    }
+  SeedInputs in;
+  in.horizon = BaseLine{{0, 48 * 16}, {159 * 16, 48 * 16}};
+  FloorSegmenter seg(160, 120);
+  Plane mask(160, 120), conf(160, 120);
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(10, 93), 0) << "the strip's part under the post";
+  EXPECT_EQ(mask.at(100, 93), 255) << "the part beyond the cut, floor all round";
+}
+
+TEST(FloorSegmenter, AThinBandGrowingUpToTheHorizonIsNotFloor) {
+  // A dark strip 5 rows thick (the clean-up's closing fills a thinner diagonal) rising at 45
+  // degrees from the bottom left corner (clear of the safe region, whose seeds would make it
+  // floor): its columns low in the view pass the scan's depth rule, and floor lies all round
+  // it. Ending at row 59 it lies flat on the floor. Rising on past the horizon (row 48) into
+  // the wall, it is what the unlit face of a leaning leg looks like when its lit face reads as
+  // floor: its fill reaches above row 51 and is refused (DecalRule::min_row), though floor
+  // still lies above nearly all of it. Seed 1 trial 0 of `scripts/trials` read a table leg as
+  // floor up to the top of the view this way.
+  auto strip = [](int top) {
+    Scene s = make_scene(160, 120, 13, false);
+    for (int x = 0; 119 - x >= top + 2; ++x)
+      for (int yy = 119 - x - 2; yy <= std::min(119, 119 - x + 2); ++yy) {
+        s.y.at(x, yy) = 22;
+        s.u.at(x, yy) = 128;
+        s.v.at(x, yy) = 128;
+      }
+    return s;
+  };
+  SeedInputs in;
+  in.horizon = BaseLine{{0, 48 * 16}, {159 * 16, 48 * 16}};
+  Plane mask(160, 120), conf(160, 120);
+  {
+    const Scene s = strip(59);
+    FloorSegmenter seg(160, 120);
+    seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    EXPECT_EQ(mask.at(20, 99), 255) << "the strip up to row 59 lies flat: floor";
+    EXPECT_EQ(mask.at(55, 64), 255);
+    SegmenterParams off;
+    off.thin_band_depth_q8 = 0;
+    FloorSegmenter seg_off(160, 120, off);
+    seg_off.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    EXPECT_EQ(mask.at(20, 99), 0) << "without the thin bands the strip is an obstacle";
+  }
+  const Scene s = strip(40);
+  FloorSegmenter seg(160, 120);
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(20, 99), 0) << "the strip rising into the wall is not floor";
+  EXPECT_EQ(mask.at(60, 59), 0);
+}
+
+TEST(FloorSegmenter, AThinBandThatIsPartOfATallerBlobIsNotFloor) {
+  // An L of one dark colour, floor all round it: a 3-row arm (rows 92-94, columns 5-45),
+  // which the scan finds a thin band, and a block 25 rows tall at its left end (columns
+  // 5-15, rows 70-94), which no column of a flat strip spans at that depth: what a
+  // floor-coloured box looks like whose face reads as floor but for its lower edge and a
+  // patch. The fill from the arm grows the whole L and is refused
+  // (SegmenterParams::thin_band_region_depth_q8); without that rule it would be floor.
+  Scene s = make_scene(160, 120, 14, false);
+  auto dark = [&s](int x0, int x1, int y0, int y1) {
+    for (int yy = y0; yy <= y1; ++yy)
+      for (int x = x0; x <= x1; ++x) {
+        s.y.at(x, yy) = 22;
+        s.u.at(x, yy) = 128;
+        s.v.at(x, yy) = 128;
+      }
+  };
+  dark(5, 45, 92, 94);
+  dark(5, 15, 70, 94);
+  SeedInputs in;
+  in.horizon = BaseLine{{0, 48 * 16}, {159 * 16, 48 * 16}};
+  Plane mask(160, 120), conf(160, 120);
+  FloorSegmenter seg(160, 120);
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(30, 93), 0) << "the arm of the L";
+  EXPECT_EQ(mask.at(10, 80), 0) << "the block of the L";
+  SegmenterParams loose;
+  loose.thin_band_region_depth_q8 = 0;
+  FloorSegmenter seg_loose(160, 120, loose);
+  seg_loose.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  EXPECT_EQ(mask.at(30, 93), 255) << "without the rule the L is taken for a tape";
+  EXPECT_EQ(mask.at(10, 80), 255);
 }
 
 TEST(FloorSegmenter, AWrongGroundPointOnABoxAgainstTheWallAddsNoFloor) {
@@ -1586,6 +1913,7 @@ TEST(FloorSegmenter, SteadyStateFramesMakeNoAllocation) {
   // A horizon band: the negative model's sample and veto run too (negative_model.hpp).
   const ObstacleBand horizon[] = {ObstacleBand{{{0, 40 * 16}, {319 * 16, 36 * 16}}, 0, 319 * 16}};
   in.bands = horizon;
+  in.horizon = horizon[0].line;  // the thin bands' scan runs too
   seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
   ge::test::expect_no_allocations(
       [&] {
@@ -2124,7 +2452,8 @@ class ReferenceSegmenter {
         conf.at(x, yy) = 0;
         raw_.at(x, yy) = 0;
       }
-    if (!in.ground_points.empty() || !carried_.empty()) {
+    const bool thin = p_.thin_band_depth_q8 > 0 && in.horizon.has_value();
+    if (!in.ground_points.empty() || !carried_.empty() || thin) {
       // The decal fills by the breadth-first definition (decal_ref(); DecalFiller equals
       // session 4's fill, DecalFiller.EqualsTheSession4Fill...), fresh points first, then
       // the carried decals (floor_segmenter.hpp), each kept while younger than
@@ -2171,6 +2500,20 @@ class ReferenceSegmenter {
           next.push_back({d.res.kept, c.colour, c.age + 1});
       }
       carried_ = next;
+      // The thin bands' fills (the scan is tested on its own, ScanThinBands.*), judged by
+      // the enclosure shares, none reaching the horizon's rows or the view's top row.
+      if (thin) {
+        DecalRule flat = rule;
+        flat.horizon_row = DecalRule::kNoHorizon;
+        std::vector<std::int16_t> rows(static_cast<std::size_t>(2 * h_));
+        scan_thin_bands(raw_.cview(), *in.horizon, p_.thin_band_depth_q8, p_.thin_band_column_step,
+                        p_.thin_band_max_points, rows, [&](ImagePoint pt) {
+                          flat.min_row = std::max(1, horizon_at(pt.x) + 3);
+                          flat.band_depth_q8 = p_.thin_band_region_depth_q8;
+                          flat.band_horizon_row = horizon_at(pt.x);
+                          apply(decal_ref(y, u, v, raw_, judged, pt, flat));
+                        });
+      }
     }
     std::vector<bool> apply;
     for (const ObstacleBand& b : in.echo_bands)
