@@ -1587,6 +1587,14 @@ TEST(FloorSegmenter, TapeIsFloorOnlyWithAGroundPointOnIt) {
 // 61-80 so that floor lies between them, and above the safe region (rows 96 on): 44 rows
 // below the horizon (row 48), its rows span 3 / 44 of the rows below the horizon, a strip
 // lying flat (SegmenterParams::thin_band_depth_q8 = 38 admits up to 38 / 256 = 0.148).
+// One frame's mask of a fresh segmenter with params.
+Plane segment_once(const Scene& s, const SeedInputs& in, const SegmenterParams& params = {}) {
+  FloorSegmenter seg(s.y.w, s.y.h, params);
+  Plane mask(s.y.w, s.y.h), conf(s.y.w, s.y.h);
+  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  return mask;
+}
+
 Scene thin_strip_scene(unsigned seed) {
   Scene s = make_scene(160, 120, seed, false);
   for (int yy = 81; yy < 90; ++yy)
@@ -1621,9 +1629,7 @@ TEST(FloorSegmenter, AThinStripAcrossTheViewIsFloorWithoutAGroundPointGivenTheHo
   EXPECT_EQ(mask.at(80, 10), 0);
   SegmenterParams off;
   off.thin_band_depth_q8 = 0;
-  FloorSegmenter seg_off(160, 120, off);
-  seg_off.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
-  EXPECT_EQ(mask.at(20, 93), 0) << "thin_band_depth_q8 = 0 turns the rule off";
+  EXPECT_EQ(segment_once(s, in, off).at(20, 93), 0) << "thin_band_depth_q8 = 0 turns the rule off";
 }
 
 TEST(FloorSegmenter, AThinBandWithTheWallAboveItIsNotFloor) {
@@ -1675,22 +1681,17 @@ TEST(FloorSegmenter, AThinBandGrowingUpToTheHorizonIsNotFloor) {
   };
   SeedInputs in;
   in.horizon = BaseLine{{0, 48 * 16}, {159 * 16, 48 * 16}};
-  Plane mask(160, 120), conf(160, 120);
   {
     const Scene s = strip(59);
-    FloorSegmenter seg(160, 120);
-    seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+    const Plane mask = segment_once(s, in);
     EXPECT_EQ(mask.at(20, 99), 255) << "the strip up to row 59 lies flat: floor";
     EXPECT_EQ(mask.at(55, 64), 255);
     SegmenterParams off;
     off.thin_band_depth_q8 = 0;
-    FloorSegmenter seg_off(160, 120, off);
-    seg_off.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
-    EXPECT_EQ(mask.at(20, 99), 0) << "without the thin bands the strip is an obstacle";
+    EXPECT_EQ(segment_once(s, in, off).at(20, 99), 0)
+        << "without the thin bands the strip is an obstacle";
   }
-  const Scene s = strip(40);
-  FloorSegmenter seg(160, 120);
-  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  const Plane mask = segment_once(strip(40), in);
   EXPECT_EQ(mask.at(20, 99), 0) << "the strip rising into the wall is not floor";
   EXPECT_EQ(mask.at(60, 59), 0);
 }
@@ -1715,17 +1716,14 @@ TEST(FloorSegmenter, AThinBandThatIsPartOfATallerBlobIsNotFloor) {
   dark(5, 15, 70, 94);
   SeedInputs in;
   in.horizon = BaseLine{{0, 48 * 16}, {159 * 16, 48 * 16}};
-  Plane mask(160, 120), conf(160, 120);
-  FloorSegmenter seg(160, 120);
-  seg.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
+  const Plane mask = segment_once(s, in);
   EXPECT_EQ(mask.at(30, 93), 0) << "the arm of the L";
   EXPECT_EQ(mask.at(10, 80), 0) << "the block of the L";
   SegmenterParams loose;
   loose.thin_band_region_depth_q8 = 0;
-  FloorSegmenter seg_loose(160, 120, loose);
-  seg_loose.segment(s.y.cview(), s.u.cview(), s.v.cview(), in, mask.view(), conf.view());
-  EXPECT_EQ(mask.at(30, 93), 255) << "without the rule the L is taken for a tape";
-  EXPECT_EQ(mask.at(10, 80), 255);
+  const Plane loose_mask = segment_once(s, in, loose);
+  EXPECT_EQ(loose_mask.at(30, 93), 255) << "without the rule the L is taken for a tape";
+  EXPECT_EQ(loose_mask.at(10, 80), 255);
 }
 
 TEST(FloorSegmenter, AWrongGroundPointOnABoxAgainstTheWallAddsNoFloor) {
