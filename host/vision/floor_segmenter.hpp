@@ -125,8 +125,9 @@ struct SegmenterParams {
   int thin_band_column_step = 4;
   int thin_band_max_points = 24;
   // A thin band's fill is refused when it reaches the horizon's rows or the view's top row
-  // (the unlit face of a leaning leg whose lit face reads as floor: seed 1 trial 0 of
-  // `scripts/trials` drove into a table leg it had read as floor up to the top of the view)
+  // (the unlit face of a leaning leg whose lit face reads as floor: in seed 1 trial 0 of
+  // `scripts/trials` a desk's leg was floor up to the top of the view, the drive's obstacle
+  // miss 0.133 against 0.009 without thin bands)
   // or when in some column its rows span more than thin_band_region_depth_q8 / 256 of its
   // top row's rows below the horizon (DecalRule::band_depth_q8: a floor-coloured box whose
   // face reads as floor in places, the rest a thin band; `groundeye sim --trials 100
