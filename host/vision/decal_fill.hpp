@@ -130,7 +130,8 @@ struct DecalResult {
 // Its middle is handed to DecalFiller::fill(), whose enclosure rule judges it (the caller
 // passes no horizon, so the shares all round and above always apply), and whose candidate
 // must stay below the horizon's rows (DecalRule::min_row: the unlit face of a leg whose lit
-// face reads as floor is a band with "floor" above it too, but it rises past the horizon).
+// face reads as floor is a band with "floor" above it too, but it rises past the horizon)
+// and be thin in every column it covers (DecalRule::band_depth_q8).
 // Per column x = column_step / 2, then every column_step columns, from the bottom row up to
 // the rows just below the horizon (rows > r_h + 2; r_h is the horizon row floor(y) of the line
 // at x, at least -1): a run [t, b] of mask == 0 rows counts when rows b + 1 and b + 2 are floor
@@ -145,10 +146,9 @@ struct DecalResult {
 // above it that is not floor all across, and the nearest that is not obstacle all across,
 // made by one pass over the mask before the scan, so a column jumps over the rows that are
 // floor (a fill only makes floor: they stay so) or, until the first band is handed out
-// (after which a fill may have changed them), obstacle all across. A column at a time over
-// the mask's bytes without the jumps cost 8 us a 320 x 240 frame here, most of it walking up
-// walls; a row at a time with a state per column was slower still (22 us: a branch per
-// column per row).
+// (after which a fill may have changed them), obstacle all across. The scan cost 8 us a
+// 320 x 240 frame of tests/bench without the jumps and about 5 us with them; a row at a time
+// with a state per column was slower still (22 us: a branch per column per row).
 template <class OnBand>
 void scan_thin_bands(const ConstPlaneView& mask, const BaseLine& horizon, std::uint32_t depth_q8,
                      int column_step, int max_points, std::span<std::int16_t> scratch,
