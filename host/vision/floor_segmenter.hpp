@@ -143,11 +143,15 @@ struct SegmenterParams {
   //   0.925; seed 3 0.9694 / 0.0231 / 0.0343 / 0.9530 / 0.845 -> 0.9733 / 0.0233 / 0.0284 /
   //   0.9586 / 0.864. With only the first refusal above: obstacle miss 0.0217 / 0.0238; with
   //   neither: 0.0226 / 0.0246. `scripts/trials --seed S`, goals: seed 1 93 of 99 -> 90 (collision
-  //   runs 0 -> 0 and 31), seed 3 92 of 98 -> 93, seed 5 94 of 96 -> 95, none with a collision;
-  //   over the drives' frames mean Tanimoto 0.9792 -> 0.9754, 0.9835 -> 0.9852, 0.9833 -> 0.9846.
+  //   runs 0 -> 0 and 31), seed 3 92 of 98 -> 93, seed 5 94 of 96 -> 95, none with a collision,
+  //   seed 7 88 of 98 -> 90 (collision runs 48 and 56 -> 26, 48 and 56; mean Tanimoto over the
+  //   drives' frames 0.9810 -> 0.9845);
+  //   over the drives' frames of seeds 1, 3 and 5, 0.9792 -> 0.9754, 0.9835 -> 0.9852 and 0.9833
+  //   -> 0.9846.
   //   The goals changed both ways (seed 1 lost 19, 31, 64, 72, 82 and gained 4, 74; seed 3 lost 58,
   //   62 and gained 7, 56, 69; seed 5 lost 43 and gained 38, 41), a drive's path moving with any
-  //   change of its frames: 279 -> 278 of 293 is no change we can tell. Seed 1 trial 31's
+  //   change of its frames: 367 -> 368 of 391 is no change we can tell, the collision runs
+  //   3 -> 5 the weak side of it. Seed 1 trial 31's
   //   collision is a floor-coloured box's far corner, mapped free, clipped turning past it on
   //   the route the tape read as floor opened.
   //   `tests/bench` segmentation at 320 x 240 with one ground point: 44 -> 52 us a frame.
