@@ -316,7 +316,8 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
     // Thin bands (decal_fill.hpp scan_thin_bands()): a strip lying flat across the view
     // with floor below and above it is grown and judged like a decal without a ground point
     // on it, always by the enclosure shares, and refused when it grows up to the horizon's
-    // rows or the top of the view (DecalRule::min_row).
+    // rows or the top of the view (DecalRule::min_row) or is thicker in some column than a
+    // flat strip there (DecalRule::band_depth_q8).
     if (thin) {
       DecalRule flat = rule;
       flat.horizon_row = DecalRule::kNoHorizon;
