@@ -159,13 +159,13 @@ void scan_thin_bands(const ConstPlaneView& mask, const BaseLine& horizon, std::u
   const bool jumps = static_cast<int>(scratch.size()) >= 2 * h;
   std::int16_t* const not_floor_above = scratch.data();
   std::int16_t* const not_obstacle_above = scratch.data() + (jumps ? h : 0);
+  auto clamped_row = [&horizon, h](int x) {
+    return static_cast<int>(std::clamp<std::int64_t>(BandLineRows(horizon, x).row(), -1, h));
+  };
   if (jumps) {
     // Only the rows below every column's horizon rows are read (the line's rows are extreme
     // at its ends); the row above them counts as neither, which ends a jump there as the
     // horizon would.
-    auto clamped_row = [&horizon, h](int x) {
-      return static_cast<int>(std::clamp<std::int64_t>(BandLineRows(horizon, x).row(), -1, h));
-    };
     const int from = std::clamp(std::min(clamped_row(0), clamped_row(w - 1)) + 3, 0, h);
     int not_floor = from - 1, not_obstacle = from - 1;  // filled top down
     for (int r = from; r < h; ++r) {
@@ -186,10 +186,9 @@ void scan_thin_bands(const ConstPlaneView& mask, const BaseLine& horizon, std::u
   bool obstacle_jumps = jumps;
   int found = 0;
   for (int x = column_step / 2; x < w && found < max_points; x += column_step) {
-    const std::int64_t rh64 = BandLineRows(horizon, x).row();
     // A horizon above the image counts as row -1 (stricter: t - r_h is smaller), so that
     // every row read lies in the image.
-    const int rh = static_cast<int>(std::clamp<std::int64_t>(rh64, -1, h));
+    const int rh = clamped_row(x);
     auto floor_at = [&mask, x](int row) noexcept { return mask.row(row)[x] != 0; };
     int row = h - 1;
     while (row > rh + 2 && row > 1 && found < max_points) {

@@ -321,13 +321,12 @@ SegmentResult FloorSegmenter::segment(const ConstPlaneView& y, const ConstPlaneV
     if (thin) {
       DecalRule flat = rule;
       flat.horizon_row = DecalRule::kNoHorizon;
+      flat.band_depth_q8 = params_.thin_band_region_depth_q8;
       scan_thin_bands(raw, *in.horizon, params_.thin_band_depth_q8, params_.thin_band_column_step,
                       params_.thin_band_max_points, thin_rows_, [&](ImagePoint p) noexcept {
-                        const std::int64_t below_horizon = std::int64_t{horizon_at(p.x)} + 3;
-                        flat.min_row = static_cast<std::int32_t>(
-                            std::clamp<std::int64_t>(below_horizon, 1, INT32_MAX));
-                        flat.band_depth_q8 = params_.thin_band_region_depth_q8;
                         flat.band_horizon_row = horizon_at(p.x);
+                        flat.min_row = static_cast<std::int32_t>(std::clamp<std::int64_t>(
+                            std::int64_t{flat.band_horizon_row} + 3, 1, INT32_MAX));
                         (void)decals_.fill(y, u, v, p, flat, raw);
                       });
     }
