@@ -56,7 +56,9 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -141,14 +143,27 @@ struct DecalResult {
 // without two floor rows below it is passed over. on_band(p) is called with
 // p = (x, (t + b) / 2) for each band until max_points were found, columns left to right and
 // each bottom up; the caller may change mask in between (an accepted fill makes the band
-// floor; the scan reads the mask as it is then). No allocation: scratch (2 x mask.height
-// entries; a smaller one makes the scan jump nothing) holds, per row, the nearest row at or
-// above it that is not floor all across, and the nearest that is not obstacle all across,
-// made by one pass over the mask before the scan, so a column jumps over the rows that are
-// floor (a fill only makes floor: they stay so) or, until the first band is handed out
-// (after which a fill may have changed them), obstacle all across. The scan cost 8 us a
-// 320 x 240 frame of tests/bench without the jumps and about 5 us with them; a row at a time
-// with a state per column was slower still (22 us: a branch per column per row).
+// floor; the scan reads the mask as it is then). No allocation: scratch
+// (thin_band_scratch_size() entries; a smaller one makes the scan jump nothing) holds, per
+// block of kThinBandBlock columns and per row, the nearest row at or above it that is not
+// floor across the block, and the nearest that is not obstacle across it, made by one pass
+// over the mask before the scan, so a column jumps over the rows that are floor across its
+// block (a fill only makes floor: they stay so) or, until the first band is handed out
+// (after which a fill may have changed them), obstacle across it. Blocks rather than whole
+// rows: an obstacle in one part of the view leaves the other columns' rows jumpable.
+// The scan cost 8 us a 320 x 240 frame of tests/bench without the jumps, about 5 us with
+// jumps over whole rows; a row at a time with a state per column was slower still (22 us: a
+// branch per column per row). The whole segmentation (ge_bench_segmentation .../1, three
+// runs of 5 repetitions each, medians): 51.5 / 51.4 / 51.5 us at 320 x 240 with whole rows,
+// 51.5 / 51.3 / 50.8 with blocks of 32 columns, 50.3 / 50.0 / 49.7 with blocks of 64 (its
+// words per block are one test per row of the pre-pass, which costs more than the walk),
+// and 44.4-46.1 without the thin bands; at 640 x 480, 164-170, 164-177, 160 and 140-155.
+inline constexpr int kThinBandBlock = 64;
+[[nodiscard]] constexpr std::size_t thin_band_scratch_size(int width, int height) noexcept {
+  if (width <= 0 || height <= 0) return 0;
+  const int blocks = (width + kThinBandBlock - 1) / kThinBandBlock;
+  return 2 * static_cast<std::size_t>(blocks) * static_cast<std::size_t>(height);
+}
 template <class OnBand>
 void scan_thin_bands(const ConstPlaneView& mask, const BaseLine& horizon, std::uint32_t depth_q8,
                      int column_step, int max_points, std::span<std::int16_t> scratch,
@@ -156,9 +171,13 @@ void scan_thin_bands(const ConstPlaneView& mask, const BaseLine& horizon, std::u
   if (column_step <= 0 || max_points <= 0) return;
   const int h = mask.height;
   const int w = mask.width;
-  const bool jumps = static_cast<int>(scratch.size()) >= 2 * h;
+  const int blocks = (w + kThinBandBlock - 1) / kThinBandBlock;
+  const bool jumps = scratch.size() >= thin_band_scratch_size(w, h) && h > 0;
+  // Block k's rows: not_floor_above[k * h + r], then not_obstacle_above[k * h + r].
   std::int16_t* const not_floor_above = scratch.data();
-  std::int16_t* const not_obstacle_above = scratch.data() + (jumps ? h : 0);
+  std::int16_t* const not_obstacle_above =
+      jumps ? scratch.data() + static_cast<std::size_t>(blocks) * static_cast<std::size_t>(h)
+            : nullptr;
   auto clamped_row = [&horizon, h](int x) {
     return static_cast<int>(std::clamp<std::int64_t>(BandLineRows(horizon, x).row(), -1, h));
   };
@@ -167,20 +186,41 @@ void scan_thin_bands(const ConstPlaneView& mask, const BaseLine& horizon, std::u
     // at its ends); the row above them counts as neither, which ends a jump there as the
     // horizon would.
     const int from = std::clamp(std::min(clamped_row(0), clamped_row(w - 1)) + 3, 0, h);
-    int not_floor = from - 1, not_obstacle = from - 1;  // filled top down
     for (int r = from; r < h; ++r) {
       const std::uint8_t* const row = mask.row(r);
-      std::uint8_t all = 255, any = 0;
-      for (int x = 0; x < w; ++x) {
-        all &= row[x];
-        any |= row[x];
+      for (int k = 0; k < blocks; ++k) {
+        const int x0 = k * kThinBandBlock;
+        const int n = std::min(w - x0, kThinBandBlock);
+        // Floor across the block: every byte 255 (the mask's floor value; a block of other
+        // non-zero values is not jumped, which is only slower). Obstacle across it: all 0.
+        // A full block in 64-bit words: no byte reductions.
+        bool floor_across = true, obstacle_across = true;
+        if (n == kThinBandBlock) {
+          std::uint64_t all = ~std::uint64_t{0}, any = 0;
+          for (int i = 0; i < kThinBandBlock; i += 8) {
+            std::uint64_t word;
+            std::memcpy(&word, row + x0 + i, sizeof word);
+            all &= word;
+            any |= word;
+          }
+          floor_across = all == ~std::uint64_t{0};
+          obstacle_across = any == 0;
+        } else {
+          for (int x = x0; x < x0 + n; ++x) {
+            floor_across = floor_across && row[x] == 255;
+            obstacle_across = obstacle_across && row[x] == 0;
+          }
+        }
+        const std::size_t at =
+            static_cast<std::size_t>(k) * static_cast<std::size_t>(h) + static_cast<std::size_t>(r);
+        const auto here = static_cast<std::int16_t>(r);
+        const std::int16_t above_floor =
+            r == from ? static_cast<std::int16_t>(r - 1) : not_floor_above[at - 1];
+        const std::int16_t above_obstacle =
+            r == from ? static_cast<std::int16_t>(r - 1) : not_obstacle_above[at - 1];
+        not_floor_above[at] = floor_across ? above_floor : here;
+        not_obstacle_above[at] = obstacle_across ? above_obstacle : here;
       }
-      // The mask holds 0 and 255 (and any non-zero is floor): all == 0 misses a row of
-      // other non-zero values only when they share no bit, which jumps nothing wrongly.
-      if (all == 0) not_floor = r;
-      if (any != 0) not_obstacle = r;
-      not_floor_above[r] = static_cast<std::int16_t>(not_floor);
-      not_obstacle_above[r] = static_cast<std::int16_t>(not_obstacle);
     }
   }
   bool obstacle_jumps = jumps;
@@ -190,12 +230,16 @@ void scan_thin_bands(const ConstPlaneView& mask, const BaseLine& horizon, std::u
     // every row read lies in the image.
     const int rh = clamped_row(x);
     auto floor_at = [&mask, x](int row) noexcept { return mask.row(row)[x] != 0; };
+    const std::size_t block =
+        jumps ? static_cast<std::size_t>(x / kThinBandBlock) * static_cast<std::size_t>(h) : 0;
+    const std::int16_t* const floor_jump = jumps ? not_floor_above + block : nullptr;
+    const std::int16_t* const obstacle_jump = jumps ? not_obstacle_above + block : nullptr;
     int row = h - 1;
     while (row > rh + 2 && row > 1 && found < max_points) {
       // Up over floor rows (a row floor all across in one jump: to -1 when all above are).
       while (row > rh + 2) {
-        if (jumps && not_floor_above[row] < row) {
-          row = not_floor_above[row];
+        if (jumps && floor_jump[row] < row) {
+          row = floor_jump[row];
         } else if (floor_at(row)) {
           --row;
         } else {
@@ -208,8 +252,8 @@ void scan_thin_bands(const ConstPlaneView& mask, const BaseLine& horizon, std::u
       // Up over the run's rows (a row obstacle all across in one jump, while no band has been
       // handed out).
       while (row > rh + 2) {
-        if (obstacle_jumps && not_obstacle_above[row] < row) {
-          row = not_obstacle_above[row];
+        if (obstacle_jumps && obstacle_jump[row] < row) {
+          row = obstacle_jump[row];
         } else if (!floor_at(row)) {
           --row;
         } else {

@@ -105,7 +105,7 @@ FloorSegmenter::FloorSegmenter(int width, int height, const SegmenterParams& par
       box_(box_threshold_scratch(width)),
       filler_(width, height),
       decals_(width, height),
-      thin_rows_(static_cast<std::size_t>(2 * height)) {}
+      thin_rows_(thin_band_scratch_size(width, height)) {}
 
 void FloorSegmenter::reset() noexcept {
   model_.reset();

@@ -1376,7 +1376,7 @@ TEST(ScanThinBands, MatchesItsStatementOnRandomMasks) {
   std::mt19937 rng(5);
   int total = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const int w = 8 + static_cast<int>(rng() % 40), h = 6 + static_cast<int>(rng() % 90);
+    const int w = 8 + static_cast<int>(rng() % 100), h = 6 + static_cast<int>(rng() % 90);
     Plane m(w, h);
     for (int x = 0; x < w; ++x) {
       bool floor = rng() % 2 == 0;
@@ -1386,13 +1386,17 @@ TEST(ScanThinBands, MatchesItsStatementOnRandomMasks) {
         floor = !floor;
       }
     }
-    // Rows floor or obstacle all across, which the scan jumps over with its scratch.
+    // Rows floor or obstacle across a block of kThinBandBlock columns, or all across, which
+    // the scan jumps over with its scratch (blocks cut at random: whole ones and parts).
     for (int r = 0; r < h; ++r) {
       const auto pick = rng() % 6;
+      const bool whole = rng() % 2 == 0;
+      const int x0 = whole ? 0 : static_cast<int>(rng() % static_cast<unsigned>(w));
+      const int x1 = whole ? w : std::min(w, x0 + static_cast<int>(rng() % (2 * kThinBandBlock)));
       if (pick < 2)
-        for (int x = 0; x < w; ++x) m.at(x, r) = 255;
+        for (int x = x0; x < x1; ++x) m.at(x, r) = 255;
       else if (pick == 2)
-        for (int x = 0; x < w; ++x) m.at(x, r) = 0;
+        for (int x = x0; x < x1; ++x) m.at(x, r) = 0;
     }
     const int a = static_cast<int>(rng() % (h + 20)) - 10;
     const int tilt = static_cast<int>(rng() % 41) - 20;
@@ -1403,7 +1407,7 @@ TEST(ScanThinBands, MatchesItsStatementOnRandomMasks) {
     const int max_points = trial % 3 == 0 ? 3 : 1000;
     std::vector<ImagePoint> got;
     // Half the trials without the scratch (no jumps): the same points either way.
-    std::vector<std::int16_t> scratch(trial % 2 == 0 ? static_cast<std::size_t>(2 * h) : 0);
+    std::vector<std::int16_t> scratch(trial % 2 == 0 ? thin_band_scratch_size(w, h) : 0);
     scan_thin_bands(m.cview(), horizon, depth, step, max_points, scratch,
                     [&](ImagePoint p) { got.push_back(p); });
     const std::vector<ImagePoint> want = thin_bands_ref(m, horizon, depth, step, max_points);
@@ -1416,7 +1420,7 @@ TEST(ScanThinBands, MatchesItsStatementOnRandomMasks) {
     // A caller that makes floor as bands are handed out (a 5 x 5 square and the rows of a
     // random column above the point, as an accepted fill might): the jumps must not skip
     // what it changed, so with and without the scratch the same points come out.
-    std::vector<std::int16_t> jumps(static_cast<std::size_t>(2 * h));
+    std::vector<std::int16_t> jumps(thin_band_scratch_size(w, h));
     Plane m1 = m, m2 = m;
     std::vector<ImagePoint> p1, p2;
     std::mt19937 paint(static_cast<unsigned>(trial));
@@ -1461,7 +1465,7 @@ TEST(ScanThinBands, FindsAFlatStripButNotAFaceOrAStripWithoutFloorAround) {
   for (int r = 0; r <= 78; ++r) m.at(14, r) = 0;
   const BaseLine horizon{{0, 40 * 16}, {15 * 16, 40 * 16}};
   std::vector<ImagePoint> got;
-  std::vector<std::int16_t> scratch(200);
+  std::vector<std::int16_t> scratch(thin_band_scratch_size(16, 100));
   scan_thin_bands(m.cview(), horizon, 38, 4, 100, scratch, [&](ImagePoint p) { got.push_back(p); });
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0].x, 2);
@@ -2503,7 +2507,7 @@ class ReferenceSegmenter {
       if (thin) {
         DecalRule flat = rule;
         flat.horizon_row = DecalRule::kNoHorizon;
-        std::vector<std::int16_t> rows(static_cast<std::size_t>(2 * h_));
+        std::vector<std::int16_t> rows(thin_band_scratch_size(w_, h_));
         scan_thin_bands(raw_.cview(), *in.horizon, p_.thin_band_depth_q8, p_.thin_band_column_step,
                         p_.thin_band_max_points, rows, [&](ImagePoint pt) {
                           flat.min_row = std::max(1, horizon_at(pt.x) + 3);
