@@ -730,6 +730,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   const double dt_s =
       static_cast<double>(std::max<core::Nanos>(in.now_ns - last_step_ns_, 0)) / 1e9;
   v = std::min(v, std::max(u, last_forward_mm_s_) + config_.max_accel_mm_s2 * dt_s);
+  const double v_allowed = v;  // before heading control slows it for the turn
   const double e = fused.heading_rad;
   double omega =
       std::clamp(config_.heading_gain * e, -config_.max_yaw_rate_rad_s, config_.max_yaw_rate_rad_s);
@@ -787,8 +788,40 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       // turn_in_place_rad its cosine leaves a mm/s or two, and the robot crept straight on
       // at that for 5 s (seed 3 trial 56 of `scripts/trials`).
       constexpr double kMinStraightOnMmS = 20;
-      if (v >= kMinStraightOnMmS &&
-          fused.free_ahead_mm >= config_.stop_margin_mm + config_.cell_mm && clear(v, 0)) {
+      const bool corridor = fused.free_ahead_mm >= config_.stop_margin_mm + config_.cell_mm;
+      // With the heading ahead (within turn_in_place_rad), a wider arc toward it (the
+      // command's turn at 1/2, 1/4, 1/8 of its rate, at its speed but at least kArcMinMmS
+      // where the governor allows that), and failing that straight on at that speed: beside
+      // a wall the robot cannot turn on the spot, whose rear corner swings 200 mm x the angle
+      // toward the wall, but an arc of radius R moves it at most about 200^2 / (2 (R + 175))
+      // mm that way (the centre moves off the wall as the heading turns). Before, it drove
+      // straight along the wall at heading control's cosine-scaled speed, which fell below
+      // kMinStraightOnMmS as the path bent away; it backed out and drove on again, for the
+      // last 20 s of seed 1 trial 19 of `scripts/trials` (with the arcs it ends 0.44 m from
+      // the goal instead of 4 m). A heading beyond turn_in_place_rad keeps the turns on the
+      // spot and backing out: arcs there too (tried, 1/2 to 1/8 of the rate, straight on
+      // at the cosine-scaled speed) gave 91 of 99 and 91 of 98 goals on `scripts/trials
+      // --seed 1` and `--seed 7` against 91 and 90 with this rule (one trial, noise), and
+      // gave up what the tests below pin (the long way round at a box corner, backing out
+      // when both ways are blocked).
+      constexpr double kArcMinMmS = 100;
+      const bool ahead = std::fabs(e) < config_.turn_in_place_rad;
+      const double v_arc = ahead ? std::min(v_allowed, std::max(v, kArcMinMmS)) : v;
+      bool arc = false;
+      if (ahead && v_arc >= kMinStraightOnMmS && corridor && omega != 0) {
+        for (const double k : {0.5, 0.25, 0.125}) {
+          if (clear(v_arc, omega * k)) {
+            v = v_arc;
+            omega *= k;
+            arc = true;
+            break;
+          }
+        }
+      }
+      if (arc) {
+        // (driving on: v > 0 ends any turn below)
+      } else if (v_arc >= kMinStraightOnMmS && corridor && clear(v_arc, 0)) {
+        v = v_arc;
         omega = 0;
       } else if (clear(0, spin)) {
         v = 0;

@@ -21,8 +21,10 @@
 //      control (turn on the spot beyond turn_in_place_rad);
 //   7. footprint sweep: the command's arc over the stopping time must not bring the
 //      footprint onto an occupied cell (or an obstacle's unseen body, hidden_body_mm);
-//      else it drives straight (with a cell of corridor past the stop margin), turns on the spot,
-//      turns the other way (and keeps turning that way until it drives again), backs out (for
+//      else, with the heading within turn_in_place_rad, a wider arc toward it (1/2, 1/4, 1/8
+//      of the turn rate, at 100 mm/s or more where the governor allows), then straight on
+//      (with a cell of corridor past the stop margin), then it turns on the spot, turns the
+//      other way (and keeps turning that way until it drives again), backs out (for
 //      reverse_time_s), or stops (kNoSafeMove), the first of these that is clear;
 //   8. HMMR eq. 11 with the slips estimated online from the IMU's yaw rate.
 // All buffers are sized at construction; step() does not allocate and does not throw.

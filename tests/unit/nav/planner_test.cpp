@@ -870,7 +870,9 @@ TEST_F(PlannerTest, TheSweepDoesNotCreepStraightOnAtHeadingControlsOwnCreep) {
   // Issue 8, seed 3 trial 56 of `scripts/trials`: the heading 0.78 rad off, just inside
   // turn_in_place_rad, so heading control's speed (cosine-scaled) was a few mm/s; the turn
   // it asked for swung a corner into a cell, and the sweep took "straight on" at that speed,
-  // clear every cycle: the robot crept on at 1 mm/s for 5 s. Below 20 mm/s it turns instead.
+  // clear every cycle: the robot crept on at 1 mm/s for 5 s. Now it drives a wider arc
+  // toward the heading at 100 mm/s (BesideAWall... below); with every arc blocked too, below
+  // 20 mm/s it turns on the spot instead.
   box(-180, -230, -170, -220);  // the counter-clockwise turn swings into this one
   in.goal = Pose{2000 * std::cos(0.78), 2000 * std::sin(0.78), 0};
   const PlannerOutput out = planner.step(in);
@@ -878,8 +880,43 @@ TEST_F(PlannerTest, TheSweepDoesNotCreepStraightOnAtHeadingControlsOwnCreep) {
   ASSERT_EQ(planner.sweep_overrides(), 1u);
   EXPECT_FALSE(out.command.left_mm_s == out.command.right_mm_s && out.command.left_mm_s > 0)
       << "straight on at " << out.command.left_mm_s << " mm/s";
-  EXPECT_EQ(out.command.left_mm_s, -out.command.right_mm_s) << "on the spot";
-  EXPECT_GT(out.command.left_mm_s, 0) << "clockwise, away from the cell";
+  EXPECT_GE(out.speed_mm_s, 100.0) << "an arc, not a creep";
+  EXPECT_LT(out.command.left_mm_s, out.command.right_mm_s) << "counter-clockwise, to the goal";
+  // Every arc blocked as well (a cell ahead of the front right corner, where each of them
+  // goes): on the spot, clockwise, away from the rear cell.
+  box(220, -180, 230, -170);
+  const PlannerOutput spot = Planner(config).step(in);
+  ASSERT_EQ(spot.stop, StopReason::kNone);
+  EXPECT_EQ(spot.command.left_mm_s, -spot.command.right_mm_s) << "on the spot";
+  EXPECT_GT(spot.command.left_mm_s, 0) << "clockwise, away from the cell";
+}
+
+TEST_F(PlannerTest, BesideAWallItTurnsAwayAlongAnArcWhereTurningOnTheSpotWouldSwingIntoIt) {
+  // Issue 8, seed 1 trial 19 of `scripts/trials`: a wall 100 mm from the right flank and the
+  // path bending 35 degrees to the left. Heading control's turn (1.5 rad/s) swings the rear
+  // right corner into the wall within the stopping time; the sweep took "straight on"
+  // instead, and the robot drove along the wall until it had to back out, then drove on
+  // again, for the last 20 s of the trial. A wider arc toward the heading moves that corner
+  // far less: the robot turns away along it.
+  box(-1000, -280, 1000, -270);  // cell centres at y = -275: 100 mm from the flank
+  in.goal = Pose{2000 * std::cos(0.61), 2000 * std::sin(0.61), 0};
+  PlannerConfig off = config;
+  off.sweep_extra_s = 0;
+  const PlannerOutput unchecked = Planner(off).step(in);
+  ASSERT_EQ(unchecked.stop, StopReason::kNone);
+  ASSERT_LT(unchecked.command.left_mm_s, unchecked.command.right_mm_s) << "to the left";
+  const PlannerOutput out = planner.step(in);
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  EXPECT_EQ(planner.sweep_overrides(), 1u) << "heading control's turn swings into the wall";
+  EXPECT_GE(out.speed_mm_s, 100.0) << "forward, not a creep";
+  EXPECT_GT(out.command.left_mm_s + out.command.right_mm_s, 0);
+  EXPECT_LT(out.command.left_mm_s, out.command.right_mm_s)
+      << "along an arc to the left, not straight on beside the wall";
+  // At most half heading control's rate of turn (the tracks' speeds are rounded to mm/s).
+  const auto rate = [&](const PlannerOutput& o) {
+    return (o.command.right_mm_s - o.command.left_mm_s) / config.track_width_mm;
+  };
+  EXPECT_LE(rate(out), 0.5 * rate(unchecked) + 0.01);
 }
 
 TEST(StopReason, EveryReasonHasItsOwnName) {
