@@ -693,7 +693,7 @@ TrialResult run_world(Session& s, const sim::World& world, std::uint64_t frames,
   std::uint64_t grid_cursor = 0;
   bool have_map = false;
   hal::MotorCommand command{};
-  std::array<std::uint64_t, 16> stop_cycles{};
+  std::array<std::uint64_t, nav::kStopReasons> stop_cycles{};
   std::uint64_t stopped_at_goal = 0;
   const double joystick_end_s = joystick_duration_s(world.joystick);
   bool ended = false;

@@ -57,6 +57,10 @@ const PlannerConfig& validated(const PlannerConfig& c) {
   require(c.caution_weight >= 1, "caution_weight", c.caution_weight, "must be >= 1");
   require(c.sweep_extra_s >= 0, "sweep_extra_s", c.sweep_extra_s, "must be >= 0 (0: no sweep)");
   require(c.sweep_margin_mm >= 0, "sweep_margin_mm", c.sweep_margin_mm, "must be >= 0");
+  require(c.stall_time_s >= 0, "stall_time_s", c.stall_time_s, "must be >= 0 (0: no stall check)");
+  require(c.stall_min_mm_s > 0, "stall_min_mm_s", c.stall_min_mm_s, "must be > 0");
+  require(c.stall_fraction >= 0 && c.stall_fraction < 1, "stall_fraction", c.stall_fraction,
+          "must be 0 to below 1");
   require(c.hidden_body_mm >= 0 && c.hidden_body_mm <= 100 * c.cell_mm, "hidden_body_mm",
           c.hidden_body_mm, "must be 0 to 100 cells");
   require(c.reverse_speed_mm_s >= 0 && c.reverse_speed_mm_s <= c.max_speed_mm_s,
@@ -185,6 +189,36 @@ void Planner::start_backing_out(core::Nanos now_ns) noexcept {
   // swung into the obstacle again, backing out, the short way again (seed 3 trial 17 of
   // `groundeye sim --trials 20`, 6 s of it).
   backing_until_ns_ = now_ns + static_cast<core::Nanos>(config_.reverse_time_s * 1e9);
+}
+
+bool Planner::stalled(const PlannerInput& in) noexcept {
+  if (config_.stall_time_s <= 0) return false;
+  if (stalled_) {
+    // Released by the user: the stick at rest (or gone), a goal taken away or moved by more
+    // than a cell.
+    const bool released =
+        in.mode == ControlMode::kJoystick
+            ? !in.joystick || (std::fabs((*in.joystick)[0]) <= config_.joystick_deadband &&
+                               std::fabs((*in.joystick)[1]) <= config_.joystick_deadband)
+            : !in.goal || !stalled_goal_ || distance(*in.goal, *stalled_goal_) > config_.cell_mm;
+    if (!released) return true;
+    stalled_ = false;
+    stall_since_ns_.reset();
+  }
+  const auto lags = [this](std::int32_t command, double measured) {
+    const double c = std::fabs(static_cast<double>(command));
+    return c >= config_.stall_min_mm_s && std::fabs(measured) < config_.stall_fraction * c;
+  };
+  if (!in.measured_tracks || !(lags(last_command_.left_mm_s, in.measured_tracks->left_mm_s) ||
+                               lags(last_command_.right_mm_s, in.measured_tracks->right_mm_s))) {
+    stall_since_ns_.reset();
+    return false;
+  }
+  if (!stall_since_ns_) stall_since_ns_ = in.now_ns;
+  if (static_cast<double>(in.now_ns - *stall_since_ns_) < config_.stall_time_s * 1e9) return false;
+  stalled_ = true;
+  stalled_goal_ = in.goal;
+  return true;
 }
 
 void Planner::update_slip(const PlannerInput& in) noexcept {
@@ -518,6 +552,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
   if (!finite(in.pose)) return stop(StopReason::kPoseNotFinite);
   update_slip(in);
   if (in.motor_fault) return stop(StopReason::kMotorFault);
+  if (stalled(in)) return stop(StopReason::kStalled);
   bool ranger_fault = false;
   for (const hal::RangeReading& r : in.ranges) ranger_fault |= r.status == hal::RangeStatus::kFault;
   if (in.sensor_fault || ranger_fault) return stop(StopReason::kSensorFault);

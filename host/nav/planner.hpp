@@ -2,7 +2,8 @@
 // The planner stage's facade: the app calls step() once per control cycle with the latest
 // map, pose, rangers, goal or joystick, and gets the motor command. Per cycle:
 //   1. safety supervisor (stop, reason named): pose not finite, motor or sensor fault,
-//      joystick disconnected (joystick mode), no map, stale perception;
+//      tracks stalled (latched until the goal moves or the stick is released), joystick
+//      disconnected (joystick mode), no map, stale perception;
 //   2. goal: the autonomous goal, or HMMR eq. 8 from the joystick (each new input moves the
 //      goal; released = stop);
 //   3. deliberative: A* on the map inflated by robot radius + margin (Maier et al. VI.C),
@@ -124,6 +125,17 @@ struct PlannerConfig {
   // Heading control.
   double heading_gain = 2.5;       // omega = gain * heading error
   double turn_in_place_rad = 0.8;  // beyond this heading error, turn on the spot
+  // Stall, a motor fault the controller need not report: a track commanded at
+  // stall_min_mm_s or more turns at less than stall_fraction of its command (measured_tracks,
+  // the encoders) for stall_time_s. The robot is pushing against something its map does not
+  // hold (a thin leg, a corner beside the camera's view) or a track is jammed: it stops
+  // (kStalled) and stays stopped until the goal moves by more than a cell, the goal is taken
+  // away, or the joystick is released. Without it a robot that met a floor-coloured box
+  // pushed against it at 500 mm/s for the last 23 s of seed 1 trial 31 of `scripts/trials`.
+  // 0: off; without measured_tracks nothing is detected.
+  double stall_time_s = 0.5;
+  double stall_min_mm_s = 50;
+  double stall_fraction = 0.2;
 };
 
 struct PlannerInput {
@@ -192,6 +204,9 @@ class Planner {
   void update_slip(const PlannerInput& in) noexcept;
   // Backs out straight for reverse_time_s from now_ns (while the rear stays clear).
   void start_backing_out(core::Nanos now_ns) noexcept;
+  // PlannerConfig::stall_time_s: whether the tracks are stalled (latched), updated from the
+  // last command and the measured tracks.
+  [[nodiscard]] bool stalled(const PlannerInput& in) noexcept;
 
   PlannerConfig config_;
   double sweep_reach_mm_;  // what the footprint sweep gathers around the robot (fixed)
@@ -232,6 +247,9 @@ class Planner {
   std::int8_t sweep_spin_ = 0;        // turning the long way round (+1 left), 0 not
   std::int8_t closed_turn_ = 0;       // turning off a shut corridor (+1 left), 0 not (step 5)
   core::Nanos backing_until_ns_ = 0;  // backing out until then
+  std::optional<core::Nanos> stall_since_ns_;  // a track lagging its command since then
+  bool stalled_ = false;                       // latched (PlannerConfig::stall_time_s)
+  std::optional<Pose> stalled_goal_;           // the autonomous goal when it latched
   std::size_t replans_ = 0;
   std::size_t paths_kept_ = 0;
   std::size_t sweep_overrides_ = 0;

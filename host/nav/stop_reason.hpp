@@ -3,6 +3,7 @@
 // kGoalBlocked in autonomous mode, why it drives a partial plan instead of one to the goal:
 // the reason stays the same while it drives the partial path and when it stands at its end.
 
+#include <cstddef>
 #include <cstdint>
 
 namespace ge::nav {
@@ -23,7 +24,9 @@ enum class StopReason : std::uint8_t {
   kNoPath,                // A* found no path to the goal (driving to the reachable cell nearest it)
   kGoalBlocked,           // the goal is in an obstacle on the map (driving to the nearest cell)
   kNoSafeMove,            // every move it may make would touch an obstacle (footprint sweep)
+  kStalled,               // a track does not turn though commanded (PlannerConfig::stall_*)
 };
+inline constexpr std::size_t kStopReasons = static_cast<std::size_t>(StopReason::kStalled) + 1;
 
 [[nodiscard]] constexpr const char* to_string(StopReason r) noexcept {
   switch (r) {
@@ -42,6 +45,9 @@ enum class StopReason : std::uint8_t {
     case StopReason::kNoPath: return "no path to the goal";
     case StopReason::kGoalBlocked: return "goal inside an obstacle (stopped before it)";
     case StopReason::kNoSafeMove: return "no move clear of obstacles (boxed in)";
+    case StopReason::kStalled:
+      return "tracks stalled: commanded but not turning (blocked or jammed; a new goal or "
+             "joystick input resumes)";
   }
   return "unknown";
 }

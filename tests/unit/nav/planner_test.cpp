@@ -919,12 +919,107 @@ TEST_F(PlannerTest, BesideAWallItTurnsAwayAlongAnArcWhereTurningOnTheSpotWouldSw
   EXPECT_LE(rate(out), 0.5 * rate(unchecked) + 0.01);
 }
 
+TEST_F(PlannerTest, TracksThatDoNotTurnThoughCommandedStopTheRobotUntilTheGoalMoves) {
+  // Driving to the goal straight ahead; the encoders say both tracks stand still (the robot
+  // pushes against something the map does not hold). Shorter than stall_time_s: it drives
+  // on; longer: it stops, and stays stopped though the tracks would turn again, until the
+  // goal moves by more than a cell.
+  auto cycle = [&](TrackSpeeds measured) {
+    in.now_ns += 50 * kMs;
+    in.map_stamp_ns = in.now_ns;
+    in.measured_tracks = measured;
+    return planner.step(in);
+  };
+  PlannerOutput out = cycle({0, 0});
+  ASSERT_EQ(out.stop, StopReason::kNone);
+  ASSERT_GE(out.command.left_mm_s, 50);
+  // The tracks following their command for a while (speeding up): no stall however long.
+  for (int k = 0; k < 20; ++k) {
+    const TrackSpeeds follow{static_cast<double>(out.command.left_mm_s),
+                             static_cast<double>(out.command.right_mm_s)};
+    out = cycle(follow);
+    ASSERT_EQ(out.stop, StopReason::kNone) << "cycle " << k;
+  }
+  // Then stuck: commanded, not turning. For 0.45 s after the first such cycle: still
+  // driving; at 0.5 s (stall_time_s) it stops.
+  for (int k = 0; k < 10; ++k) {
+    out = cycle({0, 0});
+    ASSERT_EQ(out.stop, StopReason::kNone) << "stuck for " << k * 50 << " ms";
+  }
+  out = cycle({0, 0});
+  expect_stopped(out, StopReason::kStalled);
+  // Latched: the encoders at rest now (nothing commanded) or even turning, it stays stopped.
+  for (int k = 0; k < 10; ++k) expect_stopped(cycle({0, 0}), StopReason::kStalled);
+  expect_stopped(cycle({200, 200}), StopReason::kStalled);
+  // A goal moved by less than a cell does not release it; by more does.
+  in.goal = Pose{2000, 40, 0};
+  expect_stopped(cycle({0, 0}), StopReason::kStalled);
+  in.goal = Pose{2000, 400, 0};
+  out = cycle({0, 0});
+  EXPECT_EQ(out.stop, StopReason::kNone);
+  EXPECT_GT(out.command.left_mm_s + out.command.right_mm_s, 0) << "driving again";
+  // One track jammed (the other turns as commanded) is a stall too.
+  Planner other(config);
+  PlannerInput j = in;
+  PlannerOutput o = other.step(j);
+  for (int k = 0; k < 12; ++k) {
+    j.now_ns += 50 * kMs;
+    j.map_stamp_ns = j.now_ns;
+    j.measured_tracks = TrackSpeeds{static_cast<double>(o.command.left_mm_s), 0.0};
+    o = other.step(j);
+  }
+  expect_stopped(o, StopReason::kStalled);
+  // Off (stall_time_s 0), or without encoder speeds: never.
+  PlannerConfig off = config;
+  off.stall_time_s = 0;
+  Planner unchecked(off);
+  PlannerInput u = in;
+  for (int k = 0; k < 30; ++k) {
+    u.now_ns += 50 * kMs;
+    u.map_stamp_ns = u.now_ns;
+    u.measured_tracks = TrackSpeeds{0, 0};
+    ASSERT_EQ(unchecked.step(u).stop, StopReason::kNone);
+  }
+  Planner blind(config);
+  PlannerInput b = in;
+  b.measured_tracks.reset();
+  for (int k = 0; k < 30; ++k) {
+    b.now_ns += 50 * kMs;
+    b.map_stamp_ns = b.now_ns;
+    ASSERT_EQ(blind.step(b).stop, StopReason::kNone);
+  }
+}
+
+TEST_F(PlannerTest, AStalledRobotInJoystickModeResumesWhenTheStickIsReleased) {
+  in.mode = ControlMode::kJoystick;
+  in.goal.reset();
+  in.joystick = std::array<double, 2>{1.0, 0.0};  // straight ahead
+  PlannerOutput out;
+  for (int k = 0; k < 14; ++k) {
+    in.now_ns += 50 * kMs;
+    in.map_stamp_ns = in.now_ns;
+    in.measured_tracks = TrackSpeeds{0, 0};
+    out = planner.step(in);
+  }
+  expect_stopped(out, StopReason::kStalled);
+  in.now_ns += 50 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  in.joystick = std::array<double, 2>{0.0, 0.0};
+  expect_stopped(planner.step(in), StopReason::kJoystickReleased);
+  in.now_ns += 50 * kMs;
+  in.map_stamp_ns = in.now_ns;
+  in.joystick = std::array<double, 2>{1.0, 0.0};
+  out = planner.step(in);
+  EXPECT_EQ(out.stop, StopReason::kNone);
+  EXPECT_GT(out.command.left_mm_s + out.command.right_mm_s, 0) << "driving again";
+}
+
 TEST(StopReason, EveryReasonHasItsOwnName) {
   std::set<std::string> names;
-  for (int r = 0; r <= static_cast<int>(StopReason::kNoSafeMove); ++r) {
+  for (std::size_t r = 0; r < kStopReasons; ++r) {
     names.insert(to_string(static_cast<StopReason>(r)));
   }
-  EXPECT_EQ(names.size(), static_cast<std::size_t>(StopReason::kNoSafeMove) + 1);
+  EXPECT_EQ(names.size(), kStopReasons);
   EXPECT_EQ(names.count("unknown"), 0u);
 }
 
@@ -944,6 +1039,14 @@ TEST(PlannerConfigTest, BadConfigNamesTheField) {
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("path_commit_s"), std::string::npos) << e.what();
+  }
+  PlannerConfig stall;
+  stall.stall_fraction = 1;
+  try {
+    Planner p(stall);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stall_fraction"), std::string::npos) << e.what();
   }
 }
 
