@@ -824,21 +824,20 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       // at that for 5 s (seed 3 trial 56 of `scripts/trials`).
       constexpr double kMinStraightOnMmS = 20;
       const bool corridor = fused.free_ahead_mm >= config_.stop_margin_mm + config_.cell_mm;
-      // With the heading ahead (within turn_in_place_rad), a wider arc toward it (the
+      // With the heading ahead (within turn_in_place_rad), a wider arc toward it first: the
       // command's turn at 1/2, 1/4, 1/8 of its rate, at its speed but at least kArcMinMmS
-      // where the governor allows that), and failing that straight on at that speed: beside
-      // a wall the robot cannot turn on the spot, whose rear corner swings 200 mm x the angle
-      // toward the wall, but an arc of radius R moves it at most about 200^2 / (2 (R + 175))
-      // mm that way (the centre moves off the wall as the heading turns). Before, it drove
-      // straight along the wall at heading control's cosine-scaled speed, which fell below
-      // kMinStraightOnMmS as the path bent away; it backed out and drove on again, for the
-      // last 20 s of seed 1 trial 19 of `scripts/trials` (with the arcs it ends 0.44 m from
-      // the goal instead of 4 m). A heading beyond turn_in_place_rad keeps the turns on the
-      // spot and backing out: arcs there too (tried, 1/2 to 1/8 of the rate, straight on
-      // at the cosine-scaled speed) gave 91 of 99 and 91 of 98 goals on `scripts/trials
-      // --seed 1` and `--seed 7` against 91 and 90 with this rule (one trial, noise), and
-      // gave up what the tests below pin (the long way round at a box corner, backing out
-      // when both ways are blocked).
+      // where the governor allows that. Beside a wall the robot cannot turn on the spot,
+      // whose rear corner swings 200 mm x the angle toward the wall, but an arc of radius R
+      // moves it at most about 200^2 / (2 (R + 175)) mm that way (the centre moves off the
+      // wall as the heading turns); straight on alone, at heading control's cosine-scaled
+      // speed, drove along it. `scripts/trials`: seed 1 90 -> 92 of 99 goals (trials 12 and
+      // 72), seeds 3, 5, 7 unchanged (93 of 98, 95 of 96, 90 of 98): 368 -> 370 of 391. Variants
+      // measured: straight on at kArcMinMmS as well (seed 1 trial 19, driving along a wall and
+      // backing out for its last 20 s, then ended 0.44 m from its goal instead of 4 m, but seed 5
+      // trial 67 rocked at a narrow gap instead: 91, 93, 94, 90 of 99, 98, 96, 98 on seeds 1, 3, 5,
+      // 7); arcs beyond turn_in_place_rad too (91 and 91 on seeds 1 and 7, and they gave up what
+      // the tests below pin: the long way round at a box corner, backing out when both ways are
+      // blocked).
       constexpr double kArcMinMmS = 100;
       const bool ahead = std::fabs(e) < config_.turn_in_place_rad;
       const double v_arc = ahead ? std::min(v_allowed, std::max(v, kArcMinMmS)) : v;
@@ -855,8 +854,7 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       }
       if (arc) {
         // (driving on: v > 0 ends any turn below)
-      } else if (v_arc >= kMinStraightOnMmS && corridor && clear(v_arc, 0)) {
-        v = v_arc;
+      } else if (v >= kMinStraightOnMmS && corridor && clear(v, 0)) {
         omega = 0;
       } else if (clear(0, spin)) {
         v = 0;

@@ -154,7 +154,8 @@ struct SegmenterParams {
   //   3 -> 5 the weak side of it. Seed 1 trial 31's
   //   collision is a floor-coloured box's far corner, mapped free, clipped turning past it on
   //   the route the tape read as floor opened.
-  //   `tests/bench` segmentation at 320 x 240 with one ground point: 44 -> 52 us a frame.
+  //   `tests/bench` segmentation at 320 x 240 with one ground point: 44 -> 52 us a frame
+  //   (about 50 with the scan's jumps by blocks of columns, decal_fill.hpp).
   std::int32_t point_radius_px = 3;     // seed disc around a ground point
   std::uint8_t connect_min_seed = 128;  // seeds this sure anchor the connected floor
   std::int32_t line_scale_div = 24;     // eq. 2's t is in units of height / line_scale_div
