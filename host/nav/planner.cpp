@@ -839,21 +839,23 @@ PlannerOutput Planner::step(const PlannerInput& in) noexcept {
       // the tests below pin: the long way round at a box corner, backing out when both ways are
       // blocked).
       constexpr double kArcMinMmS = 100;
-      const bool ahead = std::fabs(e) < config_.turn_in_place_rad;
-      const double v_arc = ahead ? std::min(v_allowed, std::max(v, kArcMinMmS)) : v;
-      bool arc = false;
-      if (ahead && v_arc >= kMinStraightOnMmS && corridor && omega != 0) {
+      const auto arc_toward_heading = [&] {
+        const double v_arc = std::min(v_allowed, std::max(v, kArcMinMmS));
+        if (std::fabs(e) >= config_.turn_in_place_rad || v_arc < kMinStraightOnMmS || !corridor ||
+            omega == 0) {
+          return false;
+        }
         for (const double k : {0.5, 0.25, 0.125}) {
           if (clear(v_arc, omega * k)) {
             v = v_arc;
             omega *= k;
-            arc = true;
-            break;
+            return true;
           }
         }
-      }
-      if (arc) {
-        // (driving on: v > 0 ends any turn below)
+        return false;
+      };
+      if (arc_toward_heading()) {
+        // Driving on (v > 0 ends any turn below).
       } else if (v >= kMinStraightOnMmS && corridor && clear(v, 0)) {
         omega = 0;
       } else if (clear(0, spin)) {
