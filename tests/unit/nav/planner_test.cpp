@@ -1024,30 +1024,23 @@ TEST(StopReason, EveryReasonHasItsOwnName) {
 }
 
 TEST(PlannerConfigTest, BadConfigNamesTheField) {
+  const auto expect_named = [](const PlannerConfig& c, const std::string& field) {
+    try {
+      Planner p(c);
+      FAIL() << "no exception for " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
   PlannerConfig c;
   c.max_decel_mm_s2 = 0;
-  try {
-    Planner p(c);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("max_decel_mm_s2"), std::string::npos) << e.what();
-  }
+  expect_named(c, "max_decel_mm_s2");
   PlannerConfig commit;
   commit.path_commit_s = -1;
-  try {
-    Planner p(commit);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("path_commit_s"), std::string::npos) << e.what();
-  }
+  expect_named(commit, "path_commit_s");
   PlannerConfig stall;
   stall.stall_fraction = 1;
-  try {
-    Planner p(stall);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("stall_fraction"), std::string::npos) << e.what();
-  }
+  expect_named(stall, "stall_fraction");
 }
 
 TEST_F(PlannerTest, StepsWithoutAllocating) {
